@@ -9,7 +9,8 @@ PACKAGES=(build-essential cmake pkg-config
   libzmq3-dev cppzmq-dev libprotobuf-dev protobuf-compiler libeigen3-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libcurl4-openssl-dev libspdlog-dev libgtest-dev nlohmann-json3-dev libyaml-cpp-dev libcli11-dev
-  libsqlite3-dev wordnet-base wordnet-dev libcpp-httplib-dev)
+  libsqlite3-dev wordnet-base wordnet-dev libcpp-httplib-dev
+  chromium)  # headless, for the test that renders the HTML report
 
 if [ "${SKIP_APT:-0}" != 1 ]; then
   missing=()
@@ -33,4 +34,4 @@ cmake --build build -j "$JOBS"
 CACHE_DIR="${TRAVEL_CACHE_DIR:-$HOME/.cache/travel-cpp}"
 bash tools/glove_convert/fetch_glove.sh build/bin/travel-glove-convert "$CACHE_DIR/glove-6B-100d.bin"
 python3 tools/demo_world/make_demo_world.py data/demo
-echo "setup: done. Try: build/bin/travel demo"
+echo "setup: done. Try: build/bin/travel demo   (then open out/demo/report/index.html)"

@@ -28,7 +28,8 @@ v1::EvaluatorReply error_reply(v1::StatusCode code, const std::string& message) 
 }  // namespace
 
 nlohmann::json Evaluator::report_fields(const Config& config) {
-  return {{"map", config.map},
+  return {{"data_root", std::filesystem::absolute(config.data_root).string()},  // where `travel report` finds the maps
+          {"map", config.map},
           {"seed", config.method.seed},
           {"top_k", config.method.top_k},
           {"hypotheses", to_string(config.method.hypotheses)},

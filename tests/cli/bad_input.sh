@@ -20,6 +20,7 @@ python3 - "$dir/world/r2r/R2R_val_seen.json" <<'PY'
 import json, sys
 episodes = json.load(open(sys.argv[1]))
 episodes[0]["path"][1] = "ghost_viewpoint"
+episodes[1]["instructions"][0] = "Walk to the <script>alert('x')</script> kitchen & stop."
 json.dump(episodes, open(sys.argv[1], "w"))
 PY
 expect 1 "viewpoint ghost_viewpoint of its path is not in the navigation graph" -- \
@@ -31,4 +32,12 @@ errors=[l for l in lines if l['error']]
 assert len(errors)==3 and all('ghost_viewpoint' in l['error'] for l in errors), errors
 s=json.load(open('$dir/out/summary.json')); assert s['errors']==3 and s['episodes']==15
 " || { echo "FAILED: error records"; exit 1; }
+# The report of that run: the error episodes plotted without the unknown viewpoint, and the
+# instruction's markup escaped; a run directory or an episode id that is not there is named.
+expect 0 "report of 15 episodes (15 plots)" -- "$travel" report --run "$dir/out" --out "$dir/report"
+grep -qF "Walk to the &lt;script&gt;alert(&#39;x&#39;)&lt;/script&gt; kitchen &amp; stop." "$dir/report/index.html" &&
+  ! grep -qF "<script>alert" "$dir/report/index.html" || { echo "FAILED: instruction not escaped in the report"; exit 1; }
+expect 2 "$dir/nowhere/summary.json" -- "$travel" report --run "$dir/nowhere"
+expect 2 "--ids names episode 'no_such_episode'" -- "$travel" report --run "$dir/out" --plots ids --ids no_such_episode
+expect 2 "no scan 'no_such_scan' under $dir/world" -- "$travel" retrieve --data "$dir/world" --scan no_such_scan --landmark kitchen
 echo "bad input: all clear errors"

@@ -1,4 +1,4 @@
-// travel: the command-line front door (run, demo, submit).
+// travel: the command-line front door (run, demo, submit, report, retrieve).
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -6,6 +6,8 @@
 
 #include "common/config/config.hpp"
 #include "common/core/error.hpp"
+#include "report_command.hpp"
+#include "retrieve_command.hpp"
 #include "run_command.hpp"
 #include "submit_command.hpp"
 
@@ -16,18 +18,27 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
 
   RunArguments run_args;
-  CLI::App* run = app.add_subcommand("run", "evaluate TRAVEL on R2R episodes and write the report");
+  CLI::App* run = app.add_subcommand("run", "evaluate TRAVEL on R2R episodes: episodes.jsonl, summary.json, summary.md (--report: the HTML report)");
   add_run_options(*run, run_args);
 
   RunArguments demo_args;
   demo_args.data = resolve_project_file("data/demo");
   demo_args.out = "out/demo";
-  CLI::App* demo = app.add_subcommand("demo", "run the same on the bundled demo world (data/demo)");
+  demo_args.report_by_default = true;
+  CLI::App* demo = app.add_subcommand("demo", "run the same on the bundled demo world (data/demo) and write its HTML report");
   add_run_options(*demo, demo_args);
 
   SubmitArguments submit_args;
   CLI::App* submit = app.add_subcommand("submit", "stream R2R episodes to a running coordinator (see travel-launch)");
   add_submit_options(*submit, submit_args);
+
+  ReportArguments report_args;
+  CLI::App* report = app.add_subcommand("report", "write the HTML report and bird's-eye-view plots of an existing run");
+  add_report_options(*report, report_args);
+
+  RetrieveArguments retrieve_args;
+  CLI::App* retrieve = app.add_subcommand("retrieve", "list (and draw) the top-k nodes of a scan's map for one landmark");
+  add_retrieve_options(*retrieve, retrieve_args);
 
   try {
     app.parse(argc, argv);
@@ -38,6 +49,8 @@ int main(int argc, char** argv) {
     if (run->parsed()) return run_command(run_args);
     if (demo->parsed()) return run_command(demo_args);
     if (submit->parsed()) return submit_command(submit_args);
+    if (report->parsed()) return report_command(report_args);
+    if (retrieve->parsed()) return retrieve_command(retrieve_args);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 2;

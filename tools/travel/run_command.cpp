@@ -16,6 +16,7 @@
 #include "common/eval/summary.hpp"
 #include "common/eval/timing.hpp"
 #include "common/core/json_file.hpp"
+#include "common/core/option_text.hpp"
 #include "common/pipeline/run_episodes.hpp"
 #include "common/stages/backend_factory.hpp"
 #include "common/deploy/process.hpp"
@@ -24,21 +25,30 @@
 namespace travel::cli {
 
 void add_run_options(CLI::App& command, RunArguments& args) {
-  command.add_option("--config", args.config, "YAML config (default configs/local.yaml: embedded backends)");
-  command.add_option("--data", args.data, "data root with mp3d/, r2r/, observations/ (default: the config's)");
-  command.add_option("--split", args.split, "R2R split, e.g. val_seen or train (reads r2r/R2R_<split>.json)");
-  command.add_option("--scans", args.scans, "only these scans (comma separated)")->delimiter(',');
-  command.add_option("--map", args.map, "planning map: connectivity | train_trajectories");
-  command.add_option("--threads", args.threads, "in-process worker threads (0 = one per core)");
-  command.add_option("--seed", args.seed, "seed of the tie-break generator");
-  command.add_option("--out", args.out, "output directory for episodes.jsonl, summary.json, summary.md")
-      ->capture_default_str();
-  command.add_option("--mode", args.mode, "in-process | services")
+  command.add_option("--config", args.config, option_text::kConfig);
+  command.add_option("--data", args.data, option_text::kData);
+  command.add_option("--split", args.split, option_text::kSplit);
+  command.add_option("--scans", args.scans, option_text::kScans)->delimiter(',');
+  command.add_option("--map", args.map, option_text::kMap);
+  command.add_option("--threads", args.threads, "in-process worker threads (0 = one per core; default: the config's threads)");
+  command.add_option("--seed", args.seed, "seed of the tie-break generator (default: the config's method.seed)");
+  command.add_option("--out", args.out, option_text::kOut)->capture_default_str();
+  command.add_option("--mode", args.mode, "in-process: one process | services: every stage a process (travel-launch)")
       ->check(CLI::IsMember({"in-process", "services"}))
       ->capture_default_str();
+  command.add_option("--report", args.report,
+                     args.report_by_default ? "write the HTML report (index.html) and plots/ here (default: <out>/report)"
+                                            : "also write the HTML report (index.html) and plots/ here");
+  add_plot_options(command, args.report_selection);
 }
 
 namespace {
+
+std::optional<std::filesystem::path> report_dir(const RunArguments& args) {
+  if (args.report) return args.report;
+  if (args.report_by_default) return args.out / "report";
+  return std::nullopt;
+}
 
 Config effective_config(const RunArguments& args) {
   Config config = load_config(resolve_project_file(args.config.empty() ? "configs/local.yaml" : args.config));
@@ -167,6 +177,7 @@ int run_services(const RunArguments& args, const Config& config, const std::vect
       spdlog::warn("could not add the timing to {}: {}", summary_file.string(), e.what());
     }
     print_timing("services", timing);
+    if (const auto dir = report_dir(args)) write_report_for_run(args.out, *dir, config.data_root, args.report_selection);
   }
   return report_submission(result, episodes.size());
 }
@@ -205,7 +216,8 @@ int run_command(const RunArguments& args) {
   nlohmann::json extra{{"mode", args.mode}, {"split", config.split}, {"map", config.map},
                        {"seed", config.method.seed}, {"top_k", config.method.top_k},
                        {"hypotheses", to_string(config.method.hypotheses)}, {"ranking", to_string(config.method.ranking)},
-                       {"wall_seconds", seconds}};
+                       {"wall_seconds", seconds},
+                       {"data_root", std::filesystem::absolute(config.data_root).string()}};
   extra["model_calls"] = backends.model_calls_json();  // run-wide, by stage; {} with embedded backends only
   extra["timing"] = timing_json(seconds, results.size(), latency_seconds);
   extra["timing"]["startup_seconds"] = seconds - processing_seconds;  // world, backends
@@ -215,6 +227,7 @@ int run_command(const RunArguments& args) {
                summary.episodes, summary.errors, seconds, 100 * summary.overall.ndtw, 100 * summary.overall.accuracy,
                100 * summary.overall.sr, 100 * summary.overall.spl, args.out.string());
   print_timing("in-process", extra["timing"]);
+  if (const auto dir = report_dir(args)) write_report_for_run(args.out, *dir, config.data_root, args.report_selection);
   for (const auto& r : results)
     if (!r.ok()) spdlog::warn("episode {}: {}", r.episode.id, r.error);
   return summary.errors == 0 ? 0 : 1;

@@ -6,6 +6,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "report_command.hpp"
+
 namespace travel::cli {
 
 // What `travel run` and `travel demo` take on the command line; each set field overrides the config.
@@ -19,6 +21,9 @@ struct RunArguments {
   std::optional<uint64_t> seed;
   std::filesystem::path out = "out/run";
   std::string mode = "in-process";
+  std::optional<std::filesystem::path> report;  // write the HTML report and plots here
+  bool report_by_default = false;                // travel demo: into <out>/report unless --report says
+  ReportSelection report_selection;
 };
 
 void add_run_options(CLI::App& command, RunArguments& args);

@@ -18,6 +18,7 @@
 #include "common/eval/timing.hpp"
 #include "common/services/codec.hpp"
 #include "travel/v1/run.pb.h"
+#include "common/core/option_text.hpp"
 
 namespace travel::cli {
 
@@ -27,8 +28,8 @@ void add_submit_options(CLI::App& command, SubmitArguments& args) {
   auto* episodes = command.add_option("--episodes", args.episodes, "R2R JSON file of the episodes to run");
   auto* data = command.add_option("--data", args.data, "data root with r2r/R2R_<split>.json (instead of --episodes)");
   episodes->excludes(data);
-  command.add_option("--split", args.split, "R2R split under --data")->capture_default_str();
-  command.add_option("--scans", args.scans, "only these scans (comma separated)")->delimiter(',');
+  command.add_option("--split", args.split, travel::option_text::kSplit)->capture_default_str();
+  command.add_option("--scans", args.scans, travel::option_text::kScans)->delimiter(',');
   command.add_option("--out", args.out, "where the evaluator writes episodes.jsonl, summary.json, summary.md")
       ->capture_default_str();
   command.add_option("--run-id", args.run_id, "name of the run at the coordinator (default: host-pid-time)");

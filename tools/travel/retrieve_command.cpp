@@ -1,0 +1,60 @@
+#include "retrieve_command.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <iostream>
+
+#include "common/config/config.hpp"
+#include "common/core/error.hpp"
+#include "common/env/world.hpp"
+#include "common/report/floor_levels.hpp"
+#include "common/report/retrieval_plot.hpp"
+#include "common/stages/backend_factory.hpp"
+#include "common/core/option_text.hpp"
+
+namespace travel::cli {
+
+void add_retrieve_options(CLI::App& command, RetrieveArguments& args) {
+  command.add_option("--config", args.config, option_text::kConfig);
+  command.add_option("--data", args.data, option_text::kData);
+  command.add_option("--map", args.map, option_text::kMap);
+  command.add_option("--scan", args.scan, "the scan whose map is searched, e.g. 8WUmhLawc2A")->required();
+  command.add_option("--landmark", args.landmark, "a landmark phrase, e.g. \"kitchen\" or \"the kitchen bar\"")->required();
+  command.add_option("--top-k", args.top_k, "nodes to list")->check(CLI::PositiveNumber)->capture_default_str();
+  command.add_option("--png", args.png, "also draw them on the bird's-eye view into this PNG");
+}
+
+int retrieve_command(const RetrieveArguments& args) {
+  Config config = load_config(resolve_project_file(args.config.empty() ? "configs/local.yaml" : args.config));
+  if (args.data) config.data_root = *args.data;
+  if (args.map) config.map = *args.map;
+  const DataRoot root(config.data_root);
+  if (!std::filesystem::exists(root.connectivity(args.scan)))
+    throw Error("no scan '" + args.scan + "' under " + root.root().string() + ": " +
+                root.connectivity(args.scan).string() + " does not exist");
+  const World world(root, parse_map_kind(config.map));
+  const auto scene = world.scene(args.scan);
+  StageSelection which;
+  which.landmarks = which.grounding = which.rating = false;
+  const BackendSet backends = make_backends(config, which);
+  const auto ranked = backends.retriever->retrieve(*scene, {args.landmark}, args.top_k);
+
+  const NavGraph& graph = scene->full_graph();
+  const auto levels = report::find_floor_levels(graph);
+  std::cout << "top " << ranked.size() << " of " << scene->planning_map().size() << " nodes of " << args.scan << " ("
+            << config.map << " map, " << config.retrieval.kind << " retriever) for \"" << args.landmark << "\":\n";
+  std::cout << "rank  score    floor  x (m)    y (m)    viewpoint\n";
+  for (size_t r = 0; r < ranked.size(); ++r) {
+    const int i = graph.index_of(ranked[r].id);
+    const auto p = i >= 0 ? graph.position(i) : Eigen::Vector3d::Zero().eval();
+    std::cout << fmt::format("{:<5} {:<8.4f} {:<6} {:<8.2f} {:<8.2f} {}\n", r + 1, ranked[r].score,
+                             i >= 0 ? levels.floor_of[i] + 1 : 0, p.x(), p.y(), ranked[r].id);
+  }
+  if (args.png) {
+    report::plot_retrieval(args.landmark, ranked, graph, levels, config.retrieval.kind).write_png(args.png->string());
+    spdlog::info("wrote {}", args.png->string());
+  }
+  return 0;
+}
+
+}  // namespace travel::cli
