@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "common/net/termination_signal.hpp"
+#include "common/core/option_text.hpp"
 
 namespace travel::services {
 
@@ -17,11 +18,11 @@ int stage_worker_main(int argc, char** argv, const std::string& service, StageSe
   std::optional<std::string> broker, data, map;
   std::string log_level = "info";
   CLI::App app{"travel-" + service + ": the TRAVEL " + service + " stage as a Majordomo worker"};
-  app.add_option("--config", config_file, "YAML config")->capture_default_str();
-  app.add_option("--broker", broker, "broker endpoint (default: the config's services.broker)");
-  app.add_option("--data", data, "data root (default: the config's data_root)");
-  app.add_option("--map", map, "planning map: connectivity | train_trajectories");
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error")->capture_default_str();
+  app.add_option("--config", config_file, travel::option_text::kConfig)->capture_default_str();
+  app.add_option("--broker", broker, travel::option_text::kBroker);
+  app.add_option("--data", data, travel::option_text::kData);
+  app.add_option("--map", map, travel::option_text::kMap);
+  app.add_option("--log-level", log_level, travel::option_text::kLogLevel)->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   spdlog::set_default_logger(spdlog::stderr_color_mt("travel-" + service));

@@ -22,6 +22,7 @@
 #include "common/config/config.hpp"
 #include "common/core/error.hpp"
 #include "common/deploy/process_supervisor.hpp"
+#include "common/core/option_text.hpp"
 
 namespace {
 
@@ -223,17 +224,17 @@ int launch(const Arguments& args) {
 int main(int argc, char** argv) {
   Arguments args;
   CLI::App app{"travel-launch: starts broker, evaluator, stage workers and coordinator, and keeps them running"};
-  app.add_option("--config", args.config, "YAML config (endpoints, worker counts, heartbeats, timeouts)")
+  app.add_option("--config", args.config, travel::option_text::kConfig)
       ->capture_default_str();
-  app.add_option("--data", args.data, "data root for the workers and the evaluator (default: the config's)");
-  app.add_option("--map", args.map, "planning map: connectivity | train_trajectories (default: the config's)");
+  app.add_option("--data", args.data, std::string(travel::option_text::kData) + "; passed to the workers and the evaluator");
+  app.add_option("--map", args.map, travel::option_text::kMap);
   app.add_option("--ipc-dir", args.ipc_dir,
                  "use ipc://DIR/broker.ipc and ipc://DIR/coordinator.ipc instead of the config's endpoints");
   app.add_option("--workers", args.workers, "workers per service over the config's, e.g. grounding=4,paths=2")
       ->delimiter(',');
   app.add_option("--log-dir", args.log_dir, "one <process>.log per process here (default: the config's services.log_dir)");
   app.add_option("--bin-dir", args.bin_dir, "where the travel-* executables are (default: beside travel-launch)");
-  app.add_option("--log-level", args.log_level, "passed to every process: trace, debug, info, warn, error")
+  app.add_option("--log-level", args.log_level, std::string(travel::option_text::kLogLevel) + "; passed to every process")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}));
   app.add_option("--start-timeout-s", args.start_timeout_s, "give up when not every process is ready by then")
       ->check(CLI::PositiveNumber)

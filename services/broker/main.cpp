@@ -10,6 +10,7 @@
 
 #include "common/net/broker.hpp"
 #include "common/net/termination_signal.hpp"
+#include "common/core/option_text.hpp"
 
 int main(int argc, char** argv) {
   travel::net::BrokerOptions options;
@@ -34,7 +35,7 @@ int main(int argc, char** argv) {
                  "largest frame accepted; bigger ones drop the sender's connection")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
+  app.add_option("--log-level", log_level, travel::option_text::kLogLevel)
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}))
       ->capture_default_str();
   CLI11_PARSE(app, argc, argv);

@@ -11,16 +11,17 @@
 #include "common/config/config.hpp"
 #include "common/net/termination_signal.hpp"
 #include "common/services/coordinator.hpp"
+#include "common/core/option_text.hpp"
 
 int main(int argc, char** argv) {
   std::filesystem::path config_file = "configs/local.yaml";
   std::optional<std::string> bind, broker;
   std::string log_level = "info";
   CLI::App app{"travel-coordinator: streams submitted episodes through the TRAVEL stage services"};
-  app.add_option("--config", config_file, "YAML config")->capture_default_str();
+  app.add_option("--config", config_file, travel::option_text::kConfig)->capture_default_str();
   app.add_option("--bind", bind, "endpoint clients connect to (default: the config's services.coordinator)");
-  app.add_option("--broker", broker, "broker endpoint (default: the config's services.broker)");
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error")->capture_default_str();
+  app.add_option("--broker", broker, travel::option_text::kBroker);
+  app.add_option("--log-level", log_level, travel::option_text::kLogLevel)->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   spdlog::set_default_logger(spdlog::stderr_color_mt("travel-coordinator"));
   spdlog::set_level(spdlog::level::from_str(log_level));
