@@ -30,7 +30,8 @@ def rows(table):
     return len(re.findall(r"<tr", m.group(1)))
 assert rows("table2-table") == 3, "Table 2: expected header, demo_house and the average"
 assert rows("r2r-table") == 3, "R2R metrics: expected header, demo_house and the overall"
-assert rows("episodes-table") >= 16, "expected 15 episode rows and a header"
+assert len(re.findall(r'<tr data-id="[^"]*" data-scan="demo_house" data-outcome="(success|failure)"', dom)) == 15, \
+    "expected 15 episode rows"
 loaded = re.search(r'<span id="plots-loaded">(\d+)</span> of <span id="plots-total">(\d+)</span>', dom)
 assert loaded, "the page's script did not run (no plots-loaded count)"
 assert int(loaded.group(1)) >= 1, "no plot image loaded: %s of %s" % loaded.groups()
