@@ -42,23 +42,24 @@ bool floor_agrees(InstructionCues::Vertical vertical, double rise) {
   return true;
 }
 
+double combined_score(const Hypothesis& hyp, const GroundingMatrix& a, const InstructionCues& cues,
+                      const LengthPrior& prior, const RankingWeights& w) {
+  const int hops = static_cast<int>(hyp.path.size()) - 1;
+  double s = w.goal * hyp.goal_score + w.alignment * landmark_coverage(a) +
+             w.length_prior * prior.log_probability(cues.words, hops);
+  if (turn_agrees(cues.first_turn, hyp.first_turn_deg)) s += w.direction;
+  if (floor_agrees(cues.vertical, hyp.rise)) s += w.floor;
+  if (a.size() >= 2 && !a[a.size() - 2].empty()) s += w.penultimate * a[a.size() - 2].back();
+  return s;
+}
+
 std::vector<double> combined_scores(const std::vector<Hypothesis>& hypotheses,
                                     const std::vector<GroundingMatrix>& matrices, const InstructionCues& cues,
                                     const LengthPrior& prior, const RankingWeights& w) {
   if (matrices.size() != hypotheses.size()) throw Error("combined ranking: one grounding matrix per hypothesis needed");
   std::vector<double> scores;
   scores.reserve(hypotheses.size());
-  for (size_t h = 0; h < hypotheses.size(); ++h) {
-    const Hypothesis& hyp = hypotheses[h];
-    const int hops = static_cast<int>(hyp.path.size()) - 1;
-    double s = w.goal * hyp.goal_score + w.alignment * landmark_coverage(matrices[h]) +
-               w.length_prior * prior.log_probability(cues.words, hops);
-    if (turn_agrees(cues.first_turn, hyp.first_turn_deg)) s += w.direction;
-    if (floor_agrees(cues.vertical, hyp.rise)) s += w.floor;
-    const GroundingMatrix& a = matrices[h];
-    if (a.size() >= 2 && !a[a.size() - 2].empty()) s += w.penultimate * a[a.size() - 2].back();
-    scores.push_back(s);
-  }
+  for (size_t h = 0; h < hypotheses.size(); ++h) scores.push_back(combined_score(hypotheses[h], matrices[h], cues, prior, w));
   return scores;
 }
 

@@ -3,6 +3,7 @@
 #include <exception>
 
 #include "common/core/error.hpp"
+#include "common/pipeline/grounding_schedule.hpp"
 
 namespace travel {
 
@@ -25,12 +26,13 @@ EpisodeResult InProcessPipeline::run(const Episode& episode) const {
       if (!backends_.rater) throw Error("method.ranking is rating but no path rater is configured (backends.rating)");
       alignment = rate_hypotheses(*scene, *backends_.rater, episode, result.landmarks, result.hypotheses, options_);
     } else {
-      const auto nodes = distinct_nodes(result.hypotheses);
-      result.count_grounding(nodes);
-      const GroundingMatrix node_matrix =
-          nodes.empty() ? GroundingMatrix{} : backends_.grounder->ground(*scene, result.landmarks, nodes);
-      result.grounding = hypothesis_matrices(result.hypotheses, nodes, node_matrix);
-      alignment = rank_hypotheses(result.hypotheses, result.grounding, episode.instruction, options_, episode.id);
+      GroundingSchedule schedule(result.hypotheses, result.landmarks.size(), episode.instruction, options_);
+      for (auto round = schedule.next_round(); !round.empty(); round = schedule.next_round())
+        schedule.record(round, backends_.grounder->ground(*scene, result.landmarks, round));
+      result.count_grounding(schedule.grounded());
+      alignment =
+          rank_hypotheses(result.hypotheses, schedule.ranking_matrices(), episode.instruction, options_, episode.id);
+      result.grounding = schedule.result_matrices();
     }
     result.scores = std::move(alignment.scores);
     result.chosen = std::move(alignment.chosen);

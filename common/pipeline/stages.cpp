@@ -100,6 +100,13 @@ Alignment choose_best(std::vector<double> scores, const MethodOptions& options, 
 
 }  // namespace
 
+double ranking_score(const Hypothesis& hypothesis, const GroundingMatrix& matrix, const InstructionCues& cues,
+                     const MethodOptions& options) {
+  if (options.ranking != Ranking::kCombined) return pano2land_score(matrix);
+  if (!options.length_prior) throw Error("combined ranking without a length prior (prepare_method was not called)");
+  return combined_score(hypothesis, matrix, cues, *options.length_prior, options.weights);
+}
+
 Alignment align_hypotheses(const std::vector<GroundingMatrix>& matrices, const MethodOptions& options,
                            const std::string& episode_id) {
   std::vector<double> scores;

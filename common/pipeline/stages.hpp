@@ -11,6 +11,7 @@
 #include "common/env/scene.hpp"
 #include "common/method/combined_ranking.hpp"
 #include "common/method/hypotheses.hpp"
+#include "common/method/instruction_cues.hpp"
 #include "common/method/length_prior.hpp"
 #include "common/pipeline/episode_result.hpp"
 #include "common/stages/backends.hpp"
@@ -42,6 +43,10 @@ struct MethodOptions {
   RankingWeights weights;    // combined ranking
   // combined ranking: P(hops | words) from the training split (load_length_prior).
   std::shared_ptr<const LengthPrior> length_prior;
+  // Ground lazily (common/pipeline/grounding_schedule.hpp): stop grounding hypotheses that can
+  // no longer matter. The choice, its tie breaks and the kept hypotheses stay the same.
+  bool lazy_grounding = true;
+  int lazy_round_nodes = 1;  // a lazy round grounds hypotheses best-first until this many nodes
 };
 
 // Fits the length prior on `split` of the data root when the ranking needs one; throws
@@ -74,6 +79,11 @@ struct Alignment {
   std::vector<double> scores;
   std::vector<int> chosen;  // per repeat
 };
+// The ranking score of one hypothesis (alignment: Pano2Land; combined: combined_score);
+// `cues` are only read by the combined ranking.
+double ranking_score(const Hypothesis& hypothesis, const GroundingMatrix& matrix, const InstructionCues& cues,
+                     const MethodOptions& options);
+
 Alignment align_hypotheses(const std::vector<GroundingMatrix>& matrices, const MethodOptions& options,
                            const std::string& episode_id);
 

@@ -9,6 +9,7 @@
 
 #include <zmq_addon.hpp>
 
+#include "common/pipeline/grounding_schedule.hpp"
 #include "common/services/codec.hpp"
 #include "common/services/stage_handlers.hpp"
 #include "travel/v1/run.pb.h"
@@ -91,8 +92,9 @@ class Coordinator::Impl {
     std::string run_id;
     uint64_t sequence = 0;
     EpisodeResult result;
-    std::vector<ViewpointId> nodes;
-    GroundingMatrix node_matrix;
+    std::unique_ptr<GroundingSchedule> schedule;
+    std::vector<ViewpointId> round;  // the nodes of the grounding round in flight
+    GroundingMatrix round_matrix;
     int batches_pending = 0;
   };
 
@@ -290,16 +292,25 @@ class Coordinator::Impl {
     f.result.note = reply.problem();
     if (reply.kept_short()) f.result.note = kKeptShortNote;
     if (options_.method.ranking == Ranking::kRating) return request_rating(id);
-    f.nodes = distinct_nodes(f.result.hypotheses);
-    if (f.nodes.empty()) return request_alignment(id);
-    f.node_matrix.assign(f.result.landmarks.size(), std::vector<double>(f.nodes.size(), 0.0));
+    f.schedule = std::make_unique<GroundingSchedule>(f.result.hypotheses, f.result.landmarks.size(),
+                                                     f.result.episode.instruction, options_.method);
+    request_grounding_round(id);
+  }
+
+  // Lazy grounding asks in rounds (GroundingSchedule): each round's nodes go out in batches
+  // across the grounding workers, and the next round is planned when all have answered.
+  void request_grounding_round(uint64_t id) {
+    Flight& f = flights_.at(id);
+    f.round = f.schedule->next_round();
+    if (f.round.empty()) return request_alignment(id);
+    f.round_matrix.assign(f.result.landmarks.size(), std::vector<double>(f.round.size(), 0.0));
     const size_t batch = static_cast<size_t>(std::max(1, options_.grounding_batch_nodes));
-    for (size_t offset = 0; offset < f.nodes.size(); offset += batch) {
+    for (size_t offset = 0; offset < f.round.size(); offset += batch) {
       v1::GroundingRequest request;
       fill_header(request.mutable_header(), id, "grounding");
       request.set_scan(f.result.episode.scan);
       for (const auto& l : f.result.landmarks) request.add_landmarks(l);
-      for (size_t j = offset; j < std::min(f.nodes.size(), offset + batch); ++j) request.add_nodes(f.nodes[j]);
+      for (size_t j = offset; j < std::min(f.round.size(), offset + batch); ++j) request.add_nodes(f.round[j]);
       ++f.batches_pending;
       send(Stage::kGrounding, id, kGroundingService, request.SerializeAsString(), {}, offset);
     }
@@ -309,24 +320,25 @@ class Coordinator::Impl {
     Flight& f = flights_.at(id);
     add_usage(f, reply.usage());
     const GroundingMatrix part = from_proto(reply.matrix());
-    const size_t width = std::min(f.nodes.size() - offset, static_cast<size_t>(std::max(1, options_.grounding_batch_nodes)));
+    const size_t width = std::min(f.round.size() - offset, static_cast<size_t>(std::max(1, options_.grounding_batch_nodes)));
     if (part.size() != f.result.landmarks.size())
       return fail(id, "grounding service replied with " + std::to_string(part.size()) + " rows for " +
                           std::to_string(f.result.landmarks.size()) + " landmarks");
     for (size_t i = 0; i < part.size(); ++i) {
       if (part[i].size() != width) return fail(id, "grounding service replied with a row of the wrong width");
-      for (size_t j = 0; j < width; ++j) f.node_matrix[i][offset + j] = part[i][j];
+      for (size_t j = 0; j < width; ++j) f.round_matrix[i][offset + j] = part[i][j];
     }
-    if (--f.batches_pending == 0) request_alignment(id);
+    if (--f.batches_pending > 0) return;
+    f.schedule->record(f.round, f.round_matrix);
+    request_grounding_round(id);
   }
 
   void request_alignment(uint64_t id) {
     Flight& f = flights_.at(id);
-    f.result.grounding = hypothesis_matrices(f.result.hypotheses, f.nodes, f.node_matrix);
-    f.result.count_grounding(f.nodes);
+    f.result.count_grounding(f.schedule->grounded());
     v1::AlignmentRequest request;
     fill_header(request.mutable_header(), id, "alignment");
-    for (const auto& m : f.result.grounding) to_proto(m, request.add_matrices());
+    for (const auto& m : f.schedule->ranking_matrices()) to_proto(m, request.add_matrices());
     request.set_repeats(options_.method.repeats);
     request.set_seed(options_.method.seed);
     if (options_.method.ranking == Ranking::kCombined) {
@@ -340,6 +352,7 @@ class Coordinator::Impl {
     Flight& f = flights_.at(id);
     f.result.scores = to_vector(reply.scores());
     f.result.chosen = to_vector(reply.chosen());
+    f.result.grounding = f.schedule->result_matrices();
     if (options_.method.hypotheses == HypothesisMode::kAllNodes)
       keep_best_hypotheses(f.result, static_cast<size_t>(options_.method.keep_hypotheses));
     evaluate(id);

@@ -2,6 +2,7 @@
 
 #include <wn.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <unordered_set>
 #include <vector>
@@ -35,6 +36,34 @@ std::string cheap_noun_lemma(const std::string& word) {
   return word.size() > 64 || !may_be_plural(word) ? word : base_form(word, NOUN);
 }
 
+// WordNet binary-searches its index files with fseek + getc, so every look-up of a new word
+// costs a few dozen system calls (a quarter of the CPU samples of an in-process val-seen run
+// went there). The index files (6.3 MB in all) are read once and WordNet's streams replaced
+// by memory streams over the same bytes: the same answers, no system calls.
+void keep_index_files_in_memory() {
+  static std::vector<std::string> index_files;  // the bytes WordNet's index streams read, for good
+  index_files.reserve(NUMPARTS);
+  for (int pos = 1; pos <= NUMPARTS; ++pos) {
+    FILE* file = indexfps[pos];
+    if (!file || std::fseek(file, 0, SEEK_END) != 0) continue;
+    const long size = std::ftell(file);
+    if (size <= 0 || std::fseek(file, 0, SEEK_SET) != 0) continue;
+    std::string bytes(static_cast<size_t>(size), '\0');
+    if (std::fread(bytes.data(), 1, bytes.size(), file) != bytes.size()) {
+      std::rewind(file);
+      continue;
+    }
+    FILE* memory = ::fmemopen(bytes.data(), bytes.size(), "r");
+    if (!memory) {
+      std::rewind(file);
+      continue;
+    }
+    std::fclose(file);
+    indexfps[pos] = memory;
+    index_files.push_back(std::move(bytes));  // moving a long std::string keeps its buffer
+  }
+}
+
 }  // namespace
 
 Lemmatizer& Lemmatizer::instance() {
@@ -49,7 +78,9 @@ Lemmatizer::Lemmatizer() {
     throw Error(std::string("cannot open the WordNet 3.0 dictionary at ") + (dir ? dir : DEFAULTPATH) +
                 "; install the Debian package wordnet-base or set WNSEARCHDIR to its dict directory");
   }
+  keep_index_files_in_memory();
 }
+
 
 WordSenses Lemmatizer::look_up(const std::string& word) {
   WordSenses s;

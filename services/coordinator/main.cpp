@@ -40,6 +40,8 @@ int main(int argc, char** argv) {
     options.retry.timeout = std::chrono::milliseconds(config.services.request_timeout_ms);
     options.retry.max_attempts = config.services.request_retries;
     options.method = config.method;
+    // Lazy grounding bounds the combined score, which needs the length prior.
+    if (options.method.lazy_grounding) travel::prepare_method(options.method, travel::DataRoot(config.data_root));
     zmq::context_t context;
     travel::services::Coordinator coordinator(context, options);
     serving = &coordinator;

@@ -128,6 +128,7 @@ class GroundingCounts : public ::testing::Test {
     World world(DataRoot(dir_.path() / "data"), MapKind::kConnectivity);
     MethodOptions options;
     options.top_k = top_k;
+    options.lazy_grounding = false;  // every distinct node (grounding_schedule_test covers lazy rounds)
     const InProcessPipeline pipeline(world, {&landmarks_, &goals_, &grounder, nullptr}, options);
     return run_episodes(pipeline, episodes(episode_count), 2);
   }

@@ -1,0 +1,108 @@
+// travel-bench-model-server: an OpenAI-compatible stand-in for a VLM, for the grounding
+// scaling benchmark (bench/grounding_scaling.sh). Every /v1/chat/completions request is
+// answered after a fixed delay, as a busy model server would, with enough server threads that
+// the delay, not the server, is what each call costs. A grounding prompt (the VlmGrounder's
+// numbered landmark list) gets one "yes"/"no" per landmark, drawn from a hash of the request's
+// images and the landmark, so the same node and landmark always get the same answer.
+// Prints "listening <port>" once it accepts connections; stops on SIGTERM/SIGINT.
+#include <httplib.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <chrono>
+#include <pthread.h>
+#include <signal.h>
+#include <iostream>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+namespace {
+
+uint64_t fnv1a(const std::string& text, uint64_t h = 14695981039346656037ull) {
+  for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+  return h;
+}
+
+// The landmarks of a VlmGrounder prompt ("1. hallway\n2. kitchen\n...") and a hash of its images.
+std::string grounding_answer(const nlohmann::json& body, double yes_share) {
+  uint64_t images = 14695981039346656037ull;
+  std::vector<std::string> landmarks;
+  static const std::regex numbered(R"(^\d+\. (.*)$)");
+  for (const auto& part : body.at("messages").back().at("content")) {
+    if (part.value("type", "") == "image_url") images = fnv1a(part["image_url"].value("url", ""), images);
+    if (part.value("type", "") != "text") continue;
+    std::istringstream lines(part.value("text", ""));
+    for (std::string line; std::getline(lines, line);) {
+      std::smatch m;
+      if (std::regex_match(line, m, numbered)) landmarks.push_back(m[1]);
+    }
+  }
+  nlohmann::json answer = nlohmann::json::array();
+  for (const auto& l : landmarks) {
+    const double u = static_cast<double>(fnv1a(l, images) % 10000) / 10000.0;
+    answer.push_back(u < yes_share ? "yes" : "no");
+  }
+  return answer.dump();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int port = 0, delay_ms = 100, threads = 256;
+  double yes_share = 0.5;
+  CLI::App app{"travel-bench-model-server: a stand-in VLM answering after a fixed delay"};
+  app.add_option("--port", port, "port on 127.0.0.1 (0: any free one)")->capture_default_str();
+  app.add_option("--delay-ms", delay_ms, "how long each chat completion takes")->capture_default_str();
+  app.add_option("--threads", threads, "server threads (requests answered at once)")->capture_default_str();
+  app.add_option("--yes-share", yes_share, "share of grounding answers that are yes")->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  // SIGTERM/SIGINT are taken by one thread (sigwait), not a handler.
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGTERM);
+  sigaddset(&signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  httplib::Server server;
+  server.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
+  std::atomic<long> requests{0};
+  server.Post("/v1/chat/completions", [&](const httplib::Request& request, httplib::Response& response) {
+    const auto started = std::chrono::steady_clock::now();
+    const auto body = nlohmann::json::parse(request.body, nullptr, false);
+    if (body.is_discarded() || !body.contains("messages")) {
+      response.status = 400;
+      response.set_content(R"({"error": {"message": "body is not a chat completion request"}})", "application/json");
+      return;
+    }
+    ++requests;
+    const std::string content = grounding_answer(body, yes_share);
+    std::this_thread::sleep_until(started + std::chrono::milliseconds(delay_ms));
+    response.set_content(nlohmann::json{{"id", "stand-in"},
+                                        {"object", "chat.completion"},
+                                        {"choices", {{{"index", 0}, {"message", {{"role", "assistant"}, {"content", content}}}}}},
+                                        {"usage", {{"prompt_tokens", 100}, {"completion_tokens", 5}}}}
+                             .dump(),
+                         "application/json");
+  });
+  server.Get("/requests", [&](const httplib::Request&, httplib::Response& response) {
+    response.set_content(std::to_string(requests.load()), "text/plain");
+  });
+  const int bound = port ? (server.bind_to_port("127.0.0.1", port) ? port : -1) : server.bind_to_any_port("127.0.0.1");
+  if (bound <= 0) {
+    std::cerr << "travel-bench-model-server: cannot bind 127.0.0.1:" << port << "\n";
+    return 2;
+  }
+  std::thread stopper([&server, signals] {
+    int signal = 0;
+    sigwait(&signals, &signal);
+    server.stop();
+  });
+  stopper.detach();
+  std::cout << "listening " << bound << std::endl;
+  server.listen_after_bind();
+  std::cerr << "travel-bench-model-server: " << requests.load() << " chat completions answered\n";
+  return 0;
+}

@@ -1,0 +1,138 @@
+#include "common/pipeline/grounding_schedule.hpp"
+
+#include <algorithm>
+#include <limits>
+#include <numeric>
+
+#include "common/core/error.hpp"
+
+namespace travel {
+
+namespace {
+
+bool bound_holds(const MethodOptions& options) {
+  if (options.ranking == Ranking::kAlignment) return true;
+  if (options.ranking == Ranking::kCombined) return options.weights.alignment >= 0 && options.weights.penultimate >= 0;
+  return false;
+}
+
+}  // namespace
+
+GroundingSchedule::GroundingSchedule(std::vector<Hypothesis> hypotheses, size_t landmarks,
+                                     const std::string& instruction, const MethodOptions& options)
+    : hypotheses_(std::move(hypotheses)),
+      landmarks_(landmarks),
+      cues_(options.ranking == Ranking::kCombined ? read_cues(instruction) : InstructionCues{}),
+      options_(options),
+      lazy_(options.lazy_grounding && bound_holds(options)),
+      bar_rank_(options.hypotheses == HypothesisMode::kAllNodes
+                    ? static_cast<size_t>(std::max(1, options.keep_hypotheses))
+                    : 1) {
+  if (lazy_ && options.ranking == Ranking::kCombined && !options.length_prior)
+    throw Error("combined ranking without a length prior (prepare_method was not called)");
+  path_columns_.reserve(hypotheses_.size());
+  for (const auto& h : hypotheses_) {
+    auto& columns = path_columns_.emplace_back();
+    columns.reserve(h.path.size());
+    for (const auto& vp : h.path) {
+      auto [it, inserted] = column_.emplace(vp, nodes_.size());
+      if (inserted) nodes_.push_back(vp);
+      columns.push_back(it->second);
+    }
+  }
+  answers_.resize(nodes_.size());
+}
+
+bool GroundingSchedule::finished(size_t h) const {
+  if (landmarks_ == 0) return true;
+  for (size_t c : path_columns_[h])
+    if (!answers_[c]) return false;
+  return true;
+}
+
+GroundingMatrix GroundingSchedule::matrix(size_t h, double unknown) const {
+  const auto& columns = path_columns_[h];
+  GroundingMatrix m(landmarks_, std::vector<double>(columns.size(), unknown));
+  for (size_t j = 0; j < columns.size(); ++j)
+    if (const auto& answer = answers_[columns[j]])
+      for (size_t i = 0; i < landmarks_; ++i) m[i][j] = (*answer)[i];
+  return m;
+}
+
+std::vector<ViewpointId> GroundingSchedule::next_round() {
+  if (landmarks_ == 0 || nodes_.empty()) return {};
+  if (!lazy_) {
+    if (asked_everything_) return {};
+    asked_everything_ = true;
+    std::vector<ViewpointId> all;
+    for (size_t c = 0; c < nodes_.size(); ++c)
+      if (!answers_[c]) all.push_back(nodes_[c]);
+    return all;
+  }
+  std::vector<double> finished_scores;
+  std::vector<std::pair<double, size_t>> open;  // (bound, hypothesis)
+  for (size_t h = 0; h < hypotheses_.size(); ++h) {
+    const double score = ranking_score(hypotheses_[h], matrix(h, 1.0), cues_, options_);
+    if (finished(h))
+      finished_scores.push_back(score);
+    else
+      open.emplace_back(score, h);
+  }
+  double bar = -std::numeric_limits<double>::infinity();
+  if (finished_scores.size() >= bar_rank_) {
+    std::nth_element(finished_scores.begin(), finished_scores.begin() + (bar_rank_ - 1), finished_scores.end(),
+                     std::greater<>());
+    bar = finished_scores[bar_rank_ - 1];
+  }
+  std::erase_if(open, [bar](const auto& entry) { return entry.first < bar; });
+  std::sort(open.begin(), open.end(), [](const auto& a, const auto& b) {
+    return a.first != b.first ? a.first > b.first : a.second < b.second;
+  });
+  std::vector<ViewpointId> round;
+  std::vector<char> in_round(nodes_.size(), 0);
+  const size_t round_nodes = static_cast<size_t>(std::max(1, options_.lazy_round_nodes));
+  for (const auto& [bound, h] : open) {
+    for (size_t c : path_columns_[h])
+      if (!answers_[c] && !in_round[c]) {
+        in_round[c] = 1;
+        round.push_back(nodes_[c]);
+      }
+    if (round.size() >= round_nodes) break;
+  }
+  return round;
+}
+
+void GroundingSchedule::record(const std::vector<ViewpointId>& nodes, const GroundingMatrix& columns) {
+  if (columns.size() != landmarks_)
+    throw Error("grounding answered " + std::to_string(columns.size()) + " rows for " + std::to_string(landmarks_) +
+                " landmarks");
+  for (const auto& row : columns)
+    if (row.size() != nodes.size())
+      throw Error("grounding answered a row of " + std::to_string(row.size()) + " cells for " +
+                  std::to_string(nodes.size()) + " nodes");
+  for (size_t j = 0; j < nodes.size(); ++j) {
+    const auto it = column_.find(nodes[j]);
+    if (it == column_.end()) throw Error("grounding answered for node " + nodes[j] + ", which no hypothesis visits");
+    auto& answer = answers_[it->second];
+    if (answer) continue;
+    answer.emplace(landmarks_);
+    for (size_t i = 0; i < landmarks_; ++i) (*answer)[i] = columns[i][j];
+    grounded_.push_back(nodes[j]);
+  }
+}
+
+std::vector<GroundingMatrix> GroundingSchedule::ranking_matrices() const {
+  std::vector<GroundingMatrix> out;
+  out.reserve(hypotheses_.size());
+  for (size_t h = 0; h < hypotheses_.size(); ++h) out.push_back(matrix(h, 1.0));
+  return out;
+}
+
+std::vector<GroundingMatrix> GroundingSchedule::result_matrices() const {
+  std::vector<GroundingMatrix> out;
+  out.reserve(hypotheses_.size());
+  for (size_t h = 0; h < hypotheses_.size(); ++h) out.push_back(matrix(h, std::numeric_limits<double>::quiet_NaN()));
+  return out;
+}
+
+}  // namespace travel

@@ -1,0 +1,70 @@
+#pragma once
+// Which nodes step 4 grounds, round by round (the Performance issue's call economy). Each
+// node is grounded at most once, with all landmarks, however many hypotheses share it.
+//
+// Without lazy evaluation the first round asks for every distinct node and there is no
+// second. With it (MethodOptions::lazy_grounding), a hypothesis's upper bound is its ranking
+// score with every cell not grounded yet set to 1, the most a cell can be (both rankings
+// never decrease when a cell grows). The scores that decide the result are the best one
+// (top_k: only the choice is read) or the keep_hypotheses-th best (all_nodes: the kept
+// hypotheses are written with their scores); call it the bar. Each round takes the unfinished
+// hypotheses whose bound still reaches the bar, best bound first (ties: lower index), and
+// grounds their missing nodes until the round has lazy_round_nodes nodes; grounding stops
+// when no unfinished hypothesis's bound reaches the bar (bound < bar, strictly). So every
+// hypothesis that could tie is finished, and the choice, its tie breaks and the kept
+// hypotheses with their scores are what grounding everything gives.
+//
+// A hypothesis left unfinished is ranked by its bound (below the bar, so never chosen or
+// kept) and written with its cells not grounded as NaN (null in episodes.jsonl).
+// Lazy evaluation is off for the combined ranking with a negative alignment or penultimate
+// weight (the bound would not hold) and for the rating ranking (nothing is grounded).
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "common/method/instruction_cues.hpp"
+#include "common/pipeline/stages.hpp"
+
+namespace travel {
+
+class GroundingSchedule {
+ public:
+  GroundingSchedule(std::vector<Hypothesis> hypotheses, size_t landmarks, const std::string& instruction,
+                    const MethodOptions& options);
+
+  bool lazy() const { return lazy_; }
+  // The nodes to ground next, none of them grounded before; empty when grounding is done.
+  std::vector<ViewpointId> next_round();
+  // The grounder's answer for `nodes` (a round): landmarks x nodes.size(). Throws
+  // travel::Error when its shape is wrong.
+  void record(const std::vector<ViewpointId>& nodes, const GroundingMatrix& columns);
+
+  // The nodes grounded so far, in the order they were asked for.
+  const std::vector<ViewpointId>& grounded() const { return grounded_; }
+  // One matrix per hypothesis (landmarks x path nodes), cells not grounded set to 1: what
+  // the ranking scores (unfinished hypotheses get their bound).
+  std::vector<GroundingMatrix> ranking_matrices() const;
+  // The same with cells not grounded as NaN: what the result carries.
+  std::vector<GroundingMatrix> result_matrices() const;
+
+ private:
+  GroundingMatrix matrix(size_t hypothesis, double unknown) const;
+  bool finished(size_t hypothesis) const;
+
+  std::vector<Hypothesis> hypotheses_;
+  size_t landmarks_;
+  InstructionCues cues_;
+  MethodOptions options_;
+  bool lazy_;
+  size_t bar_rank_;  // the bar is the bar_rank_-th best finished score (1 = the best)
+  std::vector<ViewpointId> nodes_;                    // distinct, first-seen order
+  std::unordered_map<ViewpointId, size_t> column_;    // node -> index into nodes_
+  std::vector<std::vector<size_t>> path_columns_;     // per hypothesis, its path as indices
+  std::vector<std::optional<std::vector<double>>> answers_;  // per node, once grounded
+  std::vector<ViewpointId> grounded_;
+  bool asked_everything_ = false;
+};
+
+}  // namespace travel
