@@ -8,8 +8,9 @@ Runs the command and, every --interval seconds until it exits, reads for each li
 whose executable lies in --bin (the run's own processes, not other people's):
 /proc/PID/status VmHWM (peak resident set) and VmRSS, /proc/PID/smaps_rollup Rss and Pss
 (resident pages shared with k processes count 1/k in Pss), and from /proc/PID/smaps the Rss
-and Pss of the GloVe vector file's mapping. The last sample of each process is what is
-reported (VmHWM only grows, so it is the peak up to that sample). Prints a Markdown table,
+and Pss of the GloVe vector file's mapping. Reported per process: the peak VmHWM seen, and the
+other columns from the sample where its VmRSS was largest (a stopping process frees and
+unmaps, so its last sample would understate them). Prints a Markdown table,
 one row per process, and the GloVe mapping's Rss against Pss summed over processes: equal
 sums mean nothing is shared; Pss sum == one process's Rss means one copy for all.
 """
@@ -88,12 +89,18 @@ def main():
             glove = glove_mapping(pid, a.glove)
             name = seen.get(pid, {}).get("name") or label(pid)
             if status and rollup and glove is not None and name:
-                seen[pid] = {"name": name, **status, **rollup, "glove_rss": glove[0], "glove_pss": glove[1]}
+                sample = {"name": name, **status, **rollup, "glove_rss": glove[0], "glove_pss": glove[1]}
+                # The sample with the most resident memory (a process unmaps and frees as it stops).
+                if pid not in seen or sample["VmRSS"] >= seen[pid]["VmRSS"]:
+                    hwm = max(sample["VmHWM"], seen.get(pid, {}).get("VmHWM", 0))
+                    seen[pid] = {**sample, "VmHWM": hwm}
+                else:
+                    seen[pid]["VmHWM"] = max(seen[pid]["VmHWM"], sample["VmHWM"])
         if child.poll() is not None:
             break
         time.sleep(a.interval)
     mib = lambda kb: f"{kb / 1024:.1f}"
-    print("| process | peak RSS (VmHWM) MiB | RSS MiB | PSS MiB | GloVe mapping RSS MiB | GloVe mapping PSS MiB |")
+    print("| process | peak RSS (VmHWM) MiB | RSS at peak MiB | PSS at peak MiB | GloVe mapping RSS MiB | GloVe mapping PSS MiB |")
     print("|---|---|---|---|---|---|")
     rows = sorted(seen.values(), key=lambda r: r["name"])
     for r in rows:
