@@ -10,7 +10,7 @@ namespace travel::report {
 
 namespace {
 
-constexpr int kTitleHeight = 58, kPad = 40, kPanelLabel = 22, kLegendWidth = 320, kLegendLine = 20, kMinHeight = 440;
+constexpr int kTitleHeight = 58, kPad = 40, kPanelLabel = 22, kLegendWidth = 360, kLegendLine = 20, kMinHeight = 440;
 constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
 
 void put_text(cv::Mat& image, const std::string& text, cv::Point at, double size, const cv::Scalar& colour,
@@ -194,7 +194,7 @@ void MapCanvas::add_legend(Swatch swatch, const cv::Scalar& colour, const std::s
     case Swatch::kNone: break;
   }
   std::string line = ascii_only(text);
-  if (line.size() > 40) line = line.substr(0, 37) + "...";
+  if (line.size() > 38) line = line.substr(0, 35) + "...";
   put_text(image_, line, {legend_x_ + (swatch == Swatch::kNone ? 4 : 34), legend_y_ + 11}, 0.45, colours::kText);
   legend_y_ += kLegendLine;
 }

@@ -24,7 +24,8 @@ MapCanvas plot_retrieval(const std::string& landmark, const std::vector<ScoredNo
   canvas.add_legend(MapCanvas::Swatch::kDisc, kRetrieved, "retrieved node: #rank score");
   canvas.add_legend(MapCanvas::Swatch::kNone, kText, "");
   for (size_t r = 0; r < ranked.size() && r < 15; ++r)
-    canvas.add_legend(MapCanvas::Swatch::kNone, kText, cv::format("#%zu  %.3f  ", r + 1, ranked[r].score) + ranked[r].id);
+    canvas.add_legend(MapCanvas::Swatch::kNone, kText, cv::format("#%zu  %.3f  ", r + 1, ranked[r].score) +
+                                                       (ranked[r].id.size() > 16 ? ranked[r].id.substr(0, 13) + "..." : ranked[r].id));
   return canvas;
 }
 

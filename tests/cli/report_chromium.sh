@@ -39,6 +39,11 @@ png = open(sys.argv[2], "rb").read()
 assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10000, "the screenshot is not a real PNG"
 print("rendered: %s of %s plots loaded, screenshot %d bytes" % (loaded.group(1), loaded.group(2), len(png)))
 PY
+# The services pipeline writes the same report (the evaluator's summary.json names the data root).
+"$travel" run --mode services --data "$out/world" --split val_seen --out "$out/run-services" --report "$out/report-services" \
+  --plots failures --config "$source_dir/configs/local.yaml" >/dev/null
+grep -q '<table id="table2-table">' "$out/report-services/index.html" || { echo "services: no report"; exit 1; }
+grep -q '"data_root"' "$out/run-services/summary.json" || { echo "services: summary.json names no data_root"; exit 1; }
 if [ -n "${TRAVEL_SCREENSHOT_DIR:-}" ]; then
   mkdir -p "$TRAVEL_SCREENSHOT_DIR"; cp "$out/screenshot.png" "$out/dom.html" "$TRAVEL_SCREENSHOT_DIR/"
   cp -r "$out/report" "$TRAVEL_SCREENSHOT_DIR/"
