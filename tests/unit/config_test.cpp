@@ -51,6 +51,21 @@ TEST(Config, WrongTypeAndBadValuesAreNamed) {
   EXPECT_THROW(parse_config("split: [", "c.yaml"), Error);
 }
 
+TEST(Config, LazyGroundingIsOnByDefaultAndItsRoundSizeIsChecked) {
+  EXPECT_TRUE(parse_config("", "").method.lazy_grounding);
+  EXPECT_EQ(parse_config("", "").method.lazy_round_nodes, 1);
+  const Config c = parse_config("method: {lazy_grounding: false, lazy_round_nodes: 8}", "c.yaml");
+  EXPECT_FALSE(c.method.lazy_grounding);
+  EXPECT_EQ(c.method.lazy_round_nodes, 8);
+  try {
+    parse_config("method: {lazy_round_nodes: 0}", "c.yaml");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("method.lazy_round_nodes"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(parse_config("method: {lazy_grounding: maybe}", "c.yaml"), Error);
+}
+
 TEST(Config, ShippedConfigsParse) {
   for (const char* name : {"configs/local.yaml", "configs/paper.yaml"})
     EXPECT_NO_THROW(load_config(std::filesystem::path(TRAVEL_SOURCE_DIR) / name)) << name;
