@@ -152,7 +152,8 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
 
   const YAML::Node services = root["services"];
   reader.check_keys(services, "services", {"broker", "coordinator", "evaluator", "workers", "heartbeat_ms", "liveness",
-                                           "request_timeout_ms", "request_retries", "window", "grounding_batch_nodes", "log_dir"});
+                                           "request_timeout_ms", "request_retries", "window", "grounding_batch_nodes", "log_dir",
+                                           "security"});
   auto& s = c.services;
   reader.read(services, "broker", "services", s.broker);
   reader.read(services, "coordinator", "services", s.coordinator);
@@ -168,6 +169,18 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
   reader.read(services, "window", "services", s.window);
   reader.read(services, "grounding_batch_nodes", "services", s.grounding_batch_nodes);
   reader.read(services, "log_dir", "services", s.log_dir);
+  if (services && services["security"]) {
+    const YAML::Node security = services["security"];
+    reader.check_keys(security, "services.security", {"secret_key", "server_public_key", "allow_list"});
+    auto read_path = [&](const char* key, std::filesystem::path& out) {
+      std::string value;
+      reader.read(security, key, "services.security", value);
+      if (!value.empty()) out = expand_home(value);
+    };
+    read_path("secret_key", s.security.secret_key);
+    read_path("server_public_key", s.security.server_public_key);
+    read_path("allow_list", s.security.allow_list);
+  }
   return c;
 }
 

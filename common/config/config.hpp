@@ -29,6 +29,12 @@ struct ServicesConfig {
   int window = 64;  // episodes in flight in the coordinator
   int grounding_batch_nodes = 8;  // nodes per grounding request (all landmarks each)
   std::string log_dir = "out/logs";
+  // CURVE key files (`travel keygen`); all empty: plain sockets, allowed on loopback and ipc:// only.
+  struct Security {
+    std::filesystem::path secret_key;         // this process's PREFIX.key
+    std::filesystem::path server_public_key;  // the broker's and coordinator's PREFIX.pub (to connect)
+    std::filesystem::path allow_list;         // broker and coordinator: the public keys they accept
+  } security;
 };
 
 struct Config {

@@ -14,6 +14,7 @@
 #include "common/net/frames.hpp"
 #include "common/net/status.hpp"
 #include "common/net/wakeup_pipe.hpp"
+#include "common/net/zap_authenticator.hpp"
 
 namespace travel::net {
 namespace {
@@ -57,6 +58,8 @@ class Broker::Impl {
     socket_.set(zmq::sockopt::linger, 0);
     socket_.set(zmq::sockopt::maxmsgsize, options_.max_message_size);
     socket_.set(zmq::sockopt::router_mandatory, true);
+    secure_server_socket(socket_, options_.security, options_.endpoint, "broker");
+    if (options_.security.enabled()) zap_.emplace(context, options_.security.allow_list, "broker");
     try {
       socket_.bind(options_.endpoint);
     } catch (const zmq::error_t& error) {
@@ -415,6 +418,7 @@ class Broker::Impl {
   }
 
   BrokerOptions options_;
+  std::optional<ZapAuthenticator> zap_;  // declared first: it outlives the socket it authenticates
   zmq::socket_t socket_;
   std::string endpoint_;
   WakeupPipe wakeup_;

@@ -9,6 +9,7 @@
 
 #include <zmq.hpp>
 
+#include "common/net/curve.hpp"
 #include "common/net/mdp.hpp"
 
 namespace travel::net {
@@ -21,6 +22,8 @@ struct BrokerOptions {
   std::size_t max_queued_requests = 1024;
   // ZMQ_MAXMSGSIZE: a peer that sends a bigger frame is disconnected by ZeroMQ.
   std::int64_t max_message_size = mdp::kDefaultMaxMessageSize;
+  // CURVE server with a ZAP handler on this context when enabled; plain (loopback only) otherwise.
+  CurveSecurity security{};
 };
 
 struct BrokerCounters {

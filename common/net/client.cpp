@@ -43,6 +43,7 @@ Client::Client(zmq::context_t& context, ClientOptions options)
     : options_(std::move(options)), socket_(context, zmq::socket_type::dealer) {
   socket_.set(zmq::sockopt::linger, 0);
   socket_.set(zmq::sockopt::maxmsgsize, options_.max_message_size);
+  secure_client_socket(socket_, options_.security, options_.broker_endpoint, "client");
   socket_.connect(options_.broker_endpoint);
 }
 

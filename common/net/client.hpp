@@ -14,6 +14,7 @@
 
 #include <zmq.hpp>
 
+#include "common/net/curve.hpp"
 #include "common/net/frames.hpp"
 #include "common/net/mdp.hpp"
 #include "travel/v1/envelope.pb.h"
@@ -32,6 +33,7 @@ struct ClientOptions {
   RetryPolicy retry;
   // Bodies bigger than this fail at once with RESOURCE_EXHAUSTED instead of being sent.
   std::int64_t max_message_size = mdp::kDefaultMaxMessageSize;
+  CurveSecurity security{};  // this client's key pair and the broker's public key, or plain
 };
 
 struct Reply {

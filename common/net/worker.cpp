@@ -37,7 +37,11 @@ struct Job {
 class Worker::Impl {
  public:
   Impl(zmq::context_t& context, WorkerOptions options, RequestHandler handler)
-      : context_(context), options_(std::move(options)), handler_(std::move(handler)) {}
+      : context_(context), options_(std::move(options)), handler_(std::move(handler)) {
+    // Here rather than at the first connect, in run(): a misconfigured worker fails at once.
+    require_curve_off_loopback(options_.security, options_.broker_endpoint, "worker '" + options_.service + "'", false);
+    if (options_.security.enabled()) require_curve();
+  }
 
   ~Impl() {
     if (job_ && job_->thread.joinable()) job_->thread.join();
@@ -111,6 +115,7 @@ class Worker::Impl {
     socket_.emplace(context_, zmq::socket_type::dealer);
     socket_->set(zmq::sockopt::linger, 0);
     socket_->set(zmq::sockopt::maxmsgsize, options_.max_message_size);
+    secure_client_socket(*socket_, options_.security, options_.broker_endpoint, "worker '" + options_.service + "'");
     socket_->connect(options_.broker_endpoint);
     ++connection_;
     auto ready = make_frames({"", mdp::kWorkerHeader, "", options_.service});

@@ -11,6 +11,7 @@
 
 #include <zmq.hpp>
 
+#include "common/net/curve.hpp"
 #include "common/net/mdp.hpp"
 
 namespace travel::net {
@@ -28,6 +29,7 @@ struct WorkerOptions {
   // Replies bigger than this are replaced by a RESOURCE_EXHAUSTED error (the broker would
   // otherwise drop the connection); keep it equal to the broker's limit.
   std::int64_t max_message_size = mdp::kDefaultMaxMessageSize;
+  CurveSecurity security{};  // this worker's key pair and the broker's public key, or plain
 };
 
 struct WorkerCounters {

@@ -5,10 +5,12 @@
 #include <chrono>
 #include <deque>
 #include <map>
+#include <optional>
 #include <unordered_map>
 
 #include <zmq_addon.hpp>
 
+#include "common/net/zap_authenticator.hpp"
 #include "common/services/codec.hpp"
 #include "common/services/stage_handlers.hpp"
 #include "travel/v1/run.pb.h"
@@ -39,9 +41,11 @@ class Coordinator::Impl {
   Impl(zmq::context_t& context, CoordinatorOptions options)
       : options_(std::move(options)),
         frontend_(context, zmq::socket_type::router),
-        client_(context, net::ClientOptions{options_.broker, options_.retry, net::mdp::kDefaultMaxMessageSize}) {
+        client_(context, net::ClientOptions{options_.broker, options_.retry, net::mdp::kDefaultMaxMessageSize, options_.security}) {
     frontend_.set(zmq::sockopt::maxmsgsize, net::mdp::kDefaultMaxMessageSize);
     frontend_.set(zmq::sockopt::linger, 0);
+    net::secure_server_socket(frontend_, options_.security, options_.bind, "coordinator");
+    if (options_.security.enabled()) zap_.emplace(context, options_.security.allow_list, "coordinator");
     frontend_.bind(options_.bind);
   }
 
@@ -470,6 +474,7 @@ class Coordinator::Impl {
   }
 
   CoordinatorOptions options_;
+  std::optional<net::ZapAuthenticator> zap_;  // declared first: it outlives the socket it authenticates
   zmq::socket_t frontend_;
   net::Client client_;
   std::map<std::string, Run> runs_;

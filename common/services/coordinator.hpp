@@ -24,6 +24,9 @@ struct CoordinatorOptions {
   int grounding_batch_nodes = 8;  // nodes per grounding request
   net::RetryPolicy retry;
   MethodOptions method;
+  // One key pair for both sides: CURVE server to the clients (allow_list) and CURVE client of
+  // the broker (server_public_key); plain (loopback only) when not enabled.
+  net::CurveSecurity security;
 };
 
 class Coordinator {

@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "common/net/termination_signal.hpp"
+#include "common/services/security_flags.hpp"
 
 namespace travel::services {
 
@@ -16,12 +17,15 @@ int stage_worker_main(int argc, char** argv, const std::string& service, StageSe
   std::filesystem::path config_file = "configs/local.yaml";
   std::optional<std::string> broker, data, map;
   std::string log_level = "info";
+  SecurityFlags security;
+  const SecurityRole role{.connects = true};
   CLI::App app{"travel-" + service + ": the TRAVEL " + service + " stage as a Majordomo worker"};
   app.add_option("--config", config_file, "YAML config")->capture_default_str();
   app.add_option("--broker", broker, "broker endpoint (default: the config's services.broker)");
   app.add_option("--data", data, "data root (default: the config's data_root)");
   app.add_option("--map", map, "planning map: connectivity | train_trajectories");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")->capture_default_str();
+  add_security_flags(app, security, role);
   CLI11_PARSE(app, argc, argv);
 
   spdlog::set_default_logger(spdlog::stderr_color_mt("travel-" + service));
@@ -40,6 +44,9 @@ int stage_worker_main(int argc, char** argv, const std::string& service, StageSe
     context.config = load_config(resolve_project_file(config_file));
     if (data) context.config.data_root = *data;
     if (map) context.config.map = *map;
+    // Key files and the plain-tcp rule are checked before the world's slow load.
+    net::CurveSecurity curve = resolve_security(context.config.services.security, security, role);
+    net::require_curve_off_loopback(curve, broker.value_or(context.config.services.broker), "travel-" + service, false);
     context.world = std::make_unique<World>(DataRoot(context.config.data_root), parse_map_kind(context.config.map));
     context.backends = make_backends(context.config, backends);
 
@@ -48,6 +55,7 @@ int stage_worker_main(int argc, char** argv, const std::string& service, StageSe
     options.service = service;
     options.heartbeat.interval = std::chrono::milliseconds(context.config.services.heartbeat_ms);
     options.heartbeat.liveness = context.config.services.liveness;
+    options.security = std::move(curve);
     options.reconnect_delay = std::min(options.reconnect_delay, options.heartbeat.interval);
 
     zmq::context_t zmq_context;

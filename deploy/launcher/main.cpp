@@ -131,6 +131,12 @@ int launch(const Arguments& args) {
     return a;
   };
   auto exe = [&](const std::string& name) { return (bin_dir / name).string(); };
+  // The broker takes no config: its CURVE files come as flags (the others read the config).
+  std::vector<std::string> broker_security;
+  if (const auto& s = config.services.security; !s.secret_key.empty()) {
+    broker_security = {"--secret-key", fs::absolute(s.secret_key).string()};
+    if (!s.allow_list.empty()) broker_security.insert(broker_security.end(), {"--allow-list", fs::absolute(s.allow_list).string()});
+  }
 
   travel::deploy::ProcessSupervisor supervisor({.log_dir = log_dir, .stop_grace = std::chrono::milliseconds(args.grace_ms)});
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(args.start_timeout_s);
@@ -171,9 +177,10 @@ int launch(const Arguments& args) {
   // The broker first: everything else connects to it, and with port * only it knows the port.
   const auto broker = supervisor.start({.name = "broker",
                                         .executable = exe("travel-broker"),
-                                        .args = join({"--bind", broker_endpoint, "--heartbeat-ms",
-                                                      std::to_string(config.services.heartbeat_ms), "--liveness",
-                                                      std::to_string(config.services.liveness)},
+                                        .args = join(join({"--bind", broker_endpoint, "--heartbeat-ms",
+                                                           std::to_string(config.services.heartbeat_ms), "--liveness",
+                                                           std::to_string(config.services.liveness)},
+                                                          broker_security),
                                                      args.log_level ? std::vector<std::string>{"--log-level", *args.log_level}
                                                                     : std::vector<std::string>{}),
                                         .ready_prefix = "listening ",
@@ -184,7 +191,7 @@ int launch(const Arguments& args) {
     std::vector<std::string> restart{"--bind", broker_bound, "--heartbeat-ms", std::to_string(config.services.heartbeat_ms),
                                      "--liveness", std::to_string(config.services.liveness)};
     if (args.log_level) restart.insert(restart.end(), {"--log-level", *args.log_level});
-    supervisor.set_restart_args(broker, restart);
+    supervisor.set_restart_args(broker, join(restart, broker_security));
   }
   const std::vector<std::string> via_broker{"--broker", broker_bound};
 

@@ -10,11 +10,13 @@
 
 #include "common/net/broker.hpp"
 #include "common/net/termination_signal.hpp"
+#include "common/services/security_flags.hpp"
 
 int main(int argc, char** argv) {
   travel::net::BrokerOptions options;
   int heartbeat_ms = static_cast<int>(options.heartbeat.interval.count());
   std::string log_level = "info";
+  travel::services::SecurityFlags security;
 
   CLI::App app{"travel-broker: Majordomo broker for the TRAVEL services"};
   app.add_option("--bind", options.endpoint, "endpoint for clients and workers (port * = any)")
@@ -37,6 +39,7 @@ int main(int argc, char** argv) {
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}))
       ->capture_default_str();
+  travel::services::add_security_flags(app, security, {.binds = true});
   CLI11_PARSE(app, argc, argv);
   options.heartbeat.interval = std::chrono::milliseconds(heartbeat_ms);
 
@@ -44,6 +47,7 @@ int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::from_str(log_level));
 
   try {
+    options.security = travel::services::resolve_security({}, security, {.binds = true});
     zmq::context_t context;
     travel::net::Broker broker(context, options);
     travel::net::TerminationSignalWatcher signals([&broker](int signal) {

@@ -11,16 +11,20 @@
 #include "common/config/config.hpp"
 #include "common/net/termination_signal.hpp"
 #include "common/services/coordinator.hpp"
+#include "common/services/security_flags.hpp"
 
 int main(int argc, char** argv) {
   std::filesystem::path config_file = "configs/local.yaml";
   std::optional<std::string> bind, broker;
   std::string log_level = "info";
+  travel::services::SecurityFlags security;
+  const travel::services::SecurityRole role{.binds = true, .connects = true};
   CLI::App app{"travel-coordinator: streams submitted episodes through the TRAVEL stage services"};
   app.add_option("--config", config_file, "YAML config")->capture_default_str();
   app.add_option("--bind", bind, "endpoint clients connect to (default: the config's services.coordinator)");
   app.add_option("--broker", broker, "broker endpoint (default: the config's services.broker)");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error")->capture_default_str();
+  travel::services::add_security_flags(app, security, role);
   CLI11_PARSE(app, argc, argv);
   spdlog::set_default_logger(spdlog::stderr_color_mt("travel-coordinator"));
   spdlog::set_level(spdlog::level::from_str(log_level));
@@ -40,6 +44,7 @@ int main(int argc, char** argv) {
     options.retry.timeout = std::chrono::milliseconds(config.services.request_timeout_ms);
     options.retry.max_attempts = config.services.request_retries;
     options.method = config.method;
+    options.security = travel::services::resolve_security(config.services.security, security, role);
     zmq::context_t context;
     travel::services::Coordinator coordinator(context, options);
     serving = &coordinator;

@@ -1,4 +1,4 @@
-// travel: the command-line front door (run, demo, submit).
+// travel: the command-line front door (run, demo, submit, keygen).
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -6,6 +6,7 @@
 
 #include "common/config/config.hpp"
 #include "common/core/error.hpp"
+#include "keygen_command.hpp"
 #include "run_command.hpp"
 #include "submit_command.hpp"
 
@@ -29,6 +30,10 @@ int main(int argc, char** argv) {
   CLI::App* submit = app.add_subcommand("submit", "stream R2R episodes to a running coordinator (see travel-launch)");
   add_submit_options(*submit, submit_args);
 
+  KeygenArguments keygen_args;
+  CLI::App* keygen = app.add_subcommand("keygen", "write a CURVE key pair for services.security (PREFIX.key, PREFIX.pub)");
+  add_keygen_options(*keygen, keygen_args);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -38,6 +43,7 @@ int main(int argc, char** argv) {
     if (run->parsed()) return run_command(run_args);
     if (demo->parsed()) return run_command(demo_args);
     if (submit->parsed()) return submit_command(submit_args);
+    if (keygen->parsed()) return keygen_command(keygen_args);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 2;

@@ -147,6 +147,7 @@ int run_services(const RunArguments& args, const Config& config, const std::vect
     options.out_dir = services.out();
     options.progress_label = "travel run";
     options.split = config.split;
+    options.security = services::resolve_security(config.services.security, {}, {.connects = true});
     options.silence_timeout = std::chrono::milliseconds(
         std::max(60000, 2 * config.services.request_timeout_ms * std::max(1, config.services.request_retries)));
     result = submit_episodes(services.coordinator(), episodes, options);

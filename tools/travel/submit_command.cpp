@@ -35,6 +35,7 @@ void add_submit_options(CLI::App& command, SubmitArguments& args) {
   command.add_option("--timeout-s", args.timeout_s, "fail when the coordinator stays silent this long")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  services::add_security_flags(command, args.security, {.connects = true});
 }
 
 std::string default_run_id() {
@@ -50,9 +51,10 @@ namespace {
 
 class CoordinatorConnection {
  public:
-  CoordinatorConnection(const std::string& endpoint, std::chrono::milliseconds timeout)
+  CoordinatorConnection(const std::string& endpoint, std::chrono::milliseconds timeout, const net::CurveSecurity& security)
       : endpoint_(endpoint), timeout_(timeout), socket_(context_, zmq::socket_type::dealer) {
     socket_.set(zmq::sockopt::linger, 0);
+    net::secure_client_socket(socket_, security, endpoint, "travel submit");
     socket_.set(zmq::sockopt::sndtimeo, static_cast<int>(timeout.count()));
     try {
       socket_.connect(endpoint);
@@ -120,7 +122,7 @@ SubmitResult submit_episodes(const std::string& coordinator, const std::vector<E
                              const SubmitOptions& options) {
   using Clock = std::chrono::steady_clock;
   const auto started = Clock::now();
-  CoordinatorConnection connection(coordinator, options.silence_timeout);
+  CoordinatorConnection connection(coordinator, options.silence_timeout, options.security);
   const std::string run_id = options.run_id.empty() ? default_run_id() : options.run_id;
 
   v1::ClientMessage open;
@@ -235,6 +237,7 @@ int submit_command(const SubmitArguments& args) {
   options.run_id = args.run_id;
   options.out_dir = std::filesystem::absolute(args.out);
   options.silence_timeout = std::chrono::seconds(args.timeout_s);
+  options.security = services::resolve_security({}, args.security, {.connects = true});
   if (args.data) options.split = args.split;
   const SubmitResult result = submit_episodes(args.coordinator, episodes, options);
   const auto timing = submission_timing(result, result.run_seconds);

@@ -16,6 +16,8 @@
 #include <nlohmann/json.hpp>
 
 #include "common/data/episode.hpp"
+#include "common/net/curve.hpp"
+#include "common/services/security_flags.hpp"
 
 namespace travel::cli {
 
@@ -28,6 +30,7 @@ struct SubmitArguments {
   std::filesystem::path out = "out/run";
   std::string run_id;  // empty: <host>-<pid>-<unix ms>
   int timeout_s = 60;
+  services::SecurityFlags security;  // CURVE to a coordinator off loopback
 };
 
 void add_submit_options(CLI::App& command, SubmitArguments& args);
@@ -42,6 +45,7 @@ struct SubmitOptions {
   std::string progress_label = "travel submit";
   size_t batch = 16;  // episodes per EpisodeBatch message, at most
   std::string split;  // descriptive: the evaluator writes it into summary.json
+  net::CurveSecurity security;  // this client's key pair and the coordinator's public key, or plain
 };
 
 struct SubmitResult {
