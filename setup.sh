@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")"
 
-PACKAGES=(build-essential cmake pkg-config
+PACKAGES=(build-essential cmake pkg-config iproute2 python3-yaml
   libzmq3-dev cppzmq-dev libprotobuf-dev protobuf-compiler libeigen3-dev
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libcurl4-openssl-dev libspdlog-dev libgtest-dev nlohmann-json3-dev libyaml-cpp-dev libcli11-dev

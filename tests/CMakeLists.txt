@@ -40,3 +40,10 @@ foreach(script demo_end_to_end paper_scans bad_input)
   add_test(NAME cli.${script} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script}.sh $<TARGET_FILE:travel> ${CMAKE_SOURCE_DIR})
   set_tests_properties(cli.${script} PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 300)
 endforeach()
+
+# Across hosts: network namespaces as hosts, CURVE over the veth addresses (root only; skips otherwise).
+add_test(NAME cli.multi_host COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/multi_host.sh $<TARGET_FILE:travel> ${CMAKE_SOURCE_DIR})
+set_tests_properties(cli.multi_host PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 300)
+# deploy/ (systemd units, Kubernetes manifests): checked by parsing, no cluster or container engine.
+add_test(NAME deploy.manifests COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy/check_deploy.py ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin)
+set_tests_properties(deploy.manifests PROPERTIES LABELS cli TIMEOUT 120)

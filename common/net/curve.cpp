@@ -24,18 +24,32 @@ std::string trim(std::string_view text) {
   return std::string(text.substr(first, last - first + 1));
 }
 
-std::string without_comment(const std::string& line) { return trim(line.substr(0, line.find('#'))); }
+// A key line is a Z85 key, optionally followed by whitespace and a `#` comment. Z85 itself
+// uses '#', so a line is a comment only when its first word is not a key and starts with '#'.
+// Returns the key, "" for a blank or comment line, nullopt for anything else.
+std::optional<std::string> key_of_line(std::string_view line) {
+  const std::string text = trim(line);
+  if (text.empty()) return std::string();
+  const auto space = text.find_first_of(" \t");
+  const std::string first = text.substr(0, space);
+  if (is_z85_key(first)) {
+    const std::string rest = space == std::string::npos ? std::string() : trim(text.substr(space));
+    if (rest.empty() || rest.front() == '#') return first;
+    return std::nullopt;
+  }
+  if (first.front() == '#') return std::string();
+  return std::nullopt;
+}
 
 std::string read_single_key(const std::filesystem::path& file, std::string_view what) {
   std::ifstream in(file);
   if (!in) throw Error("cannot read " + std::string(what) + " file " + file.string() + ": " + std::strerror(errno));
   std::string line;
   while (std::getline(in, line)) {
-    const std::string key = without_comment(line);
-    if (key.empty()) continue;
-    if (!is_z85_key(key))
+    const auto key = key_of_line(line);
+    if (!key)
       throw Error(file.string() + ": not a Z85 CURVE key (40 characters; write one with `travel keygen --out PREFIX`)");
-    return key;
+    if (!key->empty()) return *key;
   }
   throw Error(file.string() + ": no key in the file (write one with `travel keygen --out PREFIX`)");
 }
@@ -138,11 +152,9 @@ std::set<std::string> read_curve_allow_list(const std::filesystem::path& file) {
   std::set<std::string> keys;
   std::string line;
   for (int number = 1; std::getline(in, line); ++number) {
-    const std::string key = without_comment(line);
-    if (key.empty()) continue;
-    if (!is_z85_key(key))
-      throw Error(file.string() + ":" + std::to_string(number) + ": not a Z85 CURVE public key (40 characters)");
-    keys.insert(key);
+    const auto key = key_of_line(line);
+    if (!key) throw Error(file.string() + ":" + std::to_string(number) + ": not a Z85 CURVE public key (40 characters)");
+    if (!key->empty()) keys.insert(*key);
   }
   return keys;
 }

@@ -46,10 +46,11 @@ void require_curve();
 CurveKeyPair generate_curve_key_pair();
 // Writes PREFIX.key (the secret key, mode 0600) and PREFIX.pub; refuses to overwrite.
 void write_curve_key_pair(const std::filesystem::path& prefix, const CurveKeyPair& keys);
-// A key file: one Z85 key on its first non-comment line (`#` starts a comment).
+// A key file: one Z85 key on its first non-comment line. Comments are lines whose first word
+// starts with '#' and is not a key (Z85 uses '#'), or follow a key after whitespace.
 CurveKeyPair read_curve_secret_key_file(const std::filesystem::path& file);  // derives the public key
 std::string read_curve_public_key_file(const std::filesystem::path& file);
-// One Z85 public key a line; blank lines and `#` comments (also after a key) are skipped.
+// One Z85 public key a line; blank lines and comments as in key files are skipped.
 std::set<std::string> read_curve_allow_list(const std::filesystem::path& file);
 bool is_z85_key(std::string_view text);
 std::string z85_encode_key(std::string_view binary_key);  // 32 bytes -> 40 characters

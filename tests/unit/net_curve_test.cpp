@@ -6,6 +6,7 @@
 #include <atomic>
 #include <chrono>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -52,6 +53,28 @@ class CapturingSink : public spdlog::sinks::base_sink<std::mutex> {
   std::vector<std::string> lines_;
 };
 
+template <typename Options>
+Options with_endpoint(const std::string& endpoint) {
+  Options options;
+  options.endpoint = endpoint;
+  return options;
+}
+
+template <typename Options>
+Options with_broker(const std::string& endpoint) {
+  Options options;
+  options.broker_endpoint = endpoint;
+  return options;
+}
+
+bool eventually(const std::function<bool()>& condition) {
+  for (auto until = std::chrono::steady_clock::now() + 2s; std::chrono::steady_clock::now() < until;) {
+    if (condition()) return true;
+    std::this_thread::sleep_for(10ms);
+  }
+  return condition();
+}
+
 void write_text(const std::filesystem::path& file, const std::string& text) { std::ofstream(file) << text; }
 
 TEST(CurveKeys, KeygenWritesASecretFileOnlyItsOwnerReadsAndAPublicKeyThatMatches) {
@@ -88,6 +111,12 @@ TEST(CurveKeys, BadKeyFilesAndAllowListLinesAreNamed) {
   }
   write_text(dir.path() / "allow", "# servers\n" + good + "  # broker\n\n");
   EXPECT_EQ(read_curve_allow_list(dir.path() / "allow"), std::set<std::string>{good});
+  // Z85 uses '#': a key that starts with or holds one is a key, not a comment.
+  const std::string hashed = "#" + good.substr(1);
+  if (is_z85_key(hashed)) {
+    write_text(dir.path() / "allow", hashed + "\n#comment\n");
+    EXPECT_EQ(read_curve_allow_list(dir.path() / "allow"), std::set<std::string>{hashed});
+  }
   EXPECT_THROW(load_curve_security({.secret_key = {}, .server_public_key = dir.path() / "x.pub", .allow_list = {}}), Error);
 }
 
@@ -111,11 +140,11 @@ TEST(CurveEndpoints, PlainTcpOffLoopbackIsRefusedNamingTheEndpoint) {
       EXPECT_NE(std::string(e.what()).find("services.security"), std::string::npos) << e.what();
     }
   };
-  expect_refused([&] { Broker broker(context, BrokerOptions{.endpoint = "tcp://0.0.0.0:*"}); }, "tcp://0.0.0.0:*");
+  expect_refused([&] { Broker broker(context, with_endpoint<BrokerOptions>("tcp://0.0.0.0:*")); }, "tcp://0.0.0.0:*");
   // 192.0.2.0/24 is TEST-NET-1: nothing is sent there, the constructors refuse before connecting.
-  expect_refused([&] { Client client(context, ClientOptions{.broker_endpoint = "tcp://192.0.2.1:5555"}); },
+  expect_refused([&] { Client client(context, with_broker<ClientOptions>("tcp://192.0.2.1:5555")); },
                  "tcp://192.0.2.1:5555");
-  expect_refused([&] { Worker worker(context, WorkerOptions{.broker_endpoint = "tcp://192.0.2.1:5555", .service = "echo"},
+  expect_refused([&] { Worker worker(context, with_broker<WorkerOptions>("tcp://192.0.2.1:5555"),
                                      [](std::string_view) { return std::string(); }); },
                  "tcp://192.0.2.1:5555");
 }
@@ -148,7 +177,8 @@ class CurveBroker : public ::testing::Test {
     stranger_ = generate_curve_key_pair();
     write_text(dir_.path() / "allowed", "# the keys the broker accepts\n" + allowed_worker_.public_key + "\n" +
                                             allowed_client_.public_key + "\n");
-    BrokerOptions options{.endpoint = "tcp://127.0.0.1:*", .heartbeat = kFastHeartbeat};
+    auto options = with_endpoint<BrokerOptions>("tcp://127.0.0.1:*");
+    options.heartbeat = kFastHeartbeat;
     options.security = {server_, "", dir_.path() / "allowed"};
     broker_ = std::make_unique<Broker>(broker_context_, options);
     broker_thread_ = std::thread([this] { broker_->run(); });
@@ -208,7 +238,7 @@ TEST_F(CurveBroker, AnAllowedWorkerServesAnAllowedClient) {
   const auto reply = client.request("echo", "hello");
   ASSERT_TRUE(reply.ok()) << reply.status.message();
   EXPECT_EQ(reply.body, "served");
-  EXPECT_EQ(worker.counters().requests_served, 1u);
+  EXPECT_TRUE(eventually([&] { return worker.counters().requests_served == 1; }));  // counted after the reply
 }
 
 TEST_F(CurveBroker, AWorkerNotOnTheAllowListIsRefusedLoggedAndNeverGetsARequest) {
@@ -223,7 +253,7 @@ TEST_F(CurveBroker, AWorkerNotOnTheAllowListIsRefusedLoggedAndNeverGetsARequest)
     EXPECT_EQ(reply.body, "allowed");
   }
   EXPECT_EQ(stranger.counters().requests_served, 0u);
-  EXPECT_EQ(allowed.counters().requests_served, 20u);
+  EXPECT_TRUE(eventually([&] { return allowed.counters().requests_served == 20; }));
 }
 
 TEST_F(CurveBroker, AClientNotOnTheAllowListGetsNoReply) {
@@ -258,7 +288,7 @@ TEST_F(CurveBroker, APlainWorkerIsNotServedByACurveBroker) {
 TEST(CurveServer, ACurveServerWithoutAnAllowListIsRefused) {
   if (!curve_available()) GTEST_SKIP() << "libzmq without CURVE";
   zmq::context_t context;
-  BrokerOptions options{.endpoint = "tcp://127.0.0.1:*"};
+  auto options = with_endpoint<BrokerOptions>("tcp://127.0.0.1:*");
   options.security.keys = generate_curve_key_pair();
   EXPECT_THROW(Broker(context, options), Error);
 }

@@ -1,0 +1,37 @@
+# Step 3: the path hypotheses.
+apiVersion: apps/v1
+kind: Deployment
+metadata:
+  name: travel-paths
+  namespace: travel
+  labels: {app: travel, component: paths}
+spec:
+  replicas: 1
+  selector:
+    matchLabels: {app: travel, component: paths}
+  template:
+    metadata:
+      labels: {app: travel, component: paths}
+    spec:
+      securityContext: {runAsUser: 10001, runAsGroup: 10001, fsGroup: 10001, runAsNonRoot: true}
+      containers:
+        - name: paths
+          image: travel-cpp:latest
+          command: [travel-paths]
+          args:
+            - --config
+            - /etc/travel/config.yaml
+            - --data
+            - /data
+            - --secret-key
+            - /etc/travel/keys/worker.key
+          volumeMounts:
+            - {name: config, mountPath: /etc/travel/config.yaml, subPath: config.yaml, readOnly: true}
+            - {name: keys, mountPath: /etc/travel/keys, readOnly: true}
+            - {name: data, mountPath: /data, readOnly: true}
+      volumes:
+        - name: config
+          configMap: {name: travel-config}
+        - name: keys
+          secret: {secretName: travel-worker-keys, defaultMode: 0440}
+        - {name: data, persistentVolumeClaim: {claimName: travel-data, readOnly: true}}

@@ -1,0 +1,45 @@
+# /etc/travel/config.yaml for the systemd units: configs/local.yaml with data_root and glove under
+# /var/lib/travel, plus the cluster's endpoints and keys at the end. 10.0.0.5 stands for the broker host's
+# address; every host uses this same file, the units pass each process its own --secret-key.
+# Relative paths resolve against the current directory; ~ is the home directory.
+data_root: /var/lib/travel/data
+split: val_seen
+map: connectivity          # or train_trajectories (the paper's map from R2R train paths)
+glove: /var/lib/travel/glove-6B-100d.bin
+threads: 0                 # in-process threads, 0 = one per core
+
+method:
+  hypotheses: all_nodes    # top_k: the paper's one hypothesis per retrieved goal
+  ranking: combined        # alignment: the paper's Pano2Land; rating: Approach II (needs a VLM)
+  max_hops: 7              # goals at most this many steps from the start
+  keep_hypotheses: 3       # hypotheses written per episode (the best ones and the chosen)
+  top_k: 3                 # goals written per episode (and the paper's k under top_k)
+  repeats: 3               # tie-break repeats, mean ± std reported
+  seed: 0
+  success_ndtw: 0.87       # the paper's "accuracy": nDTW above this
+  weights:                 # of the combined ranking, tuned on train
+    goal: 1.0
+    alignment: 2.0
+    length_prior: 0.25
+    direction: 0.3
+    floor: 0.5
+    penultimate: 0.25
+
+backends:
+  landmarks:
+    kind: embedded
+  retrieval:
+    kind: embedded
+    support_weight: 1.0    # retrieval score = similarity + support_weight * support
+  grounding:
+    kind: embedded
+    threshold: 0.6         # a source "supports" a landmark at this cosine similarity
+    graded: true           # graded cells max(0, (similarity - graded_floor) / (1 - graded_floor))
+    graded_floor: 0.6
+
+services:
+  broker: tcp://10.0.0.5:5555          # the broker host's address, reachable from every host
+  coordinator: tcp://10.0.0.5:5556
+  workers: {grounding: 0}              # travel-launch only; the units start the workers
+  security:                            # CURVE (README: Running across hosts)
+    server_public_key: /etc/travel/keys/server.pub
