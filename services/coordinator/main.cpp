@@ -12,16 +12,20 @@
 #include "common/net/termination_signal.hpp"
 #include "common/services/coordinator.hpp"
 #include "common/core/option_text.hpp"
+#include "common/services/security_flags.hpp"
 
 int main(int argc, char** argv) {
   std::filesystem::path config_file = "configs/local.yaml";
   std::optional<std::string> bind, broker;
   std::string log_level = "info";
+  travel::services::SecurityFlags security;
+  const travel::services::SecurityRole role{.binds = true, .connects = true};
   CLI::App app{"travel-coordinator: streams submitted episodes through the TRAVEL stage services"};
   app.add_option("--config", config_file, travel::option_text::kConfig)->capture_default_str();
   app.add_option("--bind", bind, "endpoint clients connect to (default: the config's services.coordinator)");
   app.add_option("--broker", broker, travel::option_text::kBroker);
   app.add_option("--log-level", log_level, travel::option_text::kLogLevel)->capture_default_str();
+  travel::services::add_security_flags(app, security, role);
   CLI11_PARSE(app, argc, argv);
   spdlog::set_default_logger(spdlog::stderr_color_mt("travel-coordinator"));
   spdlog::set_level(spdlog::level::from_str(log_level));
@@ -43,6 +47,7 @@ int main(int argc, char** argv) {
     options.method = config.method;
     // Lazy grounding bounds the combined score, which needs the length prior.
     if (options.method.lazy_grounding) travel::prepare_method(options.method, travel::DataRoot(config.data_root));
+    options.security = travel::services::resolve_security(config.services.security, security, role);
     zmq::context_t context;
     travel::services::Coordinator coordinator(context, options);
     serving = &coordinator;

@@ -1,4 +1,4 @@
-// travel: the command-line front door (run, demo, submit, report, retrieve).
+// travel: the command-line front door (run, demo, submit, report, retrieve, keygen).
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -8,6 +8,7 @@
 #include "common/core/error.hpp"
 #include "report_command.hpp"
 #include "retrieve_command.hpp"
+#include "keygen_command.hpp"
 #include "run_command.hpp"
 #include "submit_command.hpp"
 
@@ -39,6 +40,9 @@ int main(int argc, char** argv) {
   RetrieveArguments retrieve_args;
   CLI::App* retrieve = app.add_subcommand("retrieve", "list (and draw) the top-k nodes of a scan's map for one landmark");
   add_retrieve_options(*retrieve, retrieve_args);
+  KeygenArguments keygen_args;
+  CLI::App* keygen = app.add_subcommand("keygen", "write a CURVE key pair for services.security (PREFIX.key, PREFIX.pub)");
+  add_keygen_options(*keygen, keygen_args);
 
   try {
     app.parse(argc, argv);
@@ -51,6 +55,7 @@ int main(int argc, char** argv) {
     if (submit->parsed()) return submit_command(submit_args);
     if (report->parsed()) return report_command(report_args);
     if (retrieve->parsed()) return retrieve_command(retrieve_args);
+    if (keygen->parsed()) return keygen_command(keygen_args);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 2;
