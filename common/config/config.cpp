@@ -152,7 +152,8 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
 
   const YAML::Node services = root["services"];
   reader.check_keys(services, "services", {"broker", "coordinator", "evaluator", "workers", "heartbeat_ms", "liveness",
-                                           "request_timeout_ms", "request_retries", "window", "grounding_batch_nodes", "log_dir"});
+                                           "request_timeout_ms", "request_retries", "window", "grounding_batch_nodes", "log_dir",
+                                           "journal_dir"});
   auto& s = c.services;
   reader.read(services, "broker", "services", s.broker);
   reader.read(services, "coordinator", "services", s.coordinator);
@@ -168,6 +169,7 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
   reader.read(services, "window", "services", s.window);
   reader.read(services, "grounding_batch_nodes", "services", s.grounding_batch_nodes);
   reader.read(services, "log_dir", "services", s.log_dir);
+  reader.read(services, "journal_dir", "services", s.journal_dir);
   return c;
 }
 

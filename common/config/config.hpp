@@ -29,6 +29,7 @@ struct ServicesConfig {
   int window = 64;  // episodes in flight in the coordinator
   int grounding_batch_nodes = 8;  // nodes per grounding request (all landmarks each)
   std::string log_dir = "out/logs";
+  std::string journal_dir;  // the coordinator's run journals; empty: in each run's out_dir
 };
 
 struct Config {

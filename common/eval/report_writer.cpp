@@ -26,6 +26,11 @@ void write_report(const std::filesystem::path& out_dir, const std::vector<Episod
     auto out = open_for_writing(out_dir / "episodes.jsonl");
     for (const auto& r : results) out << result_to_json(r).dump() << '\n';
   }
+  write_summary_files(out_dir, summary, extra_summary_fields);
+}
+
+void write_summary_files(const std::filesystem::path& out_dir, const Summary& summary,
+                         const nlohmann::json& extra_summary_fields) {
   {
     nlohmann::json j = summary_to_json(summary);
     for (const auto& [key, value] : extra_summary_fields.items()) j[key] = value;

@@ -2,14 +2,17 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <deque>
 #include <map>
 #include <unordered_map>
+#include <unordered_set>
 
 #include <zmq_addon.hpp>
 
 #include "common/services/codec.hpp"
+#include "common/services/run_journal.hpp"
 #include "common/services/stage_handlers.hpp"
 #include "travel/v1/run.pb.h"
 
@@ -66,25 +69,46 @@ class Coordinator::Impl {
       // Also when nothing arrived: an attempt whose time is up is retried or failed here.
       if (client_.in_flight() > 0)
         for (auto& reply : client_.poll(std::chrono::milliseconds(0))) handle_reply(reply);
+      log_load();
     }
   }
 
  private:
-  enum class Stage { kOpenRun, kLandmarks, kRetrieval, kPaths, kGrounding, kAlignment, kRating, kEvaluate, kCloseRun };
+  enum class Stage {
+    kOpenRun,
+    kReopenRun,  // the evaluator lost the run (it was restarted)
+    kLandmarks,
+    kRetrieval,
+    kPaths,
+    kGrounding,
+    kAlignment,
+    kRating,
+    kEvaluate,
+    kCloseRun
+  };
 
   struct Run {
     std::string id;
-    std::string client;  // ROUTER identity of the submitting client
+    std::string client;  // ROUTER identity of the client that last sent for this run
     v1::RunOptions options;
-    std::deque<Episode> queued;
-    uint64_t next_sequence = 0;
+    std::unique_ptr<RunJournal> journal;
+    std::deque<std::pair<uint64_t, Episode>> queued;  // sequence, episode
+    std::unordered_set<uint64_t> unfinished;           // sequences queued or in flight
+    std::vector<bool> done;                            // by sequence: finished (journaled)
+    std::unordered_map<uint64_t, std::string> errors_of;  // finished in error, by sequence
+    uint64_t next_sequence = 0;  // for a batch without first_sequence
     uint64_t finished = 0;
     uint64_t errors = 0;
+    uint64_t resumed = 0;  // finished episodes read back from the journal
     bool open = false;  // the evaluator has accepted it
+    bool reopening = false;
+    std::vector<uint64_t> awaiting_reopen;  // flights to evaluate once the evaluator has it again
     bool closing = false;
     uint64_t expected = 0;
     bool close_sent = false;
     uint64_t stage_requests = 0;  // sent to the stage services, retries not counted
+
+    [[nodiscard]] bool is_done(uint64_t sequence) const { return sequence < done.size() && done[sequence]; }
   };
 
   struct Flight {
@@ -126,30 +150,15 @@ class Coordinator::Impl {
 
   void handle_client(const std::string& client, const v1::ClientMessage& message) {
     switch (message.kind_case()) {
-      case v1::ClientMessage::kOpenRun: {
-        const std::string& id = message.open_run().run_id();
-        if (id.empty() || runs_.count(id)) {
-          reject(client, "run id '" + id + "' is empty or already in use");
-          return;
-        }
-        Run& run = runs_[id];
-        run.id = id;
-        run.client = client;
-        run.options = message.open_run();
-        v1::EvaluatorMessage open;
-        *open.mutable_open_run() = message.open_run();
-        send(Stage::kOpenRun, 0, kEvaluatorService, open.SerializeAsString(), id);
-        spdlog::info("run {} opened by client {}", id, hex(client));
-        return;
-      }
+      case v1::ClientMessage::kOpenRun: return open_run(client, message.open_run());
       case v1::ClientMessage::kEpisodes: {
         auto it = runs_.find(message.episodes().run_id());
-        if (it == runs_.end() || it->second.closing) {
+        if (it == runs_.end()) {
           reject(client, "episodes for run '" + message.episodes().run_id() + "', which is not open");
           return;
         }
-        for (const auto& e : message.episodes().episodes()) it->second.queued.push_back(from_proto(e));
-        return;
+        it->second.client = client;
+        return receive_episodes(it->second, message.episodes());
       }
       case v1::ClientMessage::kCloseRun: {
         auto it = runs_.find(message.close_run().run_id());
@@ -157,6 +166,7 @@ class Coordinator::Impl {
           reject(client, "close for run '" + message.close_run().run_id() + "', which is not open");
           return;
         }
+        it->second.client = client;
         it->second.closing = true;
         it->second.expected = message.close_run().episodes();
         maybe_close(it->second);
@@ -165,6 +175,99 @@ class Coordinator::Impl {
       default:
         reject(client, "ClientMessage carries nothing");
     }
+  }
+
+  // A new run, a run this coordinator knows (a client that reconnected), or a run its journal
+  // knows (this coordinator was restarted).
+  void open_run(const std::string& client, const v1::RunOptions& options) {
+    const std::string& id = options.run_id();
+    if (id.empty()) return reject(client, "run id is empty");
+    if (auto it = runs_.find(id); it != runs_.end()) {
+      Run& run = it->second;
+      if (run.options.out_dir() != options.out_dir())
+        return reject(client, "run id '" + id + "' is already in use (with out_dir " + run.options.out_dir() + ")");
+      run.client = client;
+      spdlog::info("run {} opened again by client {} ({} episodes finished)", id, hex(client), run.finished);
+      if (run.open) accept(run);  // else the evaluator's answer accepts it
+      return;
+    }
+    Run run;
+    run.id = id;
+    run.client = client;
+    run.options = options;
+    try {
+      run.journal = std::make_unique<RunJournal>(run_journal_file(options_.journal_dir, options), options);
+    } catch (const std::exception& e) {
+      return reject(client, "run " + id + " cannot keep its journal: " + e.what() +
+                                " (services.journal_dir names a writable directory for it)");
+    }
+    for (const auto& f : run.journal->finished()) mark_done(run, f.sequence, f.error);
+    run.resumed = run.finished;
+    if (run.journal->resumed())
+      spdlog::info("run {} resumed from {}: {} episodes finished ({} in error)", id, run.journal->file().string(),
+                   run.finished, run.errors);
+    runs_[id] = std::move(run);
+    v1::EvaluatorMessage open;
+    *open.mutable_open_run() = options;
+    send(Stage::kOpenRun, 0, kEvaluatorService, open.SerializeAsString(), id);
+    spdlog::info("run {} opened by client {}", id, hex(client));
+  }
+
+  void accept(const Run& run) {
+    v1::CoordinatorMessage out;
+    out.mutable_run_accepted()->set_run_id(run.id);
+    out.mutable_run_accepted()->set_window(static_cast<uint32_t>(options_.window));
+    out.mutable_run_accepted()->set_finished_before(run.finished);
+    reply_to(run.client, out);
+  }
+
+  // Queues the batch's episodes that are neither finished (those are answered again at once)
+  // nor already queued or in flight, up to the run's window of unfinished episodes.
+  void receive_episodes(Run& run, const v1::EpisodeBatch& batch) {
+    const uint64_t first = batch.has_first_sequence() ? batch.first_sequence() : run.next_sequence;
+    uint64_t dropped = 0;
+    for (int i = 0; i < batch.episodes_size(); ++i) {
+      const uint64_t sequence = first + static_cast<uint64_t>(i);
+      if (run.is_done(sequence)) {
+        const auto error = run.errors_of.find(sequence);
+        episode_done(run, batch.episodes(i).id(), sequence, error == run.errors_of.end() ? "" : error->second);
+        continue;
+      }
+      if (run.unfinished.count(sequence)) continue;  // sent again while it runs
+      if (static_cast<int>(run.unfinished.size()) >= options_.window) {
+        ++dropped;
+        continue;
+      }
+      run.unfinished.insert(sequence);
+      run.queued.emplace_back(sequence, from_proto(batch.episodes(i)));
+    }
+    run.next_sequence = std::max(run.next_sequence, first + static_cast<uint64_t>(batch.episodes_size()));
+    if (dropped > 0) {
+      spdlog::warn("run {}: {} episodes beyond its window of {} unfinished ones dropped", run.id, dropped,
+                   options_.window);
+      reject(run.client, "run " + run.id + ": " + std::to_string(dropped) + " episodes beyond the window of " +
+                             std::to_string(options_.window) + " unfinished ones were dropped: send them again later");
+    }
+  }
+
+  void mark_done(Run& run, uint64_t sequence, const std::string& error) {
+    if (run.is_done(sequence)) return;
+    if (sequence >= run.done.size()) run.done.resize(std::max<size_t>(sequence + 1, run.done.size() * 2), false);
+    run.done[sequence] = true;
+    run.finished++;
+    if (!error.empty()) {
+      run.errors++;
+      run.errors_of[sequence] = error;
+    }
+  }
+
+  void episode_done(const Run& run, const std::string& episode_id, uint64_t sequence, const std::string& error) {
+    v1::CoordinatorMessage done;
+    done.mutable_episode_done()->set_run_id(run.id);
+    done.mutable_episode_done()->set_episode_id(episode_id);
+    done.mutable_episode_done()->set_sequence(sequence);
+    done.mutable_episode_done()->set_error(error);
+    reply_to(run.client, done);
   }
 
   void reply_to(const std::string& client, const v1::CoordinatorMessage& message) {
@@ -191,18 +294,19 @@ class Coordinator::Impl {
       admitted = false;
       for (auto& [id, run] : runs_) {
         if (!run.open || run.queued.empty() || static_cast<int>(flights_.size()) >= options_.window) continue;
-        start(run, std::move(run.queued.front()));
+        auto [sequence, episode] = std::move(run.queued.front());
         run.queued.pop_front();
+        start(run, sequence, std::move(episode));
         admitted = true;
       }
     }
   }
 
-  void start(Run& run, Episode episode) {
+  void start(Run& run, uint64_t sequence, Episode episode) {
     const uint64_t id = next_flight_++;
     Flight& flight = flights_[id];
     flight.run_id = run.id;
-    flight.sequence = run.next_sequence++;
+    flight.sequence = sequence;
     flight.result.episode = std::move(episode);
     if (flight.result.episode.reference.empty()) return fail(id, "episode " + flight.result.episode.id + " has no path");
     v1::LandmarksRequest request;
@@ -220,7 +324,10 @@ class Coordinator::Impl {
 
   void send(Stage stage, uint64_t flight, const std::string& service, std::string body, std::string run_id = {},
             size_t offset = 0) {
-    const net::RequestId id = client_.send(service, std::move(body));
+    // Writing a big run's report takes the evaluator a while: the close is not retried early.
+    net::RetryPolicy policy = options_.retry;
+    if (stage == Stage::kCloseRun) policy.timeout = std::max(policy.timeout, std::chrono::milliseconds(120000));
+    const net::RequestId id = client_.send(service, std::move(body), policy);
     if (service != kEvaluatorService) {
       const auto f = flights_.find(flight);
       const auto run = f == flights_.end() ? runs_.end() : runs_.find(f->second.run_id);
@@ -235,6 +342,7 @@ class Coordinator::Impl {
     const Task task = it->second;
     tasks_.erase(it);
     if (task.stage == Stage::kOpenRun || task.stage == Stage::kCloseRun) return handle_run_reply(task, reply);
+    if (task.stage == Stage::kReopenRun) return handle_reopened(task, reply);
     if (!flights_.count(task.flight)) return;
     if (task.stage == Stage::kEvaluate) return handle_evaluated(task.flight, reply);
     if (!reply.ok()) {
@@ -336,8 +444,24 @@ class Coordinator::Impl {
     send(Stage::kAlignment, id, kAlignmentService, request.SerializeAsString());
   }
 
+  // A ranking reply must score every hypothesis and choose, per repeat, one of them or none.
+  static std::string unusable_ranking(const google::protobuf::RepeatedField<double>& scores,
+                                      const google::protobuf::RepeatedField<int32_t>& chosen, size_t hypotheses,
+                                      int repeats) {
+    if (static_cast<size_t>(scores.size()) != hypotheses)
+      return std::to_string(scores.size()) + " scores for " + std::to_string(hypotheses) + " hypotheses";
+    if (chosen.size() != repeats) return std::to_string(chosen.size()) + " choices for " + std::to_string(repeats) + " repeats";
+    for (int c : chosen)
+      if (c < -1 || c >= static_cast<int>(hypotheses)) return "choice " + std::to_string(c) + " out of range";
+    return {};
+  }
+
   void on_alignment(uint64_t id, const v1::AlignmentReply& reply) {
     Flight& f = flights_.at(id);
+    if (const auto problem = unusable_ranking(reply.scores(), reply.chosen(), f.result.hypotheses.size(),
+                                              options_.method.repeats);
+        !problem.empty())
+      return fail(id, "alignment service replied with " + problem);
     f.result.scores = to_vector(reply.scores());
     f.result.chosen = to_vector(reply.chosen());
     if (options_.method.hypotheses == HypothesisMode::kAllNodes)
@@ -362,6 +486,10 @@ class Coordinator::Impl {
   void on_rating(uint64_t id, const v1::RatingReply& reply) {
     Flight& f = flights_.at(id);
     add_usage(f, reply.usage());
+    if (const auto problem = unusable_ranking(reply.scores(), reply.chosen(), f.result.hypotheses.size(),
+                                              options_.method.repeats);
+        !problem.empty())
+      return fail(id, "rating service replied with " + problem);
     f.result.scores = to_vector(reply.scores());
     f.result.chosen = to_vector(reply.chosen());
     if (options_.method.hypotheses == HypothesisMode::kAllNodes)
@@ -398,33 +526,82 @@ class Coordinator::Impl {
   }
 
   void handle_evaluated(uint64_t id, const net::Reply& reply) {
-    Flight flight = std::move(flights_.at(id));
-    flights_.erase(id);
-    auto run_it = runs_.find(flight.run_id);
-    if (run_it == runs_.end()) return;
+    auto run_it = runs_.find(flights_.at(id).run_id);
+    if (run_it == runs_.end()) {
+      flights_.erase(id);
+      return;
+    }
     Run& run = run_it->second;
-    std::string error;
     v1::EvaluatorReply evaluated;
+    if (evaluator_silent(reply)) {
+      spdlog::warn("run {}: the evaluator did not record episode {} ({}); sending it again", run.id,
+                   flights_.at(id).result.episode.id, reply.status.message());
+      return evaluate(id);
+    }
+    std::string error;
     if (!reply.ok())
       error = "evaluator failed to record the result: " + reply.status.message();
     else if (!evaluated.ParseFromString(reply.body))
       error = "evaluator reply does not parse";
+    else if (evaluated.status().code() == v1::STATUS_CODE_NOT_FOUND) {
+      run.awaiting_reopen.push_back(id);  // a restarted evaluator: it reads the run back when opened
+      return reopen(run);
+    } else if (evaluated.status().code() != v1::STATUS_CODE_OK)
+      error = "evaluator failed to record the result: " + evaluated.status().message();
     else
       error = evaluated.episode_error();
-    run.finished++;
-    if (!error.empty()) run.errors++;
-    v1::CoordinatorMessage done;
-    done.mutable_episode_done()->set_run_id(run.id);
-    done.mutable_episode_done()->set_episode_id(flight.result.episode.id);
-    done.mutable_episode_done()->set_error(error);
-    reply_to(run.client, done);
+    Flight flight = std::move(flights_.at(id));
+    flights_.erase(id);
+    try {
+      run.journal->record({flight.sequence, flight.result.episode.id, error});
+    } catch (const std::exception& e) {
+      spdlog::error("run {}: {}: episode {} would run again after a restart", run.id, e.what(), flight.result.episode.id);
+    }
+    run.unfinished.erase(flight.sequence);
+    mark_done(run, flight.sequence, error);
+    episode_done(run, flight.result.episode.id, flight.sequence, error);
+    maybe_close(run);
+  }
+
+  // The evaluator's request ran out of attempts (it is down, or restarting): it is the only one
+  // that writes the record, so it is asked again rather than the episode given up.
+  static bool evaluator_silent(const net::Reply& reply) {
+    return reply.status.code() == v1::STATUS_CODE_DEADLINE_EXCEEDED;
+  }
+
+  void reopen(Run& run) {
+    if (run.reopening) return;
+    run.reopening = true;
+    spdlog::warn("run {}: the evaluator does not have it open (restarted?); opening it again", run.id);
+    v1::EvaluatorMessage open;
+    *open.mutable_open_run() = run.options;
+    send(Stage::kReopenRun, 0, kEvaluatorService, open.SerializeAsString(), run.id);
+  }
+
+  void handle_reopened(const Task& task, const net::Reply& reply) {
+    auto it = runs_.find(task.run_id);
+    if (it == runs_.end()) return;
+    Run& run = it->second;
+    v1::EvaluatorReply evaluator;
+    if (evaluator_silent(reply)) {
+      run.reopening = false;
+      return reopen(run);
+    }
+    const bool ok = reply.ok() && evaluator.ParseFromString(reply.body) && evaluator.status().code() == v1::STATUS_CODE_OK;
+    run.reopening = false;
+    if (!ok) {
+      const std::string why = !reply.ok() ? reply.status.message() : evaluator.status().message();
+      spdlog::error("run {}: the evaluator did not open it again: {}", run.id, why);
+      return finish_run(it, false, "evaluator did not open the run again: " + why, "");
+    }
+    for (uint64_t flight : std::exchange(run.awaiting_reopen, {}))
+      if (flights_.count(flight)) evaluate(flight);
     maybe_close(run);
   }
 
   // ---- runs ----------------------------------------------------------------------------
   void maybe_close(Run& run) {
-    if (!run.closing || run.close_sent || run.finished < run.expected || run.finished < run.next_sequence ||
-        !run.queued.empty())
+    if (!run.closing || run.close_sent || run.reopening || run.finished < run.expected || !run.unfinished.empty())
       return;
     run.close_sent = true;
     v1::EvaluatorMessage close;
@@ -437,11 +614,21 @@ class Coordinator::Impl {
     auto it = runs_.find(task.run_id);
     if (it == runs_.end()) return;
     Run& run = it->second;
+    if (evaluator_silent(reply)) {
+      spdlog::warn("run {}: the evaluator did not answer the {} ({}); sending it again", run.id,
+                   task.stage == Stage::kOpenRun ? "open" : "close", reply.status.message());
+      if (task.stage == Stage::kCloseRun) run.close_sent = false;
+      if (task.stage == Stage::kOpenRun) {
+        v1::EvaluatorMessage open;
+        *open.mutable_open_run() = run.options;
+        send(Stage::kOpenRun, 0, kEvaluatorService, open.SerializeAsString(), run.id);
+      }
+      return maybe_close(run);
+    }
     v1::EvaluatorReply evaluator;
-    const bool ok = reply.ok() && evaluator.ParseFromString(reply.body) &&
-                    evaluator.status().code() == v1::STATUS_CODE_OK;
+    const bool parsed = reply.ok() && evaluator.ParseFromString(reply.body);
+    const bool ok = parsed && evaluator.status().code() == v1::STATUS_CODE_OK;
     const std::string why = !reply.ok() ? reply.status.message() : evaluator.status().message();
-    v1::CoordinatorMessage out;
     if (task.stage == Stage::kOpenRun) {
       if (!ok) {
         reject(run.client, "evaluator did not open run " + run.id + ": " + why);
@@ -449,24 +636,46 @@ class Coordinator::Impl {
         return;
       }
       run.open = true;
-      out.mutable_run_accepted()->set_run_id(run.id);
-      out.mutable_run_accepted()->set_window(static_cast<uint32_t>(options_.window));
-      reply_to(run.client, out);
+      accept(run);
       return;
     }
+    if (parsed && evaluator.status().code() == v1::STATUS_CODE_NOT_FOUND) {
+      run.close_sent = false;  // a restarted evaluator: open it again, then close
+      return reopen(run);
+    }
+    finish_run(it, ok, ok ? "" : "evaluator could not write the report: " + why, evaluator.summary_json());
+  }
+
+  void finish_run(std::map<std::string, Run>::iterator it, bool ok, const std::string& why,
+                  const std::string& summary_json) {
+    Run& run = it->second;
+    v1::CoordinatorMessage out;
     auto* finished = out.mutable_run_finished();
     finished->set_run_id(run.id);
     finished->set_episodes(run.finished);
     finished->set_errors(run.errors);
     finished->set_out_dir(run.options.out_dir());
-    finished->set_summary_json(evaluator.summary_json());
+    finished->set_summary_json(summary_json);
     finished->set_stage_requests(run.stage_requests);
     finished->mutable_status()->set_code(ok ? v1::STATUS_CODE_OK : v1::STATUS_CODE_INTERNAL);
-    finished->mutable_status()->set_message(ok ? "" : "evaluator could not write the report: " + why);
+    finished->mutable_status()->set_message(why);
     reply_to(run.client, out);
-    spdlog::info("run {} finished: {} episodes, {} errors, {} stage requests", run.id, run.finished, run.errors,
-                 run.stage_requests);
+    if (ok) run.journal->remove();
+    spdlog::info("run {} finished: {} episodes ({} from its journal), {} errors, {} stage requests", run.id,
+                 run.finished, run.resumed, run.errors, run.stage_requests);
     runs_.erase(it);
+  }
+
+  // One line every status_interval while anything is in flight: what the memory bound is
+  // about (episodes held, requests outstanding).
+  void log_load() {
+    const auto now = std::chrono::steady_clock::now();
+    if (now < next_status_ || (flights_.empty() && runs_.empty())) return;
+    next_status_ = now + options_.status_interval;
+    size_t queued = 0;
+    for (const auto& [id, run] : runs_) queued += run.queued.size();
+    spdlog::info("load: {} runs, {} episodes in flight, {} queued, {} requests outstanding", runs_.size(),
+                 flights_.size(), queued, client_.in_flight());
   }
 
   CoordinatorOptions options_;
@@ -477,6 +686,7 @@ class Coordinator::Impl {
   std::unordered_map<net::RequestId, Task> tasks_;
   uint64_t next_flight_ = 1;
   uint64_t next_request_ = 1;
+  std::chrono::steady_clock::time_point next_status_{};
 };
 
 Coordinator::Coordinator(zmq::context_t& context, CoordinatorOptions options)

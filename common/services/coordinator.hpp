@@ -4,8 +4,21 @@
 // out in batches across the grounding workers, and hands each finished episode to the
 // evaluator. A stage that fails for good (after the client's retries) turns the episode into
 // an error record: every submitted episode ends as a result or an explicit error.
+//
+// Faults: each finished episode goes into the run's journal (run_journal.hpp) before its
+// EpisodeDone is sent, so a coordinator killed and started again resumes a run its client opens
+// again and runs only what the journal does not list; an episode sent twice (by sequence
+// number) runs once. A restarted evaluator (NOT_FOUND) gets the run opened again; an evaluator
+// that does not answer is asked again until it does, since only it writes the record.
+//
+// Memory: at most `window` episodes in flight over all runs, and per run at most `window`
+// unfinished episodes held (queued or in flight; a client that sends more is told so and the
+// rest dropped), plus a bit per finished episode and the text of its error if it failed.
 #include <atomic>
+#include <chrono>
 #include <cstdint>
+#include <filesystem>
+#include <memory>
 #include <string>
 
 #include <zmq.hpp>
@@ -22,6 +35,8 @@ struct CoordinatorOptions {
   std::string broker;  // where the stage services and the evaluator are reached
   int window = 64;     // episodes in flight at once, over all runs
   int grounding_batch_nodes = 8;  // nodes per grounding request
+  std::filesystem::path journal_dir;  // empty: each run's journal in its out_dir
+  std::chrono::milliseconds status_interval{5000};  // a "load:" log line this often while busy
   net::RetryPolicy retry;
   MethodOptions method;
 };

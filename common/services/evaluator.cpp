@@ -2,7 +2,12 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <fstream>
+
+#include "common/core/error.hpp"
 #include "common/eval/report_writer.hpp"
+#include "common/eval/result_json.hpp"
 #include "common/eval/summary.hpp"
 #include "common/net/service_error.hpp"
 #include "common/services/codec.hpp"
@@ -25,7 +30,37 @@ v1::EvaluatorReply error_reply(v1::StatusCode code, const std::string& message) 
   return reply;
 }
 
+// What summarize() reads of a result, without the hypotheses, matrices and episode text that
+// episodes.jsonl has already taken: the close keeps one of these per episode.
+EpisodeResult summary_part(EpisodeResult&& r) {
+  EpisodeResult slim;
+  const int64_t cells = r.grounding_cells_naive(), nodes = r.grounding_nodes();
+  slim.episode.id = std::move(r.episode.id);
+  slim.episode.scan = std::move(r.episode.scan);
+  slim.error = std::move(r.error);
+  slim.usage = std::move(r.usage);
+  slim.usage.grounding_cells_naive = cells;
+  slim.usage.grounding_nodes = nodes;
+  slim.usage.grounding_counted = true;
+  slim.repeat_metrics = std::move(r.repeat_metrics);
+  slim.any_hypothesis_close = r.any_hypothesis_close;
+  slim.reference_on_map = r.reference_on_map;
+  return slim;
+}
+
 }  // namespace
+
+std::string Evaluator::inconsistency(const EpisodeResult& r) const {
+  if (r.chosen.size() != static_cast<size_t>(method_.repeats))
+    return "has " + std::to_string(r.chosen.size()) + " chosen paths for " + std::to_string(method_.repeats) +
+           " repeats";
+  for (int c : r.chosen)
+    if (c < -1 || c >= static_cast<int>(r.hypotheses.size()))
+      return "chooses hypothesis " + std::to_string(c) + " of " + std::to_string(r.hypotheses.size());
+  for (const auto& h : r.hypotheses)
+    if (h.path.empty()) return "has a hypothesis with an empty path";
+  return {};
+}
 
 nlohmann::json Evaluator::report_fields(const Config& config) {
   return {{"map", config.map},
@@ -42,6 +77,8 @@ EpisodeResult Evaluator::evaluate(EpisodeResult result) const {
     const auto scene = world_.scene(result.episode.scan);
     validate_episode(*scene, result.episode);
     if (!result.ok()) return failed_result(result.episode, result.error);
+    if (const std::string problem = inconsistency(result); !problem.empty())
+      return failed_result(result.episode, "the result sent to the evaluator " + problem);
     evaluate_episode(*scene, method_, result);
     return result;
   } catch (const std::exception& e) {
@@ -58,55 +95,107 @@ std::string Evaluator::handle(std::string_view body) {
       if (options.out_dir().empty())
         return error_reply(v1::STATUS_CODE_INVALID_ARGUMENT, "run " + options.run_id() + " has no out_dir")
             .SerializeAsString();
-      Run& run = runs_[options.run_id()];  // idempotent: a retried open keeps the results
+      if (runs_.count(options.run_id())) return ok_reply().SerializeAsString();  // a retried open
+      forget_closed(options.run_id());  // the id is used again: a new run
+      Run run;
       run.out_dir = options.out_dir();
       run.split = options.split();
+      try {
+        run.results = std::make_unique<ResultSpool>(run.out_dir, options.run_id());
+      } catch (const std::exception& e) {
+        return error_reply(v1::STATUS_CODE_INVALID_ARGUMENT, "run " + options.run_id() + ": " + e.what())
+            .SerializeAsString();
+      }
+      if (run.results->resumed())
+        spdlog::info("run {}: resumed from {} ({} results)", options.run_id(), run.results->file().string(),
+                     run.results->size());
+      runs_[options.run_id()] = std::move(run);
       return ok_reply().SerializeAsString();
     }
     case v1::EvaluatorMessage::kResult: {
       auto it = runs_.find(message.run_id());
       if (it == runs_.end())
         return error_reply(v1::STATUS_CODE_NOT_FOUND, "run " + message.run_id() + " is not open").SerializeAsString();
-      EpisodeResult result = evaluate(from_proto(message.result()));
+      const EpisodeResult result = evaluate(from_proto(message.result()));
+      try {
+        it->second.results->append(message.result());
+      } catch (const std::exception& e) {
+        return error_reply(v1::STATUS_CODE_INTERNAL, e.what()).SerializeAsString();
+      }
       auto reply = ok_reply();
       reply.set_episode_error(result.error);
-      it->second.results[message.result().sequence()] = std::move(result);
       return reply.SerializeAsString();
     }
     case v1::EvaluatorMessage::kCloseRun: {
+      if (const auto closed = closed_.find(message.close_run().run_id()); closed != closed_.end()) return closed->second;
       auto it = runs_.find(message.close_run().run_id());
       if (it == runs_.end())
         return error_reply(v1::STATUS_CODE_NOT_FOUND, "run " + message.close_run().run_id() + " is not open")
             .SerializeAsString();
       Run& run = it->second;
-      if (run.results.size() != message.close_run().episodes())
+      if (run.results->size() != message.close_run().episodes())
         return error_reply(v1::STATUS_CODE_INVALID_ARGUMENT,
                            "run " + it->first + " closes with " + std::to_string(message.close_run().episodes()) +
-                               " episodes but " + std::to_string(run.results.size()) + " results arrived")
+                               " episodes but " + std::to_string(run.results->size()) + " results arrived")
             .SerializeAsString();
-      std::vector<EpisodeResult> results;
-      results.reserve(run.results.size());
-      for (auto& [sequence, r] : run.results) results.push_back(std::move(r));
-      const Summary summary = summarize(results, method_.repeats, method_.success_ndtw);
       auto reply = ok_reply();
+      Summary summary;
       try {
-        nlohmann::json fields = report_fields_;
-        if (!run.split.empty()) fields["split"] = run.split;
-        fields["mode"] = "services";
-        fields["run_id"] = it->first;
-        write_report(run.out_dir, results, summary, fields);
+        summary = write_run_report(it->first, run);
+        run.results->remove();
       } catch (const std::exception& e) {
         reply = error_reply(v1::STATUS_CODE_INTERNAL, e.what());
       }
       reply.set_summary_json(summary_to_json(summary).dump());
       reply.set_errors(static_cast<uint64_t>(summary.errors));
       spdlog::info("run {}: {} episodes, {} errors -> {}", it->first, summary.episodes, summary.errors, run.out_dir);
+      std::string answer = reply.SerializeAsString();
+      closed_[it->first] = answer;
+      closed_order_.push_back(it->first);
+      if (closed_order_.size() > 64) forget_closed(closed_order_.front());
       runs_.erase(it);
-      return reply.SerializeAsString();
+      return answer;
     }
     default:
       throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT, "EvaluatorMessage carries nothing");
   }
+}
+
+void Evaluator::forget_closed(const std::string& run_id) {
+  closed_.erase(run_id);
+  closed_order_.erase(std::remove(closed_order_.begin(), closed_order_.end(), run_id), closed_order_.end());
+}
+
+// episodes.jsonl is streamed from the journal, one result in memory at a time, into a temporary
+// file that replaces the old one only when complete; then summary.json and summary.md.
+Summary Evaluator::write_run_report(const std::string& run_id, const Run& run) const {
+  const std::filesystem::path out_dir = run.out_dir;
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw Error("could not create output directory " + out_dir.string() + ": " + ec.message());
+  const auto partial = out_dir / "episodes.jsonl.partial";
+  std::vector<EpisodeResult> summarized;
+  summarized.reserve(run.results->size());
+  {
+    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
+    if (!out) throw Error("could not write " + partial.string() + ": is the output directory writable?");
+    run.results->for_each([&](v1::EpisodeResult&& message) {
+      EpisodeResult result = evaluate(from_proto(message));
+      out << result_to_json(result).dump() << '\n';
+      summarized.push_back(summary_part(std::move(result)));
+    });
+    out.flush();
+    if (!out) throw Error("could not write " + partial.string() + ": disk full?");
+  }
+  std::filesystem::rename(partial, out_dir / "episodes.jsonl", ec);
+  if (ec) throw Error("could not move " + partial.string() + " to episodes.jsonl: " + ec.message());
+  const Summary summary = summarize(summarized, method_.repeats, method_.success_ndtw);
+  nlohmann::json fields = report_fields_;
+  if (!run.split.empty()) fields["split"] = run.split;
+  fields["mode"] = "services";
+  fields["run_id"] = run_id;
+  write_summary_files(out_dir, summary, fields);
+  return summary;
 }
 
 }  // namespace travel::services

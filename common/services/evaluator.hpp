@@ -2,7 +2,12 @@
 // The evaluator service: collects a run's episode results (in any order, each at most once
 // by its sequence number), computes their metrics on the full navigation graph and, when the
 // run closes, writes the same episodes.jsonl, summary.json and summary.md as `travel run`.
+// Each result goes to the run's journal on disk (result_spool.hpp) before it is acknowledged,
+// not into memory: a killed evaluator loses nothing, and a run of any size costs it only an
+// index of its sequence numbers until the close.
+#include <deque>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <string_view>
@@ -11,8 +16,10 @@
 
 #include "common/config/config.hpp"
 #include "common/env/world.hpp"
+#include "common/eval/summary.hpp"
 #include "common/pipeline/episode_result.hpp"
 #include "common/pipeline/stages.hpp"
+#include "common/services/result_spool.hpp"
 
 namespace travel::services {
 
@@ -33,17 +40,27 @@ class Evaluator {
   struct Run {
     std::string out_dir;
     std::string split;
-    std::map<uint64_t, EpisodeResult> results;  // by sequence
+    std::unique_ptr<ResultSpool> results;
   };
 
   // The metrics, or the error record the in-process pipeline would have written.
   EpisodeResult evaluate(EpisodeResult result) const;
+  // Why a result's choices cannot be evaluated (a count or index out of range), or empty.
+  std::string inconsistency(const EpisodeResult& result) const;
+  // Writes the run's episodes.jsonl, summary.json and summary.md from its journal.
+  Summary write_run_report(const std::string& run_id, const Run& run) const;
 
   const World& world_;
   MethodOptions method_;
   nlohmann::json report_fields_;
   std::mutex mutex_;
   std::map<std::string, Run> runs_;
+  void forget_closed(const std::string& run_id);
+
+  // The close replies of the last runs closed: a close sent again (its first answer was lost)
+  // gets the same answer; opening the id again makes it a new run.
+  std::map<std::string, std::string> closed_;
+  std::deque<std::string> closed_order_;
 };
 
 }  // namespace travel::services

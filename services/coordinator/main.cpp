@@ -37,6 +37,7 @@ int main(int argc, char** argv) {
     options.broker = broker.value_or(config.services.broker);
     options.window = config.services.window;
     options.grounding_batch_nodes = config.services.grounding_batch_nodes;
+    options.journal_dir = config.services.journal_dir;
     options.retry.timeout = std::chrono::milliseconds(config.services.request_timeout_ms);
     options.retry.max_attempts = config.services.request_retries;
     options.method = config.method;

@@ -2,7 +2,10 @@
 // server (LLM landmarks, VLM grounding over tiny JPEG panoramas): every episode completes,
 // and the model usage each stage worker measured and sent back in its replies adds up, per
 // episode and in summary.json, to exactly what the in-process run of the same episodes counts
-// (the reply cache is off, so both make every call).
+// (the reply cache is off, so both make every call). With the server in fault mode (HTTP 500s,
+// then requests held past the client's timeout) the calls are retried and every episode
+// finishes as undisturbed; a server that keeps failing past the retry budget turns the
+// episodes into explicit error records.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -68,10 +71,9 @@ void answer_like_a_model(StandInModelServer& server, std::atomic<int>& landmark_
 
 std::filesystem::path write_config(const TempDir& dir, const std::filesystem::path& data_root,
                                    const std::filesystem::path& image_root, const std::string& base_url,
-                                   const std::string& ranking = "alignment") {
-  const std::string server = "base_url: " + base_url +
-                             ", model: stand-in, timeout_s: 10, retries: 1, backoff_initial_ms: 1, backoff_max_ms: 2, "
-                             "cache: none";
+                                   const std::string& ranking = "alignment",
+                                   const std::string& retry = "timeout_s: 10, retries: 1, backoff_initial_ms: 1, backoff_max_ms: 2") {
+  const std::string server = "base_url: " + base_url + ", model: stand-in, " + retry + ", cache: none";
   const std::string yaml =
       "data_root: " + data_root.string() +
       "\nsplit: val_seen\nmap: connectivity\n"
@@ -179,6 +181,79 @@ TEST(ServicesModelBackends, RatingThroughTheServicesEqualsInProcess) {
   ASSERT_FALSE(la.empty());
   ASSERT_EQ(la.size(), lb.size());
   for (size_t i = 0; i < la.size(); ++i) EXPECT_EQ(la[i], lb[i]) << "episodes.jsonl line " << i + 1;
+}
+
+// episodes.jsonl without the model counts, which retries change.
+std::vector<std::string> without_usage(const std::vector<std::string>& lines) {
+  std::vector<std::string> out;
+  for (const auto& line : lines) {
+    auto j = nlohmann::json::parse(line);
+    j.erase("usage");
+    out.push_back(j.dump());
+  }
+  return out;
+}
+
+TEST(ServicesModelBackends, ServerThatErrorsThenHangsIsRetriedAndEveryEpisodeFinishesUnchanged) {
+  using namespace std::chrono_literals;
+  TRAVEL_SKIP_WITHOUT_GLOVE();
+  TempDir dir;
+  const auto world = make_demo_world(dir);
+  write_panoramas(world, dir.path() / "images");
+  StandInModelServer server;
+  std::atomic<int> landmark_requests{0}, grounding_requests{0}, rating_requests{0};
+  answer_like_a_model(server, landmark_requests, grounding_requests, rating_requests);
+  // A retry budget of 8 attempts, up to 300 ms apart, each given 1 s: enough for the faults below.
+  const auto config = write_config(dir, world, dir.path() / "images", server.base_url(), "alignment",
+                                   "timeout_s: 1, retries: 8, backoff_initial_ms: 50, backoff_max_ms: 300");
+  const auto a = run_travel({"run", "--config", config.string(), "--out", dir.file("in-process")},
+                            dir.file("in-process.stderr"));
+  ASSERT_EQ(a.status, 0) << a.output();
+
+  // From the services' first request: 1.2 s of HTTP 500s, then 1.2 s of requests held 1.5 s.
+  server.faults_from_next_request({{.period = 1200ms, .status = 500}, {.period = 1200ms, .hang = 1500ms}});
+  const auto b = run_travel({"run", "--mode", "services", "--config", config.string(), "--out", dir.file("services")},
+                            dir.file("services.stderr"));
+  ASSERT_EQ(b.status, 0) << b.output();
+  EXPECT_NE(b.stdout.find("15 episodes (0 errors)"), std::string::npos) << b.stdout;
+  EXPECT_GT(server.faulted(), 0);
+  const auto sb = read_json(dir.path() / "services" / "summary.json");
+  EXPECT_GT(sb["usage"]["retries"].get<int>(), 0) << sb["usage"].dump(2);
+  EXPECT_EQ(sb["usage"]["failures"].get<int>(), 0) << sb["usage"].dump(2);
+  const auto la = without_usage(read_lines(dir.path() / "in-process" / "episodes.jsonl"));
+  const auto lb = without_usage(read_lines(dir.path() / "services" / "episodes.jsonl"));
+  ASSERT_EQ(la.size(), 15u);
+  ASSERT_EQ(la.size(), lb.size());
+  for (size_t i = 0; i < la.size(); ++i) EXPECT_EQ(la[i], lb[i]) << "episodes.jsonl line " << i + 1;
+}
+
+TEST(ServicesModelBackends, ServerThatKeepsFailingPastTheRetryBudgetLeavesExplicitErrorRecords) {
+  TRAVEL_SKIP_WITHOUT_GLOVE();
+  TempDir dir;
+  const auto world = make_demo_world(dir);
+  write_panoramas(world, dir.path() / "images");
+  StandInModelServer server;
+  std::atomic<int> landmark_requests{0}, grounding_requests{0}, rating_requests{0};
+  answer_like_a_model(server, landmark_requests, grounding_requests, rating_requests);
+  server.fail_for(std::chrono::minutes(10), 503);
+  const auto config = write_config(dir, world, dir.path() / "images", server.base_url());
+  const auto b = run_travel({"run", "--mode", "services", "--config", config.string(), "--out", dir.file("services")},
+                            dir.file("services.stderr"));
+  EXPECT_EQ(b.status, 1) << b.output();
+  EXPECT_NE(b.stdout.find("15 episodes (15 errors)"), std::string::npos) << b.stdout;
+  const auto lines = read_lines(dir.path() / "services" / "episodes.jsonl");
+  ASSERT_EQ(lines.size(), 15u);
+  for (const auto& line : lines) {
+    const auto e = nlohmann::json::parse(line);
+    ASSERT_TRUE(e["error"].is_string()) << line;
+    const std::string error = e["error"];
+    EXPECT_NE(error.find("landmarks service failed"), std::string::npos) << error;
+    EXPECT_NE(error.find("503"), std::string::npos) << error;
+    EXPECT_NE(error.find("after 2 attempts"), std::string::npos) << error;
+  }
+  // Two attempts per episode's landmark call (retries: 1), nothing asked after it failed.
+  EXPECT_EQ(server.faulted(), 30);
+  EXPECT_EQ(grounding_requests.load(), 0);
 }
 
 }  // namespace

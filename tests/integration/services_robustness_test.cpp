@@ -2,6 +2,9 @@
 // ROUTER and, through the broker, to every stage worker and the evaluator are rejected with a
 // logged reason and every process keeps serving; the client's exit status tells an unreachable
 // coordinator (2) from episodes that ended in error (1); the launcher refuses bad arguments.
+// Frame limits: an oversized frame to the coordinator costs its sender the connection, a
+// client over its window is told so, and a result whose sizes do not add up becomes an error
+// record at the evaluator; none of it stops a run.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -11,6 +14,7 @@
 #include <zmq_addon.hpp>
 
 #include "common/net/client.hpp"
+#include "common/net/mdp.hpp"
 #include "tests/support/service_processes.hpp"
 #include "travel/v1/run.pb.h"
 
@@ -77,6 +81,100 @@ TEST(ServicesRobustness, MalformedFramesAreRejectedAndEveryProcessKeepsServing) 
   }
 
   // All of them still serve a whole run, and none was restarted.
+  const auto result = run_travel({"submit", "--coordinator", services.coordinator, "--data", world.string(), "--out",
+                                  dir.file("out"), "--timeout-s", "60"},
+                                 dir.file("submit.stderr"));
+  EXPECT_EQ(result.status, 0) << result.stderr;
+  EXPECT_NE(result.stdout.find("15 episodes (0 errors)"), std::string::npos) << result.stdout;
+  EXPECT_EQ(services.stop(), 0);
+  EXPECT_EQ(read_text_file(services.launcher_log).find("restart #"), std::string::npos);
+}
+
+v1::CoordinatorMessage receive_from(zmq::socket_t& socket) {
+  zmq::pollitem_t item{socket.handle(), 0, ZMQ_POLLIN, 0};
+  if (zmq::poll(&item, 1, std::chrono::seconds(20)) != 1) throw std::runtime_error("the coordinator did not answer");
+  zmq::message_t reply;
+  if (!socket.recv(reply)) throw std::runtime_error("receive failed");
+  v1::CoordinatorMessage answer;
+  if (!answer.ParseFromArray(reply.data(), static_cast<int>(reply.size()))) throw std::runtime_error("no CoordinatorMessage");
+  return answer;
+}
+
+TEST(ServicesRobustness, FramesOverTheLimitsCostTheSenderNotTheRun) {
+  TRAVEL_SKIP_WITHOUT_GLOVE();
+  TempDir dir;
+  const auto world = make_demo_world(dir);
+  auto services = launch_services(dir, write_services_config(dir, {.data_root = world, .window = 2}));
+  zmq::context_t context;
+
+  // A frame one byte over ZMQ_MAXMSGSIZE: ZeroMQ drops that sender's connection.
+  zmq::socket_t big(context, zmq::socket_type::dealer);
+  big.set(zmq::sockopt::linger, 0);
+  big.connect(services.coordinator);
+  std::string oversized(static_cast<size_t>(net::mdp::kDefaultMaxMessageSize) + 1, 'x');
+  ASSERT_TRUE(big.send(zmq::buffer(oversized), zmq::send_flags::none));
+  oversized.clear();
+  oversized.shrink_to_fit();
+
+  // A client that sends more than its window of unfinished episodes is told so, the rest dropped.
+  zmq::socket_t greedy(context, zmq::socket_type::dealer);
+  greedy.set(zmq::sockopt::linger, 0);
+  greedy.connect(services.coordinator);
+  v1::ClientMessage open;
+  open.mutable_open_run()->set_run_id("greedy");
+  open.mutable_open_run()->set_out_dir(dir.file("greedy"));
+  ASSERT_TRUE(greedy.send(zmq::buffer(open.SerializeAsString()), zmq::send_flags::none));
+  ASSERT_TRUE(receive_from(greedy).has_run_accepted());
+  v1::ClientMessage batch;
+  batch.mutable_episodes()->set_run_id("greedy");
+  batch.mutable_episodes()->set_first_sequence(0);
+  for (int i = 0; i < 5; ++i) {
+    auto* e = batch.mutable_episodes()->add_episodes();
+    e->set_id("no-such-" + std::to_string(i));
+    e->set_scan("nowhere");
+  }
+  ASSERT_TRUE(greedy.send(zmq::buffer(batch.SerializeAsString()), zmq::send_flags::none));
+  bool told = false;
+  for (int i = 0; i < 4 && !told; ++i) {
+    const auto answer = receive_from(greedy);
+    told = answer.has_rejected() && answer.rejected().message().find("3 episodes beyond the window of 2") != std::string::npos;
+  }
+  EXPECT_TRUE(told);
+
+  // The evaluator, through the broker: a result whose choices point past its hypotheses, and
+  // one with fewer choices than repeats, become error records saying so.
+  net::Client client(context, net::ClientOptions{.broker_endpoint = services.broker, .retry = {5000ms, 1}});
+  v1::EvaluatorMessage open_run;
+  open_run.mutable_open_run()->set_run_id("rogue");
+  open_run.mutable_open_run()->set_out_dir(dir.file("rogue"));
+  ASSERT_TRUE(client.request("evaluator", open_run.SerializeAsString()).ok());
+  const auto demo = nlohmann::json::parse(read_text_file((world / "r2r" / "R2R_val_seen.json").string()))[0];
+  for (const auto& chosen : std::vector<std::vector<int>>{{7, 7, 7}, {-1}}) {
+    v1::EvaluatorMessage result;
+    result.set_run_id("rogue");
+    auto* r = result.mutable_result();
+    r->set_sequence(chosen.size());
+    r->mutable_episode()->set_id("rogue-" + std::to_string(chosen.size()));
+    r->mutable_episode()->set_scan(demo["scan"].get<std::string>());
+    for (const auto& vp : demo["path"]) r->mutable_episode()->add_reference(vp.get<std::string>());
+    r->mutable_episode()->set_instruction("walk");
+    for (int c : chosen) r->add_chosen(c);
+    const auto answer = client.request("evaluator", result.SerializeAsString());
+    ASSERT_TRUE(answer.ok()) << answer.status.message();
+    v1::EvaluatorReply reply;
+    ASSERT_TRUE(reply.ParseFromString(answer.body));
+    EXPECT_EQ(reply.status().code(), v1::STATUS_CODE_OK) << reply.status().message();
+    EXPECT_NE(reply.episode_error().find(chosen.size() == 3 ? "chooses hypothesis 7 of 0" : "1 chosen paths for 3 repeats"),
+              std::string::npos)
+        << reply.episode_error();
+  }
+  v1::EvaluatorMessage close;
+  close.mutable_close_run()->set_run_id("rogue");
+  close.mutable_close_run()->set_episodes(2);
+  ASSERT_TRUE(client.request("evaluator", close.SerializeAsString()).ok());
+  EXPECT_EQ(read_lines(dir.path() / "rogue" / "episodes.jsonl").size(), 2u);
+
+  // The run afterwards is whole, and nothing was restarted.
   const auto result = run_travel({"submit", "--coordinator", services.coordinator, "--data", world.string(), "--out",
                                   dir.file("out"), "--timeout-s", "60"},
                                  dir.file("submit.stderr"));

@@ -2,7 +2,8 @@
 // A real HTTP server on 127.0.0.1 (an ephemeral port) playing an OpenAI-compatible model
 // server for the model backends' tests: each test installs how it answers
 // /v1/chat/completions and /v1/embeddings, and reads how many requests arrived and how many
-// were in flight at once.
+// were in flight at once. Fault mode: for a while every request is answered with an HTTP error
+// (fail_for) or held before it is answered (hang_for), then the server recovers by itself.
 #include <httplib.h>
 
 #include <atomic>
@@ -47,6 +48,31 @@ class StandInModelServer {
     embeddings_ = std::move(handler);
   }
 
+  // Every request that arrives in the next `period` is answered with `status` instead.
+  void fail_for(std::chrono::milliseconds period, int status = 500) {
+    std::lock_guard lock(mutex_);
+    fault_ = Fault{Fault::kError, std::chrono::steady_clock::now() + period, status, {}};
+  }
+  // Every request that arrives in the next `period` is held for `hang`, then answered as usual
+  // (a client whose timeout is shorter has given up on it by then).
+  void hang_for(std::chrono::milliseconds period, std::chrono::milliseconds hang) {
+    std::lock_guard lock(mutex_);
+    fault_ = Fault{Fault::kHang, std::chrono::steady_clock::now() + period, 0, hang};
+  }
+  // A schedule of faults that starts with the next request to arrive: each phase lasts its
+  // period from the end of the one before, then the server answers normally again.
+  struct FaultPhase {
+    std::chrono::milliseconds period;
+    int status = 500;                      // answer with this, or
+    std::chrono::milliseconds hang{0};     // with hang > 0: hold each request this long instead
+  };
+  void faults_from_next_request(std::vector<FaultPhase> phases) {
+    std::lock_guard lock(mutex_);
+    schedule_ = std::move(phases);
+  }
+  // Requests answered with an error or held by the fault mode.
+  int faulted() const { return faulted_; }
+
   int requests() const { return requests_; }
   int max_in_flight() const { return max_in_flight_; }
   std::vector<nlohmann::json> bodies() const {
@@ -74,21 +100,54 @@ class StandInModelServer {
     }
     ++requests_;
     Handler h;
+    Fault fault;
     {
       std::lock_guard lock(mutex_);
       bodies_.push_back(nlohmann::json::parse(request.body, nullptr, false));
       authorizations_.push_back(request.get_header_value("Authorization"));
       h = handler;
+      auto now = std::chrono::steady_clock::now();
+      if (!schedule_.empty()) {  // armed: the phases start now
+        phases_.clear();
+        for (const auto& p : schedule_) {
+          now += p.period;
+          phases_.push_back(Fault{p.hang.count() > 0 ? Fault::kHang : Fault::kError, now, p.status, p.hang});
+        }
+        schedule_.clear();
+      }
+      now = std::chrono::steady_clock::now();
+      if (now < fault_.until) fault = fault_;
+      for (const auto& p : phases_)
+        if (now < p.until) {
+          fault = p;
+          break;
+        }
     }
-    if (h)
+    if (fault.kind != Fault::kNone) ++faulted_;
+    if (fault.kind == Fault::kHang) std::this_thread::sleep_for(fault.hang);
+    if (fault.kind == Fault::kError) {
+      response.status = fault.status;
+      response.set_content(R"({"error": {"message": "stand-in server in fault mode"}})", "application/json");
+    } else if (h)
       h(request, response);
     else
       response.status = 404;
     --in_flight_;
   }
 
+  struct Fault {
+    enum Kind { kNone, kError, kHang } kind = kNone;
+    std::chrono::steady_clock::time_point until{};
+    int status = 0;
+    std::chrono::milliseconds hang{0};
+  };
+
   httplib::Server server_;
   int port_ = 0;
+  Fault fault_;
+  std::vector<FaultPhase> schedule_;
+  std::vector<Fault> phases_;
+  std::atomic<int> faulted_{0};
   std::thread thread_;
   mutable std::mutex mutex_;
   Handler chat_, embeddings_;

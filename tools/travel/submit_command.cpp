@@ -8,7 +8,9 @@
 #include <zmq.hpp>
 #include <zmq_addon.hpp>
 
+#include <cstring>
 #include <iostream>
+#include <optional>
 #include <set>
 #include <unordered_map>
 
@@ -48,12 +50,31 @@ std::string default_run_id() {
 
 namespace {
 
+using Clock = std::chrono::steady_clock;
+
+// The DEALER socket to the coordinator, and a monitor of its connection: a coordinator that is
+// restarted shows as a disconnect followed by a connect (ZeroMQ reconnects by itself; ZMTP
+// heartbeats notice a peer that vanished without closing the connection).
 class CoordinatorConnection {
  public:
+  struct Event {
+    std::optional<v1::CoordinatorMessage> message;
+    bool reconnected = false;  // connected again after a disconnect
+    Clock::time_point lost_at{};  // with reconnected: when the connection was lost
+  };
+
   CoordinatorConnection(const std::string& endpoint, std::chrono::milliseconds timeout)
-      : endpoint_(endpoint), timeout_(timeout), socket_(context_, zmq::socket_type::dealer) {
+      : endpoint_(endpoint), timeout_(timeout), socket_(context_, zmq::socket_type::dealer),
+        monitor_(context_, zmq::socket_type::pair) {
     socket_.set(zmq::sockopt::linger, 0);
     socket_.set(zmq::sockopt::sndtimeo, static_cast<int>(timeout.count()));
+    socket_.set(zmq::sockopt::maxmsgsize, static_cast<int64_t>(kMaxCoordinatorMessage));
+    socket_.set(zmq::sockopt::heartbeat_ivl, 1000);
+    socket_.set(zmq::sockopt::heartbeat_timeout, 5000);
+    const std::string monitor_endpoint = fmt::format("inproc://travel-submit-monitor-{}", static_cast<void*>(this));
+    if (zmq_socket_monitor(socket_.handle(), monitor_endpoint.c_str(), ZMQ_EVENT_CONNECTED | ZMQ_EVENT_DISCONNECTED) != 0)
+      throw Error(std::string("cannot monitor the connection to the coordinator: ") + zmq_strerror(zmq_errno()));
+    monitor_.connect(monitor_endpoint);
     try {
       socket_.connect(endpoint);
     } catch (const zmq::error_t& e) {
@@ -73,18 +94,24 @@ class CoordinatorConnection {
     if (!sent) throw silent("accepted nothing");
   }
 
-  // The next message; throws when none comes within the timeout.
-  v1::CoordinatorMessage receive() {
-    zmq::pollitem_t item{socket_.handle(), 0, ZMQ_POLLIN, 0};
+  // The next message or reconnection; throws when neither comes within the timeout.
+  Event next() {
+    const auto deadline = Clock::now() + timeout_;
     while (true) {
-      int ready = 0;
+      zmq::pollitem_t items[] = {{socket_.handle(), 0, ZMQ_POLLIN, 0}, {monitor_.handle(), 0, ZMQ_POLLIN, 0}};
+      const auto left = std::chrono::ceil<std::chrono::milliseconds>(deadline - Clock::now());
+      if (left.count() <= 0) throw silent("sent nothing");
       try {
-        ready = zmq::poll(&item, 1, timeout_);
+        zmq::poll(items, 2, left);
       } catch (const zmq::error_t& e) {
         if (e.num() == EINTR) continue;
         throw;
       }
-      if (ready == 0) throw silent("sent nothing");
+      if (items[1].revents & ZMQ_POLLIN) {
+        if (connection_changed()) return Event{std::nullopt, true, disconnected_at_};
+        continue;
+      }
+      if (!(items[0].revents & ZMQ_POLLIN)) continue;
       std::vector<zmq::message_t> frames;
       if (!zmq::recv_multipart(socket_, std::back_inserter(frames), zmq::recv_flags::dontwait)) continue;
       v1::CoordinatorMessage message;
@@ -93,101 +120,222 @@ class CoordinatorConnection {
                      endpoint_, frames.size());
         continue;
       }
-      return message;
+      return Event{std::move(message), false, {}};
     }
   }
 
+  const std::string& endpoint() const { return endpoint_; }
+
  private:
+  // Reads one monitor event; true on a connect that follows a disconnect.
+  bool connection_changed() {
+    std::vector<zmq::message_t> frames;
+    if (!zmq::recv_multipart(monitor_, std::back_inserter(frames), zmq::recv_flags::dontwait) || frames.empty() ||
+        frames[0].size() < sizeof(uint16_t))
+      return false;
+    uint16_t event = 0;
+    std::memcpy(&event, frames[0].data(), sizeof event);
+    if (event == ZMQ_EVENT_DISCONNECTED) {
+      if (!disconnected_) {
+        spdlog::warn("lost the coordinator at {}; waiting for it to come back", endpoint_);
+        disconnected_at_ = Clock::now();
+      }
+      disconnected_ = true;
+      return false;
+    }
+    if (event == ZMQ_EVENT_CONNECTED && disconnected_) {
+      disconnected_ = false;
+      return true;
+    }
+    return false;
+  }
+
   Error silent(const std::string& what) const {
     return Error(fmt::format("the coordinator at {} {} for {} s: is it running (travel-launch prints "
                              "'ready coordinator=ENDPOINT'), and is the endpoint right?",
                              endpoint_, what, std::chrono::duration<double>(timeout_).count()));
   }
 
+  static constexpr int64_t kMaxCoordinatorMessage = 64LL * 1024 * 1024;
+
   std::string endpoint_;
   std::chrono::milliseconds timeout_;
   zmq::context_t context_{1};
   zmq::socket_t socket_;
+  zmq::socket_t monitor_;
+  bool disconnected_ = false;
+  Clock::time_point disconnected_at_{};
 };
 
 [[noreturn]] void rejected(const std::string& endpoint, const v1::Status& status) {
   throw Error("the coordinator at " + endpoint + " rejected the run: " + status.message());
 }
 
+// One run's client side: the episodes go out in order while fewer than `window` are
+// unfinished; each sequence number counts once, whatever the coordinator repeats. After the
+// coordinator comes back from a restart the run is opened again, and the episodes without an
+// EpisodeDone and the close are sent again (the coordinator's journal has the rest).
+class Submission {
+ public:
+  Submission(CoordinatorConnection& connection, const std::vector<Episode>& episodes, const SubmitOptions& options,
+             std::string run_id)
+      : connection_(connection), episodes_(episodes), options_(options), run_id_(std::move(run_id)),
+        done_(episodes.size(), false), sent_at_(episodes.size()), progress_(options.progress_label, episodes.size()) {
+    result_.latency_seconds.reserve(episodes.size());
+  }
+
+  SubmitResult run() {
+    const auto started = Clock::now();
+    open();
+    while (true) {
+      if (accepted_) stream();
+      auto event = connection_.next();
+      if (event.reconnected) {
+        lost_at_ = lost_at_.value_or(event.lost_at);
+        ++result_.reconnects;
+        spdlog::warn("the coordinator at {} is back: opening run {} again", connection_.endpoint(), run_id_);
+        accepted_ = false;
+        open();
+        continue;
+      }
+      const auto& message = *event.message;
+      if (message.has_rejected()) {
+        // While the run is opened again, what the new coordinator got from before is refused.
+        if (!accepted_ && result_.reconnects > 0) {
+          spdlog::info("while reopening: the coordinator refused: {}", message.rejected().message());
+          continue;
+        }
+        rejected(connection_.endpoint(), message.rejected());
+      }
+      if (message.has_run_accepted() && message.run_accepted().run_id() == run_id_) {
+        on_accepted(message.run_accepted());
+      } else if (message.has_episode_done() && message.episode_done().run_id() == run_id_) {
+        on_done(message.episode_done());
+      } else if (message.has_run_finished() && message.run_finished().run_id() == run_id_) {
+        on_finished(message.run_finished());
+        result_.run_seconds = std::chrono::duration<double>(Clock::now() - started).count();
+        return result_;
+      }
+    }
+  }
+
+ private:
+  void open() {
+    v1::ClientMessage open;
+    open.mutable_open_run()->set_run_id(run_id_);
+    open.mutable_open_run()->set_out_dir(options_.out_dir.string());
+    open.mutable_open_run()->set_split(options_.split);
+    connection_.send(open);
+  }
+
+  void on_accepted(const v1::RunAccepted& accepted) {
+    window_ = std::max<uint64_t>(1, accepted.window());
+    const bool again = std::exchange(accepted_once_, true);
+    accepted_ = true;
+    if (!again) {
+      spdlog::debug("run {} accepted by {} (window {})", run_id_, connection_.endpoint(), window_);
+      return;
+    }
+    // Everything sent and not done goes again, in runs of consecutive sequence numbers.
+    uint64_t again_sent = 0;
+    for (size_t first = 0; first < sent_;) {
+      if (done_[first]) {
+        ++first;
+        continue;
+      }
+      size_t end = first;
+      while (end < sent_ && !done_[end] && end - first < options_.batch) ++end;
+      send_batch(first, end, /*first_time=*/false);
+      again_sent += end - first;
+      first = end;
+    }
+    if (close_sent_) send_close();
+    result_.resubmitted += again_sent;
+    const double recovery = lost_at_ ? std::chrono::duration<double>(Clock::now() - *lost_at_).count() : 0.0;
+    result_.recovery_seconds.push_back(recovery);
+    lost_at_.reset();
+    spdlog::warn("run {} resumed: the coordinator had {} episodes finished, {} sent again, {:.2f} s after the "
+                 "connection came back",
+                 run_id_, accepted.finished_before(), again_sent, recovery);
+  }
+
+  void stream() {
+    while (sent_ < episodes_.size() && sent_ - finished_ < window_) {
+      const size_t room = window_ - (sent_ - finished_);
+      const size_t count = std::min({options_.batch, room, episodes_.size() - sent_});
+      send_batch(sent_, sent_ + count, /*first_time=*/true);
+      sent_ += count;
+    }
+    if (sent_ == episodes_.size() && !close_sent_) {
+      send_close();
+      close_sent_ = true;
+    }
+  }
+
+  void send_batch(size_t first, size_t end, bool first_time) {
+    v1::ClientMessage batch;
+    batch.mutable_episodes()->set_run_id(run_id_);
+    batch.mutable_episodes()->set_first_sequence(first);
+    for (size_t i = first; i < end; ++i) *batch.mutable_episodes()->add_episodes() = services::to_proto(episodes_[i]);
+    if (first_time) {
+      const auto now = Clock::now();
+      for (size_t i = first; i < end; ++i) sent_at_[i] = now;
+    }
+    connection_.send(batch);
+  }
+
+  void send_close() {
+    v1::ClientMessage close;
+    close.mutable_close_run()->set_run_id(run_id_);
+    close.mutable_close_run()->set_episodes(episodes_.size());
+    connection_.send(close);
+  }
+
+  void on_done(const v1::EpisodeDone& done) {
+    const uint64_t sequence = done.sequence();
+    if (sequence >= episodes_.size() || sequence >= sent_ || done_[sequence]) return;  // a repeat, or not ours
+    done_[sequence] = true;
+    ++finished_;
+    result_.latency_seconds.push_back(std::chrono::duration<double>(Clock::now() - sent_at_[sequence]).count());
+    if (!done.error().empty()) result_.failed.emplace_back(done.episode_id(), done.error());
+    progress_.update(finished_, result_.failed.size());
+  }
+
+  void on_finished(const v1::RunFinished& run) {
+    progress_.finish();
+    result_.episodes = run.episodes();
+    result_.errors = run.errors();
+    result_.summary_json = run.summary_json();
+    result_.out_dir = run.out_dir();
+    result_.report_written = run.status().code() == v1::STATUS_CODE_OK;
+    result_.report_error = run.status().message();
+    result_.stage_requests = run.stage_requests();
+    if (result_.episodes != episodes_.size())
+      spdlog::warn("the coordinator finished {} episodes of the {} submitted", result_.episodes, episodes_.size());
+  }
+
+  CoordinatorConnection& connection_;
+  const std::vector<Episode>& episodes_;
+  const SubmitOptions& options_;
+  std::string run_id_;
+  std::vector<bool> done_;  // by sequence
+  std::vector<Clock::time_point> sent_at_;
+  Progress progress_;
+  SubmitResult result_;
+  uint64_t window_ = 0;
+  size_t sent_ = 0;
+  size_t finished_ = 0;
+  bool accepted_ = false, accepted_once_ = false, close_sent_ = false;
+  std::optional<Clock::time_point> lost_at_;
+};
+
 }  // namespace
 
 SubmitResult submit_episodes(const std::string& coordinator, const std::vector<Episode>& episodes,
                              const SubmitOptions& options) {
-  using Clock = std::chrono::steady_clock;
-  const auto started = Clock::now();
   CoordinatorConnection connection(coordinator, options.silence_timeout);
   const std::string run_id = options.run_id.empty() ? default_run_id() : options.run_id;
-
-  v1::ClientMessage open;
-  open.mutable_open_run()->set_run_id(run_id);
-  open.mutable_open_run()->set_out_dir(options.out_dir.string());
-  open.mutable_open_run()->set_split(options.split);
-  connection.send(open);
-  uint64_t window = 0;
-  while (window == 0) {
-    const auto message = connection.receive();
-    if (message.has_rejected()) rejected(coordinator, message.rejected());
-    if (message.has_run_accepted() && message.run_accepted().run_id() == run_id)
-      window = std::max<uint64_t>(1, message.run_accepted().window());
-  }
-  spdlog::debug("run {} accepted by {} (window {})", run_id, coordinator, window);
-
-  SubmitResult result;
-  Progress progress(options.progress_label, episodes.size());
-  std::set<std::string> finished;
-  std::unordered_map<std::string, Clock::time_point> sent_at;  // by episode id
-  result.latency_seconds.reserve(episodes.size());
-  size_t sent = 0;
-  bool close_sent = false;
-  while (true) {
-    while (sent < episodes.size() && sent - finished.size() < window) {
-      v1::ClientMessage batch;
-      batch.mutable_episodes()->set_run_id(run_id);
-      const size_t room = window - (sent - finished.size());
-      const size_t count = std::min({options.batch, room, episodes.size() - sent});
-      for (size_t i = 0; i < count; ++i) *batch.mutable_episodes()->add_episodes() = services::to_proto(episodes[sent + i]);
-      const auto now = Clock::now();
-      for (size_t i = 0; i < count; ++i) sent_at.emplace(episodes[sent + i].id, now);
-      connection.send(batch);
-      sent += count;
-    }
-    if (sent == episodes.size() && !close_sent) {
-      v1::ClientMessage close;
-      close.mutable_close_run()->set_run_id(run_id);
-      close.mutable_close_run()->set_episodes(episodes.size());
-      connection.send(close);
-      close_sent = true;
-    }
-    const auto message = connection.receive();
-    if (message.has_rejected()) rejected(coordinator, message.rejected());
-    if (message.has_episode_done() && message.episode_done().run_id() == run_id) {
-      const auto& done = message.episode_done();
-      if (!finished.insert(done.episode_id()).second) continue;  // a duplicate
-      if (const auto at = sent_at.find(done.episode_id()); at != sent_at.end())
-        result.latency_seconds.push_back(std::chrono::duration<double>(Clock::now() - at->second).count());
-      if (!done.error().empty()) result.failed.emplace_back(done.episode_id(), done.error());
-      progress.update(finished.size(), result.failed.size());
-    } else if (message.has_run_finished() && message.run_finished().run_id() == run_id) {
-      const auto& run = message.run_finished();
-      progress.finish();
-      result.episodes = run.episodes();
-      result.errors = run.errors();
-      result.summary_json = run.summary_json();
-      result.out_dir = run.out_dir();
-      result.report_written = run.status().code() == v1::STATUS_CODE_OK;
-      result.report_error = run.status().message();
-      result.stage_requests = run.stage_requests();
-      result.run_seconds = std::chrono::duration<double>(Clock::now() - started).count();
-      if (result.episodes != episodes.size())
-        spdlog::warn("the coordinator finished {} episodes of the {} submitted", result.episodes, episodes.size());
-      return result;
-    }
-  }
+  return Submission(connection, episodes, options, run_id).run();
 }
 
 nlohmann::json submission_timing(const SubmitResult& result, double wall_seconds) {
@@ -241,6 +389,12 @@ int submit_command(const SubmitArguments& args) {
   spdlog::info("{:.1f} episodes/s, latency p50 {:.0f} ms, p99 {:.0f} ms, {:.2f} stage requests per episode",
                timing["episodes_per_second"].get<double>(), timing["latency_ms_p50"].get<double>(),
                timing["latency_ms_p99"].get<double>(), timing["requests_per_episode"]["stage"].get<double>());
+  if (result.reconnects > 0) {
+    double longest = 0;
+    for (double r : result.recovery_seconds) longest = std::max(longest, r);
+    spdlog::info("coordinator restarts survived: {} ({} episodes sent again, longest recovery {:.2f} s)",
+                 result.reconnects, result.resubmitted, longest);
+  }
   return report_submission(result, episodes.size());
 }
 

@@ -2,8 +2,10 @@
 // `travel submit`: the client of the service pipeline. Opens a run at the coordinator, streams
 // the episodes in while fewer than the coordinator's window are unfinished, counts one
 // EpisodeDone per episode (a progress bar on a terminal, plain lines otherwise), closes the run
-// and waits for its RunFinished. Exit status: 0 all episodes ok, 1 some ended in error (or the
-// report could not be written), 2 usage or connection problems.
+// and waits for its RunFinished. A coordinator that is restarted meanwhile is waited for: the run
+// is opened again and what has no EpisodeDone yet is sent again. Exit status: 0 all episodes
+// ok, 1 some ended in error (or the report could not be written), 2 usage or connection problems
+// (a coordinator silent, or gone, for --timeout-s).
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
@@ -57,6 +59,11 @@ struct SubmitResult {
   double run_seconds = 0;
   std::vector<double> latency_seconds;
   uint64_t stage_requests = 0;  // RunFinished.stage_requests
+  // Coordinator restarts survived: reconnections, episodes sent again, and per reconnection the
+  // seconds from losing the connection to the run being accepted again.
+  uint64_t reconnects = 0;
+  uint64_t resubmitted = 0;
+  std::vector<double> recovery_seconds;
 };
 
 // summary.json's timing block for a submission (timing_json over the client's latencies) plus
