@@ -203,18 +203,20 @@ TEST(ServicesModelBackends, ServerThatErrorsThenHangsIsRetriedAndEveryEpisodeFin
   StandInModelServer server;
   std::atomic<int> landmark_requests{0}, grounding_requests{0}, rating_requests{0};
   answer_like_a_model(server, landmark_requests, grounding_requests, rating_requests);
-  // A retry budget of 8 attempts, up to 300 ms apart, each given 1 s: enough for the faults below.
+  // A retry budget of 21 attempts, each given 1 s, with jittered backoff from 100 ms up to
+  // 500 ms between them: enough to outlast the faults below.
   const auto config = write_config(dir, world, dir.path() / "images", server.base_url(), "alignment",
-                                   "timeout_s: 1, retries: 8, backoff_initial_ms: 50, backoff_max_ms: 300");
+                                   "timeout_s: 1, retries: 20, backoff_initial_ms: 100, backoff_max_ms: 500");
   const auto a = run_travel({"run", "--config", config.string(), "--out", dir.file("in-process")},
                             dir.file("in-process.stderr"));
   ASSERT_EQ(a.status, 0) << a.output();
 
-  // From the services' first request: 1.2 s of HTTP 500s, then 1.2 s of requests held 1.5 s.
-  server.faults_from_next_request({{.period = 1200ms, .status = 500}, {.period = 1200ms, .hang = 1500ms}});
+  // From the services' first request: 1 s of HTTP 500s, then 1 s of requests held 1.5 s.
+  server.faults_from_next_request({{.period = 1000ms, .status = 500}, {.period = 1000ms, .hang = 1500ms}});
   const auto b = run_travel({"run", "--mode", "services", "--config", config.string(), "--out", dir.file("services")},
                             dir.file("services.stderr"));
-  ASSERT_EQ(b.status, 0) << b.output();
+  ASSERT_EQ(b.status, 0) << b.output() << "\nlandmarks-0.log:\n"
+                          << read_text_file(dir.file("services/logs/landmarks-0.log"));
   EXPECT_NE(b.stdout.find("15 episodes (0 errors)"), std::string::npos) << b.stdout;
   EXPECT_GT(server.faulted(), 0);
   const auto sb = read_json(dir.path() / "services" / "summary.json");

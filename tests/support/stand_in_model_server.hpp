@@ -24,6 +24,8 @@ class StandInModelServer {
   using Handler = std::function<void(const httplib::Request&, httplib::Response&)>;
 
   StandInModelServer() {
+    // Held requests (hang_for) must not queue the others behind them: a thread each.
+    server_.new_task_queue = [] { return new httplib::ThreadPool(64); };
     server_.Post("/v1/chat/completions", [this](const httplib::Request& q, httplib::Response& r) { serve(chat_, q, r); });
     server_.Post("/v1/embeddings", [this](const httplib::Request& q, httplib::Response& r) { serve(embeddings_, q, r); });
     port_ = server_.bind_to_any_port("127.0.0.1");
