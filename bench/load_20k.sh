@@ -8,9 +8,11 @@
 #   bench/load_20k.sh [BIN_DIR] [OUT_DIR] [DATA_ROOT]
 #
 # Defaults: build/bin, out/load, ../shared/data. EPISODES (20000) are the five paper scans'
-# val-seen episodes replicated with new path ids; CONFIG (configs/paper.yaml) is the config;
-# SLOW_EPISODES (1000) the episodes of the slow phase, where the one grounding worker is
-# throttled to a quarter of its speed (SIGSTOP 300 ms / SIGCONT 100 ms, in a loop).
+# val-seen episodes replicated with new path ids; CONFIG (configs/paper.yaml) is the config of
+# the 20,000; SLOW_EPISODES (500) the episodes of the slow phase, run with SLOW_CONFIG
+# (configs/local.yaml: every node within 7 steps is grounded, so grounding is the heavy stage)
+# and one grounding worker throttled to a tenth of its speed (SIGSTOP 900 ms / SIGCONT 100 ms,
+# in a loop; STOP_S / CONT_S change it). PHASES ("full slow") picks the phases.
 # Every second it samples VmRSS and VmHWM (/proc/PID/status) of the coordinator, the evaluator
 # and the client, and the coordinator journal's length (= episodes finished); the coordinator
 # logs "load: ... in flight, ... queued" every 5 s. Writes OUT/<phase>/samples.csv, the
@@ -21,8 +23,12 @@ out=$(realpath -m "${2:-out/load}")
 data=$(realpath "${3:-../shared/data}")
 config=$(realpath "${CONFIG:-configs/paper.yaml}")
 episodes=${EPISODES:-20000}
-slow_episodes=${SLOW_EPISODES:-1000}
-rm -rf "$out" && mkdir -p "$out"
+slow_episodes=${SLOW_EPISODES:-500}
+slow_config=$(realpath "${SLOW_CONFIG:-configs/local.yaml}")
+stop_s=${STOP_S:-0.9}
+cont_s=${CONT_S:-0.1}
+phases=${PHASES:-full slow}
+mkdir -p "$out"
 launcher_pid=
 throttle_pid=
 cleanup() {
@@ -54,10 +60,11 @@ PY
 pid_of() { grep -o "$2: ready (pid [0-9]*)" "$1" | tail -1 | grep -o '[0-9]*)' | tr -d ')'; }
 kib() { awk -v k="$2" '$1 == k":" {print $2}' "/proc/$1/status" 2>/dev/null || true; }
 
-# One phase: $1 = name, $2 = episodes file, $3 = extra travel-launch args, $4 = throttle (yes/no).
+# One phase: $1 = name, $2 = episodes file, $3 = extra travel-launch args, $4 = throttle (yes/no),
+# $5 = config.
 phase() {
-  local name=$1 file=$2 extra=$3 throttle=$4 dir=$out/$1
-  mkdir -p "$dir"
+  local name=$1 file=$2 extra=$3 throttle=$4 config=$5 dir=$out/$1
+  rm -rf "$dir" && mkdir -p "$dir"
   # shellcheck disable=SC2086
   "$bin/travel-launch" --config "$config" --data "$data" --ipc-dir "$dir/ipc" --log-dir "$dir/logs" $extra \
     >"$dir/launch.stdout" 2>"$dir/launch.log" &
@@ -71,7 +78,7 @@ phase() {
   if [ "$throttle" = yes ]; then
     local worker
     worker=$(pid_of "$dir/launch.log" grounding-0)
-    ( while kill -STOP "$worker" 2>/dev/null; do sleep 0.3; kill -CONT "$worker"; sleep 0.1; done ) &
+    ( while kill -STOP "$worker" 2>/dev/null; do sleep "$stop_s"; kill -CONT "$worker"; sleep "$cont_s"; done ) &
     throttle_pid=$!
   fi
   local started
@@ -99,20 +106,19 @@ phase() {
 
 make_episodes "$episodes" "$out/episodes-$episodes.json"
 make_episodes "$slow_episodes" "$out/episodes-$slow_episodes.json"
-phase full "$out/episodes-$episodes.json" "" no
-phase slow "$out/episodes-$slow_episodes.json" "--workers grounding=1" yes
+for p in $phases; do
+  case $p in
+    full) phase full "$out/episodes-$episodes.json" "" no "$config" ;;
+    slow) phase slow "$out/episodes-$slow_episodes.json" "--workers grounding=1" yes "$slow_config" ;;
+  esac
+done
 
-python3 - "$out" "$config" <<'PY'
+python3 - "$out" $phases <<'PY'
 import csv, json, os, re, sys
-out, config = sys.argv[1], sys.argv[2]
-window = None
-try:
-    import subprocess
-except ImportError:
-    pass
+out, phases = sys.argv[1], sys.argv[2:]
 print("| phase | episodes | wall s | episodes/s | coordinator peak RSS MiB | evaluator peak RSS MiB | client peak RSS MiB | max in flight | max queued | lines in episodes.jsonl |")
 print("|---|---|---|---|---|---|---|---|---|---|")
-for phase in ("full", "slow"):
+for phase in phases:
     d = os.path.join(out, phase)
     rows = list(csv.DictReader(open(os.path.join(d, "samples.csv"))))
     mib = lambda key: max(int(r[key]) for r in rows if r[key]) / 1024
@@ -120,8 +126,8 @@ for phase in ("full", "slow"):
     for line in open(os.path.join(d, "time.txt")):
         if "Maximum resident set size" in line:
             client = int(line.split(":")[1]) / 1024
-    wall = float([l for l in open(os.path.join(d, "time.txt")) if "Elapsed (wall clock)" in l][0].rsplit(" ", 1)[1].split(":")[-1]) + \
-        60 * float(([l for l in open(os.path.join(d, "time.txt")) if "Elapsed (wall clock)" in l][0].rsplit(" ", 1)[1].split(":")[-2]))
+    elapsed = [l for l in open(os.path.join(d, "time.txt")) if "Elapsed (wall clock)" in l][0].rsplit(" ", 1)[1]
+    wall = sum(float(part) * 60 ** i for i, part in enumerate(reversed(elapsed.split(":"))))
     inflight = queued = 0
     for l in open(os.path.join(d, "load.txt")):
         m = re.search(r"(\d+) episodes in flight, (\d+) queued", l)
@@ -131,4 +137,9 @@ for phase in ("full", "slow"):
     n = json.load(open(os.path.join(d, "out", "summary.json")))["episodes"]
     print(f"| {phase} | {n} | {wall:.1f} | {n / wall:.1f} | {mib('coordinator_hwm_kib'):.1f} | {mib('evaluator_hwm_kib'):.1f} | "
           f"{client:.1f} | {inflight} | {queued} | {lines} |")
+for phase in phases:  # the run over time: episodes finished and the coordinator's memory
+    rows = [r for r in csv.DictReader(open(os.path.join(out, phase, "samples.csv"))) if r["finished"]]
+    step = max(1, len(rows) // 12)
+    print(f"\n{phase}: t s / finished / coordinator RSS MiB: " +
+          ", ".join(f"{r['t_s']} / {r['finished']} / {int(r['coordinator_rss_kib']) / 1024:.1f}" for r in rows[::step]))
 PY
