@@ -156,7 +156,7 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
   const YAML::Node services = root["services"];
   reader.check_keys(services, "services", {"broker", "coordinator", "evaluator", "workers", "heartbeat_ms", "liveness",
                                            "request_timeout_ms", "request_retries", "window", "grounding_batch_nodes", "log_dir",
-                                           "security"});
+                                           "security", "journal_dir"});
   auto& s = c.services;
   reader.read(services, "broker", "services", s.broker);
   reader.read(services, "coordinator", "services", s.coordinator);
