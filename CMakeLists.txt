@@ -33,6 +33,14 @@ find_path(WORDNET_INCLUDE_DIR wn.h REQUIRED)
 
 enable_testing()
 
+# libFuzzer harnesses (bench/fuzz/build.sh): clang only, never in CI. Everything is instrumented
+# so that coverage and sanitizers see the decoders inside travel_common.
+option(TRAVEL_FUZZ "Instrument for libFuzzer + ASan/UBSan and build bench/fuzz" OFF)
+if(TRAVEL_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 add_subdirectory(proto)
 add_subdirectory(common)
 add_subdirectory(services)
@@ -41,4 +49,7 @@ add_subdirectory(tools)
 add_subdirectory(tests)
 if(EXISTS ${CMAKE_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
+endif()
+if(TRAVEL_FUZZ)
+  add_subdirectory(bench/fuzz)
 endif()

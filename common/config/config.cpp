@@ -19,6 +19,7 @@ class Reader {
     if (!node) return;
     if (!node.IsMap()) fail(path, "must be a mapping");
     for (const auto& kv : node) {
+      if (!kv.first.IsScalar()) fail(path, "has a key that is not a name (a list or mapping as a key)");
       const std::string key = kv.first.as<std::string>();
       if (!allowed.count(key)) fail(path.empty() ? key : path + "." + key, "is not a known setting");
     }

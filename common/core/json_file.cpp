@@ -11,8 +11,16 @@ nlohmann::json read_json_file(const std::filesystem::path& path) {
   if (!in) throw Error("could not open " + path.string() + ": is the path valid?");
   try {
     return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for a number like 1e400
     throw Error(path.string() + ": malformed JSON (" + e.what() + ")");
+  }
+}
+
+nlohmann::json parse_json_text(std::string_view text, const std::string& source) {
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for a number like 1e400
+    throw Error(source + ": malformed JSON (" + e.what() + ")");
   }
 }
 

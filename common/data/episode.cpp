@@ -7,13 +7,13 @@ namespace travel {
 
 namespace {
 
-std::vector<Episode> load(const std::filesystem::path& file, const std::set<std::string>& scans, bool per_instruction) {
-  const nlohmann::json doc = read_json_file(file);
-  if (!doc.is_array()) throw Error(file.string() + ": expected a JSON array of R2R paths");
+std::vector<Episode> from_json(const nlohmann::json& doc, const std::string& source, const std::set<std::string>& scans,
+                               bool per_instruction) {
+  if (!doc.is_array()) throw Error(source + ": expected a JSON array of R2R paths");
   std::vector<Episode> episodes;
   for (size_t i = 0; i < doc.size(); ++i) {
     const auto& entry = doc[i];
-    std::string where = file.string() + ": entry " + std::to_string(i);
+    std::string where = source + ": entry " + std::to_string(i);
     try {
       Episode base;
       base.scan = entry.at("scan").get<std::string>();
@@ -47,11 +47,21 @@ std::vector<Episode> load(const std::filesystem::path& file, const std::set<std:
 }  // namespace
 
 std::vector<Episode> load_r2r_episodes(const std::filesystem::path& file, const std::set<std::string>& scans) {
-  return load(file, scans, true);
+  return from_json(read_json_file(file), file.string(), scans, true);
 }
 
 std::vector<Episode> load_r2r_paths(const std::filesystem::path& file, const std::set<std::string>& scans) {
-  return load(file, scans, false);
+  return from_json(read_json_file(file), file.string(), scans, false);
+}
+
+std::vector<Episode> parse_r2r_episodes(std::string_view json_text, const std::string& source,
+                                        const std::set<std::string>& scans) {
+  return from_json(parse_json_text(json_text, source), source, scans, true);
+}
+
+std::vector<Episode> parse_r2r_paths(std::string_view json_text, const std::string& source,
+                                     const std::set<std::string>& scans) {
+  return from_json(parse_json_text(json_text, source), source, scans, false);
 }
 
 }  // namespace travel

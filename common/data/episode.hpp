@@ -2,6 +2,7 @@
 #include <filesystem>
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "common/core/types.hpp"
@@ -26,5 +27,11 @@ std::vector<Episode> load_r2r_episodes(const std::filesystem::path& file, const 
 // Ground-truth paths of a file, one per R2R path (not per instruction), for building the
 // paper's train-trajectory maps.
 std::vector<Episode> load_r2r_paths(const std::filesystem::path& file, const std::set<std::string>& scans = {});
+
+// The same from JSON text; `source` stands for the file in error messages.
+std::vector<Episode> parse_r2r_episodes(std::string_view json_text, const std::string& source,
+                                        const std::set<std::string>& scans = {});
+std::vector<Episode> parse_r2r_paths(std::string_view json_text, const std::string& source,
+                                     const std::set<std::string>& scans = {});
 
 }  // namespace travel

@@ -28,9 +28,24 @@ NavGraph::NavGraph(std::string scan, std::vector<ViewpointId> ids, std::vector<E
   compute_distances();
 }
 
+namespace {
+
+NavGraph connectivity_from_json(const nlohmann::json& doc, const std::string& source, const std::string& scan);
+
+}  // namespace
+
 NavGraph NavGraph::from_connectivity(const std::filesystem::path& file, const std::string& scan) {
-  const nlohmann::json doc = read_json_file(file);
-  if (!doc.is_array()) throw Error(file.string() + ": expected a JSON array of viewpoints");
+  return connectivity_from_json(read_json_file(file), file.string(), scan);
+}
+
+NavGraph NavGraph::parse_connectivity(std::string_view json_text, const std::string& source, const std::string& scan) {
+  return connectivity_from_json(parse_json_text(json_text, source), source, scan);
+}
+
+namespace {
+
+NavGraph connectivity_from_json(const nlohmann::json& doc, const std::string& source, const std::string& scan) {
+  if (!doc.is_array()) throw Error(source + ": expected a JSON array of viewpoints");
   const size_t n = doc.size();
   std::vector<char> included(n, 0);
   std::vector<int> new_index(n, -1);
@@ -38,7 +53,7 @@ NavGraph NavGraph::from_connectivity(const std::filesystem::path& file, const st
   std::vector<Eigen::Vector3d> positions;
   for (size_t i = 0; i < n; ++i) {
     const auto& e = doc[i];
-    const std::string where = file.string() + ": entry " + std::to_string(i);
+    const std::string where = source + ": entry " + std::to_string(i);
     try {
       if (!e.at("included").get<bool>()) continue;
       const auto& pose = e.at("pose");
@@ -47,7 +62,9 @@ NavGraph NavGraph::from_connectivity(const std::filesystem::path& file, const st
       new_index[i] = static_cast<int>(ids.size());
       ids.push_back(e.at("image_id").get<std::string>());
       positions.emplace_back(pose[3].get<double>(), pose[7].get<double>(), pose[11].get<double>());
-      if (e.at("unobstructed").size() != n) throw Error(where + ": field 'unobstructed' must have one flag per viewpoint");
+      const auto& flags = e.at("unobstructed");
+      if (!flags.is_array() || flags.size() != n)
+        throw Error(where + ": field 'unobstructed' must be an array of one flag per viewpoint");
     } catch (const nlohmann::json::exception& ex) {
       throw Error(where + ": " + ex.what());
     }
@@ -62,6 +79,8 @@ NavGraph NavGraph::from_connectivity(const std::filesystem::path& file, const st
   }
   return NavGraph(scan, std::move(ids), std::move(positions), edges);
 }
+
+}  // namespace
 
 NavGraph NavGraph::from_trajectories(const NavGraph& full, const std::vector<Path>& trajectories) {
   std::vector<ViewpointId> ids;

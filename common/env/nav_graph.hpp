@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <unordered_map>
 #include <vector>
 
@@ -16,6 +17,8 @@ class NavGraph {
   // Reads `<scan>_connectivity.json`: included viewpoints only, an edge where `unobstructed` is
   // true and both ends are included. Throws travel::Error naming the file and entry at fault.
   static NavGraph from_connectivity(const std::filesystem::path& file, const std::string& scan);
+  // The same from JSON text; `source` stands for the file in error messages.
+  static NavGraph parse_connectivity(std::string_view json_text, const std::string& source, const std::string& scan);
 
   // The paper's map: the nodes are the viewpoints visited by `trajectories` (in first-visit
   // order), the edges the consecutive pairs, with positions and lengths taken from `full`.

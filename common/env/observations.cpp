@@ -48,41 +48,51 @@ std::array<CaptionSector, 8> ObservationStore::parse_captions(const std::string&
   return sectors;
 }
 
+void ObservationStore::add_captions(const nlohmann::json& doc, const std::string& source) {
+  if (!doc.is_object()) throw Error(source + ": expected an object {viewpoint: captions}");
+  for (const auto& [vp, text] : doc.items()) {
+    if (!text.is_string()) throw Error(source + ": viewpoint " + vp + ": captions must be a string");
+    try {
+      auto& node = nodes_[vp];
+      node.captions = parse_captions(text.get<std::string>());
+      node.has_captions = true;
+    } catch (const Error& e) {
+      throw Error(source + ": viewpoint " + vp + ": " + e.what());
+    }
+  }
+}
+
+void ObservationStore::add_objects(const nlohmann::json& doc, const std::string& source) {
+  if (!doc.is_object()) throw Error(source + ": expected an object {viewpoint: [objects]}");
+  for (const auto& [vp, list] : doc.items()) {
+    try {
+      auto& node = nodes_[vp];
+      for (const auto& o : list) {
+        ObjectSighting s;
+        s.id = o.value("id", 0);
+        s.name = o.at("name").get<std::string>();
+        s.views = o.value("views", std::vector<int>{});
+        node.objects.push_back(std::move(s));
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw Error(source + ": viewpoint " + vp + ": " + e.what());
+    }
+  }
+}
+
 ObservationStore ObservationStore::load(const std::filesystem::path& captions_file,
                                         const std::filesystem::path& objects_file) {
   ObservationStore store;
-  if (std::filesystem::exists(captions_file)) {
-    const auto doc = read_json_file(captions_file);
-    if (!doc.is_object()) throw Error(captions_file.string() + ": expected an object {viewpoint: captions}");
-    for (const auto& [vp, text] : doc.items()) {
-      if (!text.is_string()) throw Error(captions_file.string() + ": viewpoint " + vp + ": captions must be a string");
-      try {
-        auto& node = store.nodes_[vp];
-        node.captions = parse_captions(text.get<std::string>());
-        node.has_captions = true;
-      } catch (const Error& e) {
-        throw Error(captions_file.string() + ": viewpoint " + vp + ": " + e.what());
-      }
-    }
-  }
-  if (std::filesystem::exists(objects_file)) {
-    const auto doc = read_json_file(objects_file);
-    if (!doc.is_object()) throw Error(objects_file.string() + ": expected an object {viewpoint: [objects]}");
-    for (const auto& [vp, list] : doc.items()) {
-      try {
-        auto& node = store.nodes_[vp];
-        for (const auto& o : list) {
-          ObjectSighting s;
-          s.id = o.value("id", 0);
-          s.name = o.at("name").get<std::string>();
-          s.views = o.value("views", std::vector<int>{});
-          node.objects.push_back(std::move(s));
-        }
-      } catch (const nlohmann::json::exception& e) {
-        throw Error(objects_file.string() + ": viewpoint " + vp + ": " + e.what());
-      }
-    }
-  }
+  if (std::filesystem::exists(captions_file)) store.add_captions(read_json_file(captions_file), captions_file.string());
+  if (std::filesystem::exists(objects_file)) store.add_objects(read_json_file(objects_file), objects_file.string());
+  return store;
+}
+
+ObservationStore ObservationStore::parse(std::optional<std::string_view> captions_json, const std::string& captions_source,
+                                         std::optional<std::string_view> objects_json, const std::string& objects_source) {
+  ObservationStore store;
+  if (captions_json) store.add_captions(parse_json_text(*captions_json, captions_source), captions_source);
+  if (objects_json) store.add_objects(parse_json_text(*objects_json, objects_source), objects_source);
   return store;
 }
 

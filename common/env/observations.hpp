@@ -3,9 +3,13 @@
 // annotated objects; new kinds (images, embeddings) become new fields of NodeObservation.
 #include <array>
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <unordered_map>
 #include <vector>
+
+#include <nlohmann/json_fwd.hpp>
 
 #include "common/core/types.hpp"
 
@@ -40,6 +44,10 @@ class ObservationStore {
   // empty); a malformed file throws travel::Error naming the file and viewpoint.
   static ObservationStore load(const std::filesystem::path& captions_file,
                                const std::filesystem::path& objects_file);
+  // The same from JSON texts (nullopt: that kind is absent); the sources stand for the files
+  // in error messages.
+  static ObservationStore parse(std::optional<std::string_view> captions_json, const std::string& captions_source,
+                                std::optional<std::string_view> objects_json, const std::string& objects_source);
 
   // nullptr where nothing was observed at the viewpoint.
   const NodeObservation* find(const ViewpointId& id) const;
@@ -51,6 +59,9 @@ class ObservationStore {
   static std::array<CaptionSector, 8> parse_captions(const std::string& text);
 
  private:
+  void add_captions(const nlohmann::json& doc, const std::string& source);
+  void add_objects(const nlohmann::json& doc, const std::string& source);
+
   std::unordered_map<ViewpointId, NodeObservation> nodes_;
 };
 

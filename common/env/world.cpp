@@ -1,5 +1,8 @@
 #include "common/env/world.hpp"
 
+#include <algorithm>
+#include <cctype>
+
 #include "common/core/error.hpp"
 #include "common/data/episode.hpp"
 
@@ -15,7 +18,21 @@ std::string to_string(MapKind kind) {
   return kind == MapKind::kConnectivity ? "connectivity" : "train_trajectories";
 }
 
+namespace {
+
+// Scan names arrive in requests from the network and become file names: only Matterport3D's
+// letters and digits (and the demo world's '_' and '-') may.
+void require_scan_name(const std::string& scan) {
+  const bool ok = !scan.empty() && scan.size() <= 64 && std::all_of(scan.begin(), scan.end(), [](unsigned char c) {
+    return std::isalnum(c) || c == '_' || c == '-';
+  });
+  if (!ok) throw Error("scan name '" + scan.substr(0, 80) + "' is not a scan (1 to 64 letters, digits, '_' or '-')");
+}
+
+}  // namespace
+
 std::shared_ptr<const Scene> World::scene(const std::string& scan) const {
+  require_scan_name(scan);
   std::shared_ptr<Slot> slot;
   {
     std::lock_guard lock(mutex_);
@@ -30,7 +47,12 @@ std::shared_ptr<const Scene> World::scene(const std::string& scan) const {
       slot->error = std::current_exception();
     }
   });
-  if (slot->error) std::rethrow_exception(slot->error);
+  if (slot->error) {
+    // Not kept: a name asked once must not cost memory for good, and a fixed file loads next time.
+    std::lock_guard lock(mutex_);
+    if (auto it = slots_.find(scan); it != slots_.end() && it->second == slot) slots_.erase(it);
+    std::rethrow_exception(slot->error);
+  }
   return slot->scene;
 }
 

@@ -9,9 +9,12 @@ namespace travel {
 std::vector<std::vector<double>> pano2land_table(const GroundingMatrix& a) {
   const size_t rows = a.size();
   const size_t cols = rows ? a[0].size() : 0;
+  // Checked before the table is allocated: a request's matrix of many empty rows after one long
+  // row would otherwise ask for rows x cols cells.
+  for (const auto& row : a)
+    if (row.size() != cols) throw Error("pano2land: grounding matrix rows differ in length");
   std::vector<std::vector<double>> dp(rows + 1, std::vector<double>(cols + 1, 0.0));
   for (size_t i = 1; i <= rows; ++i) {
-    if (a[i - 1].size() != cols) throw Error("pano2land: grounding matrix rows differ in length");
     for (size_t j = 1; j <= cols; ++j) {
       // With a binary A a match always beats skipping, so this is exactly Algorithm 1; the
       // three-way max keeps graded scores sound too.

@@ -10,6 +10,7 @@
 #include "common/model/backoff.hpp"
 #include "common/model/base64.hpp"
 #include "common/model/model_errors.hpp"
+#include "common/model/openai_replies.hpp"
 
 namespace travel::model {
 
@@ -119,35 +120,13 @@ nlohmann::json OpenAiClient::chat_body(const Conversation& conversation) const {
 }
 
 std::string OpenAiClient::chat(const Conversation& conversation) const {
-  const nlohmann::json reply = post("/chat/completions", chat_body(conversation));
-  const auto* choices = reply.contains("choices") ? &reply["choices"] : nullptr;
-  if (!choices || !choices->is_array() || choices->empty() || !(*choices)[0].contains("message"))
-    throw MalformedReply("model server " + options_.base_url + "/chat/completions: reply has no choices[0].message");
-  const nlohmann::json& content = (*choices)[0]["message"].value("content", nlohmann::json());
-  if (content.is_string()) return content.get<std::string>();
-  if (content.is_array()) {  // some servers answer with parts, like the request
-    std::string text;
-    for (const auto& part : content)
-      if (part.is_object() && part.value("type", "") == "text" && part.contains("text") && part["text"].is_string())
-        text += part["text"].get<std::string>();
-    return text;
-  }
-  throw MalformedReply("model server " + options_.base_url + "/chat/completions: choices[0].message.content is not text");
+  return chat_reply_text(post("/chat/completions", chat_body(conversation)), options_.base_url + "/chat/completions");
 }
 
 std::vector<float> OpenAiClient::embed(const std::string& text) const {
   nlohmann::json body{{"model", options_.model}, {"input", nlohmann::json::array({text})}};
   if (!options_.modality.empty()) body["modality"] = options_.modality;
-  const nlohmann::json reply = post("/embeddings", body);
-  try {
-    const auto& embedding = reply.at("data").at(0).at("embedding");
-    std::vector<float> out = embedding.get<std::vector<float>>();
-    if (out.empty()) throw MalformedReply("empty embedding");
-    return out;
-  } catch (const nlohmann::json::exception& e) {
-    throw MalformedReply("model server " + options_.base_url + "/embeddings: reply has no numeric data[0].embedding (" +
-                         e.what() + ")");
-  }
+  return embedding_reply_values(post("/embeddings", body), options_.base_url + "/embeddings");
 }
 
 nlohmann::json OpenAiClient::post(const std::string& endpoint, const nlohmann::json& body) const {
@@ -172,10 +151,12 @@ nlohmann::json OpenAiClient::post(const std::string& endpoint, const nlohmann::j
       last = send_once(url, payload, api_key_, options_.timeout_s);
     }
     if (last.curl == CURLE_OK && last.status >= 200 && last.status < 300) {
-      nlohmann::json reply = nlohmann::json::parse(last.body, nullptr, /*allow_exceptions=*/false);
-      if (reply.is_discarded() || !reply.is_object()) {
+      nlohmann::json reply;
+      try {
+        reply = parse_reply_body(last.body, url);
+      } catch (const MalformedReply&) {
         counters_->add(&CallCounters::failures);
-        throw MalformedReply("model server " + url + ": reply is not a JSON object: " + last.body.substr(0, 200));
+        throw;
       }
       counters_->add(&CallCounters::calls);
       record_usage(reply);

@@ -153,6 +153,7 @@ Alignment rate_hypotheses(const Scene& scene, const PathRater& rater, const Epis
 }
 
 void validate_episode(const Scene& scene, const Episode& episode) {
+  if (episode.reference.empty()) throw Error("episode " + episode.id + " has no reference path (its start)");
   for (const auto& vp : episode.reference)
     if (!scene.full_graph().contains(vp))
       throw Error("episode " + episode.id + ": viewpoint " + vp + " of its path is not in the navigation graph of scan " +

@@ -148,6 +148,11 @@ class Coordinator::Impl {
           reject(client, "episodes for run '" + message.episodes().run_id() + "', which is not open");
           return;
         }
+        for (const auto& e : message.episodes().episodes())
+          if (e.reference().empty()) {  // reference[0] is the start every stage plans from
+            reject(client, "episode '" + e.id() + "' of run '" + message.episodes().run_id() + "' has no reference path");
+            return;
+          }
         for (const auto& e : message.episodes().episodes()) it->second.queued.push_back(from_proto(e));
         return;
       }

@@ -35,6 +35,22 @@ nlohmann::json Evaluator::report_fields(const Config& config) {
           {"ranking", to_string(config.method.ranking)}};
 }
 
+namespace {
+
+// A result comes from the network: one chosen index per repeat, each -1 or a hypothesis, as the
+// summary reads them. Empty when it has that shape, else what is wrong with it.
+std::string shape_problem(const EpisodeResult& r, int repeats) {
+  if (r.chosen.size() != static_cast<size_t>(repeats))
+    return "result has " + std::to_string(r.chosen.size()) + " chosen entries but the run has " +
+           std::to_string(repeats) + " repeats";
+  for (int c : r.chosen)
+    if (c < -1 || c >= static_cast<int>(r.hypotheses.size()))
+      return "result chooses hypothesis " + std::to_string(c) + " of " + std::to_string(r.hypotheses.size());
+  return {};
+}
+
+}  // namespace
+
 EpisodeResult Evaluator::evaluate(EpisodeResult result) const {
   // The checks the in-process pipeline makes before its first stage come first here too, so an
   // episode that fails them reads the same in both modes.
@@ -42,6 +58,8 @@ EpisodeResult Evaluator::evaluate(EpisodeResult result) const {
     const auto scene = world_.scene(result.episode.scan);
     validate_episode(*scene, result.episode);
     if (!result.ok()) return failed_result(result.episode, result.error);
+    if (const std::string problem = shape_problem(result, method_.repeats); !problem.empty())
+      return failed_result(result.episode, "episode " + result.episode.id + ": " + problem);
     evaluate_episode(*scene, method_, result);
     return result;
   } catch (const std::exception& e) {

@@ -10,6 +10,17 @@ namespace travel::services {
 
 namespace {
 
+// A request's tie-break repeats: each costs a chosen index in the reply, so a request may not ask
+// for billions of them.
+constexpr int kMaxRepeats = 1000;
+
+MethodOptions with_repeats(MethodOptions options, int requested, const std::string& message) {
+  if (requested > kMaxRepeats)
+    throw Error(message + ".repeats " + std::to_string(requested) + " is more than " + std::to_string(kMaxRepeats));
+  if (requested > 0) options.repeats = requested;
+  return options;
+}
+
 // Runs the stage and turns the domain's travel::Error into an INVALID_ARGUMENT reply.
 template <typename Request, typename Reply, typename Work>
 net::RequestHandler handler(Work work) {
@@ -72,8 +83,7 @@ net::RequestHandler grounding_handler(const World& world, const Grounder& ground
 net::RequestHandler alignment_handler(MethodOptions defaults) {
   return handler<v1::AlignmentRequest, v1::AlignmentReply>(
       [defaults](const v1::AlignmentRequest& request, v1::AlignmentReply& reply) {
-        MethodOptions options = defaults;
-        if (request.repeats() > 0) options.repeats = request.repeats();
+        MethodOptions options = with_repeats(defaults, request.repeats(), "AlignmentRequest");
         options.seed = request.seed();
         std::vector<GroundingMatrix> matrices;
         for (const auto& m : request.matrices()) matrices.push_back(from_proto(m));
@@ -87,8 +97,7 @@ net::RequestHandler alignment_handler(MethodOptions defaults) {
 net::RequestHandler rating_handler(const World& world, const PathRater& rater, MethodOptions defaults) {
   return handler<v1::RatingRequest, v1::RatingReply>(
       [&world, &rater, defaults](const v1::RatingRequest& request, v1::RatingReply& reply) {
-        MethodOptions options = defaults;
-        if (request.repeats() > 0) options.repeats = request.repeats();
+        MethodOptions options = with_repeats(defaults, request.repeats(), "RatingRequest");
         options.seed = request.seed();
         const auto scene = world.scene(request.scan());
         Episode episode;

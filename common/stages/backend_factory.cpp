@@ -59,6 +59,8 @@ EmbeddedTextOptions text_options(const Config& config, bool retrieval, bool grou
     const bool is_grounding = backend == &config.grounding;
     if (is_grounding ? !grounding : !retrieval) continue;
     for (const auto& kv : backend->options) {
+      if (!kv.first.IsScalar())
+        throw Error(std::string("backends.") + (is_grounding ? "grounding" : "retrieval") + " has a key that is not a name");
       const std::string key = kv.first.as<std::string>();
       const bool known = is_grounding ? (key == "threshold" || key == "graded" || key == "graded_floor")
                                       : (key == "support_weight" || key == "use_captions" || key == "use_objects");

@@ -43,9 +43,10 @@ std::optional<double> VlmPathRater::parse_reply(const std::string& reply) {
     value = (*value)["rating"];
   }
   if (!value->is_number_integer()) return std::nullopt;
-  const int rating = value->get<int>();
+  // Read at full width: get<int>() would wrap 4294967299 around to 3.
+  const int64_t rating = value->is_number_unsigned() && value->get<uint64_t>() > 5 ? 0 : value->get<int64_t>();
   if (rating < 1 || rating > 5) return std::nullopt;
-  return rating;
+  return static_cast<double>(rating);
 }
 
 double VlmPathRater::rate(const Scene& scene, const std::string& instruction, const std::vector<std::string>& landmarks,

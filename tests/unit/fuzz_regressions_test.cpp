@@ -1,0 +1,149 @@
+// Every input the fuzzers (bench/fuzz) found a fault with, kept in tests/fuzz_regressions/<harness>/,
+// goes through the same decoder again: it must succeed or fail with the documented exception
+// whose message says what is wrong; never crash, hang or throw anything else.
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+#include "common/config/config.hpp"
+#include "common/core/error.hpp"
+#include "common/data/episode.hpp"
+#include "common/env/nav_graph.hpp"
+#include "common/env/observations.hpp"
+#include "common/model/json_reply.hpp"
+#include "common/model/model_errors.hpp"
+#include "common/model/openai_replies.hpp"
+#include "common/net/service_error.hpp"
+#include "common/services/evaluator.hpp"
+#include "common/services/stage_handlers.hpp"
+#include "common/stages/backend_factory.hpp"
+#include "common/stages/llm_landmark_extractor.hpp"
+#include "common/stages/vlm_grounder.hpp"
+#include "common/stages/vlm_path_rater.hpp"
+#include "travel/v1/run.pb.h"
+
+namespace travel {
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kRegressions = fs::path(TRAVEL_SOURCE_DIR) / "tests" / "fuzz_regressions";
+
+std::string read_bytes(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return buffer.str();
+}
+
+std::vector<fs::path> inputs_of(const std::string& harness) {
+  std::vector<fs::path> files;
+  if (fs::is_directory(kRegressions / harness))
+    for (const auto& entry : fs::directory_iterator(kRegressions / harness))
+      if (entry.is_regular_file()) files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// Runs `decode` on every kept input of `harness`; an exception of type Expected is a clean
+// error when its message is not empty; anything else fails the test naming the input.
+template <typename Expected>
+void expect_clean(const std::string& harness, const std::function<void(const std::string&)>& decode) {
+  const auto files = inputs_of(harness);
+  ASSERT_FALSE(files.empty()) << "no inputs in " << (kRegressions / harness);
+  for (const auto& file : files) {
+    SCOPED_TRACE(file.string());
+    try {
+      decode(read_bytes(file));
+    } catch (const Expected& e) {
+      EXPECT_STRNE(e.what(), "") << "an error without a message";
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "escaped as the wrong exception: " << e.what();
+    }
+  }
+}
+
+}  // namespace
+
+TEST(FuzzRegressions, EpisodeJson) {
+  expect_clean<Error>("episode_json", [](const std::string& text) {
+    (void)parse_r2r_episodes(text, "<regression>");
+    (void)parse_r2r_paths(text, "<regression>");
+  });
+}
+
+TEST(FuzzRegressions, ConnectivityJson) {
+  expect_clean<Error>("connectivity_json",
+                      [](const std::string& text) { (void)NavGraph::parse_connectivity(text, "<regression>", "s"); });
+}
+
+TEST(FuzzRegressions, ConfigYaml) {
+  expect_clean<Error>("config_yaml", [](const std::string& text) { (void)parse_config(text, "<regression>.yaml"); });
+}
+
+TEST(FuzzRegressions, ModelReplies) {
+  expect_clean<model::MalformedReply>("model_replies", [](const std::string& body) {
+    // As bare chat content: the backends' parsers answer nullopt, never throw.
+    (void)LlmLandmarkExtractor::parse_reply(body);
+    (void)VlmGrounder::parse_reply(body, 3);
+    if (const auto rating = VlmPathRater::parse_reply(body)) {
+      auto value = *model::parse_json_reply(body);
+      if (value.is_object()) value = value["rating"];
+      EXPECT_EQ(value, static_cast<int>(*rating)) << "a rating that is not the integer the model wrote";
+    }
+    // As the HTTP body of a chat or embeddings answer.
+    const auto reply = model::parse_reply_body(body, "http://regression/v1");
+    try {
+      (void)model::embedding_reply_values(reply, "http://regression/v1/embeddings");
+    } catch (const model::MalformedReply&) {
+    }
+    (void)model::chat_reply_text(reply, "http://regression/v1/chat/completions");
+  });
+}
+
+// The stage handlers and the evaluator on the demo world, as fuzz_service_requests drives them:
+// the first byte picks landmarks, retrieval, paths, grounding, alignment or the evaluator.
+TEST(FuzzRegressions, ServiceRequests) {
+  const fs::path demo = fs::path(TRAVEL_SOURCE_DIR) / "data" / "demo";
+  if (!fs::exists(demo)) GTEST_SKIP() << "no demo world at " << demo << " (python3 tools/demo_world/make_demo_world.py data/demo)";
+  Config config = load_config(fs::path(TRAVEL_SOURCE_DIR) / "configs" / "local.yaml");
+  config.data_root = demo;
+  const World world(DataRoot(demo), MapKind::kConnectivity);
+  const BackendSet backends = make_backends(config, {.landmarks = true, .retrieval = true, .grounding = true, .rating = false});
+  MethodOptions method = config.method;
+  prepare_method(method, world.data_root());
+  const std::vector<net::RequestHandler> handlers = {
+      services::landmarks_handler(*backends.landmarks), services::retrieval_handler(world, *backends.retriever),
+      services::paths_handler(world, method), services::grounding_handler(world, *backends.grounder),
+      services::alignment_handler(method)};
+  const fs::path reports = fs::temp_directory_path() / ("travel-fuzz-regressions-" + std::to_string(::getpid()));
+  expect_clean<net::ServiceError>("service_requests", [&](const std::string& input) {
+    ASSERT_FALSE(input.empty());
+    const std::string_view body = std::string_view(input).substr(1);
+    const size_t pick = static_cast<uint8_t>(input[0]) % (handlers.size() + 1);
+    if (pick < handlers.size()) {
+      (void)handlers[pick](body);
+      return;
+    }
+    services::Evaluator evaluator(world, method);
+    while (body.size() >= 2) {  // 2-byte little-endian length, then one EvaluatorMessage
+      const size_t length = std::min<size_t>(static_cast<uint8_t>(body[0]) | static_cast<uint8_t>(body[1]) << 8, body.size() - 2);
+      v1::EvaluatorMessage message;
+      ASSERT_TRUE(message.ParseFromArray(body.data() + 2, static_cast<int>(length)));
+      if (message.has_open_run()) message.mutable_open_run()->set_out_dir(reports.string());
+      v1::EvaluatorReply reply;
+      ASSERT_TRUE(reply.ParseFromString(evaluator.handle(message.SerializeAsString())));
+      if (message.has_result()) EXPECT_FALSE(reply.episode_error().empty()) << "a malformed result was evaluated";
+      body.remove_prefix(2 + length);
+    }
+  });
+  fs::remove_all(reports);
+}
+
+}  // namespace travel
