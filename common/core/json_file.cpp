@@ -1,6 +1,7 @@
 #include "common/core/json_file.hpp"
 
 #include <fstream>
+#include <limits>
 
 #include "common/core/error.hpp"
 
@@ -22,6 +23,17 @@ nlohmann::json parse_json_text(std::string_view text, const std::string& source)
   } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for a number like 1e400
     throw Error(source + ": malformed JSON (" + e.what() + ")");
   }
+}
+
+int json_int(const nlohmann::json& value, const std::string& what) {
+  if (value.is_number_integer()) {
+    if (value.is_number_unsigned()) {
+      if (value.get<uint64_t>() <= static_cast<uint64_t>(std::numeric_limits<int>::max())) return value.get<int>();
+    } else if (const auto v = value.get<int64_t>(); v >= std::numeric_limits<int>::min() && v <= std::numeric_limits<int>::max()) {
+      return static_cast<int>(v);
+    }
+  }
+  throw Error(what + " must be an integer of at most 10 digits, not " + value.dump().substr(0, 40));
 }
 
 }  // namespace travel

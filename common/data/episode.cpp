@@ -18,7 +18,7 @@ std::vector<Episode> from_json(const nlohmann::json& doc, const std::string& sou
       Episode base;
       base.scan = entry.at("scan").get<std::string>();
       if (!scans.empty() && !scans.count(base.scan)) continue;
-      base.path_id = entry.at("path_id").get<int>();
+      base.path_id = json_int(entry.at("path_id"), where + ": field 'path_id'");
       where += " (path_id " + std::to_string(base.path_id) + ")";
       base.heading = entry.value("heading", 0.0);
       base.reference = entry.at("path").get<Path>();

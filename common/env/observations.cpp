@@ -69,9 +69,11 @@ void ObservationStore::add_objects(const nlohmann::json& doc, const std::string&
       auto& node = nodes_[vp];
       for (const auto& o : list) {
         ObjectSighting s;
-        s.id = o.value("id", 0);
+        const std::string where = source + ": viewpoint " + vp + ": object";
+        if (o.contains("id")) s.id = json_int(o["id"], where + " field 'id'");
         s.name = o.at("name").get<std::string>();
-        s.views = o.value("views", std::vector<int>{});
+        if (o.contains("views"))
+          for (const auto& view : o["views"]) s.views.push_back(json_int(view, where + " " + s.name + ": field 'views'"));
         node.objects.push_back(std::move(s));
       }
     } catch (const nlohmann::json::exception& e) {

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -76,6 +77,23 @@ TEST(FuzzRegressions, EpisodeJson) {
     (void)parse_r2r_episodes(text, "<regression>");
     (void)parse_r2r_paths(text, "<regression>");
   });
+  // Not wrapped around to path 3.
+  EXPECT_THROW(parse_r2r_episodes(read_bytes(kRegressions / "episode_json" / "path-id-wraps-to-3.json"), "<regression>"), Error);
+}
+
+TEST(FuzzRegressions, ObservationsJson) {
+  // As fuzz_observations_json splits its input: captions JSON, NUL, objects JSON.
+  expect_clean<Error>("observations_json", [](const std::string& input) {
+    const auto nul = input.find('\0');
+    std::optional<std::string_view> captions = std::string_view(input), objects;
+    if (nul != std::string::npos) {
+      captions = std::string_view(input).substr(0, nul);
+      objects = std::string_view(input).substr(nul + 1);
+      if (captions->empty()) captions.reset();
+    }
+    (void)ObservationStore::parse(captions, "<captions>", objects, "<objects>");
+  });
+  EXPECT_THROW(ObservationStore::parse(std::nullopt, "", R"({"v":[{"name":"bed","views":[4294967313]}]})", "<objects>"), Error);
 }
 
 TEST(FuzzRegressions, ConnectivityJson) {
