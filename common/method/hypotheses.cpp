@@ -4,6 +4,8 @@
 #include <numbers>
 #include <unordered_map>
 
+#include "common/core/error.hpp"
+
 namespace travel {
 
 namespace {
@@ -63,6 +65,9 @@ void describe_geometry(const NavGraph& map, double heading, Hypothesis& h) {
   if (h.path.size() < 2) return;
   const Eigen::Vector3d step = map.position(map.require_index(h.path[1])) - start;
   double turn = std::atan2(step.x(), step.y()) - heading;
+  if (!std::isfinite(turn)) throw Error("start heading " + std::to_string(heading) + " is not a finite angle");
+  // A heading of many turns (from a request or a file) would take the loops below billions of steps.
+  if (std::abs(turn) > 4 * std::numbers::pi) turn = std::remainder(turn, 2 * std::numbers::pi);
   while (turn > std::numbers::pi) turn -= 2 * std::numbers::pi;
   while (turn <= -std::numbers::pi) turn += 2 * std::numbers::pi;
   h.first_turn_deg = turn * 180.0 / std::numbers::pi;

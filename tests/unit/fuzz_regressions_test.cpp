@@ -143,7 +143,7 @@ TEST(FuzzRegressions, ServiceRequests) {
   const fs::path reports = fs::temp_directory_path() / ("travel-fuzz-regressions-" + std::to_string(::getpid()));
   expect_clean<net::ServiceError>("service_requests", [&](const std::string& input) {
     ASSERT_FALSE(input.empty());
-    const std::string_view body = std::string_view(input).substr(1);
+    std::string_view body = std::string_view(input).substr(1);
     const size_t pick = static_cast<uint8_t>(input[0]) % (handlers.size() + 1);
     if (pick < handlers.size()) {
       (void)handlers[pick](body);
@@ -157,7 +157,9 @@ TEST(FuzzRegressions, ServiceRequests) {
       if (message.has_open_run()) message.mutable_open_run()->set_out_dir(reports.string());
       v1::EvaluatorReply reply;
       ASSERT_TRUE(reply.ParseFromString(evaluator.handle(message.SerializeAsString())));
-      if (message.has_result()) EXPECT_FALSE(reply.episode_error().empty()) << "a malformed result was evaluated";
+      if (message.has_result()) {
+        EXPECT_FALSE(reply.episode_error().empty()) << "a malformed result was evaluated";
+      }
       body.remove_prefix(2 + length);
     }
   });
