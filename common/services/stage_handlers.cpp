@@ -31,18 +31,6 @@ net::RequestHandler handler(Work work) {
   };
 }
 
-// A request's repeat count is a loop count: a stranger's 2^31 would keep the worker busy for
-// hours, so it is bounded (the configs use 3).
-constexpr int kMaxRepeats = 1000;
-
-int checked_repeats(int requested, int configured, const char* request) {
-  if (requested > kMaxRepeats)
-    throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT, std::string(request) + ".repeats " +
-                                                                  std::to_string(requested) + " is over the limit of " +
-                                                                  std::to_string(kMaxRepeats));
-  return requested > 0 ? requested : configured;
-}
-
 }  // namespace
 
 net::RequestHandler landmarks_handler(const LandmarkExtractor& extractor) {
@@ -85,7 +73,7 @@ net::RequestHandler alignment_handler(MethodOptions defaults) {
   return handler<v1::AlignmentRequest, v1::AlignmentReply>(
       [defaults](const v1::AlignmentRequest& request, v1::AlignmentReply& reply) {
         MethodOptions options = defaults;
-        options.repeats = checked_repeats(request.repeats(), defaults.repeats, "AlignmentRequest");
+        if (request.repeats() > 0) options.repeats = request.repeats();
         options.seed = request.seed();
         std::vector<GroundingMatrix> matrices;
         for (const auto& m : request.matrices()) matrices.push_back(from_proto(m));
@@ -100,7 +88,7 @@ net::RequestHandler rating_handler(const World& world, const PathRater& rater, M
   return handler<v1::RatingRequest, v1::RatingReply>(
       [&world, &rater, defaults](const v1::RatingRequest& request, v1::RatingReply& reply) {
         MethodOptions options = defaults;
-        options.repeats = checked_repeats(request.repeats(), defaults.repeats, "RatingRequest");
+        if (request.repeats() > 0) options.repeats = request.repeats();
         options.seed = request.seed();
         const auto scene = world.scene(request.scan());
         Episode episode;

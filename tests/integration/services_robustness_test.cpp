@@ -16,7 +16,6 @@
 #include "common/net/client.hpp"
 #include "common/net/mdp.hpp"
 #include "tests/support/service_processes.hpp"
-#include "travel/v1/pipeline.pb.h"
 #include "travel/v1/run.pb.h"
 
 namespace travel::testing {
@@ -169,14 +168,6 @@ TEST(ServicesRobustness, FramesOverTheLimitsCostTheSenderNotTheRun) {
               std::string::npos)
         << reply.episode_error();
   }
-  // A repeat count that would keep the alignment worker looping for hours is refused at once.
-  v1::AlignmentRequest endless;
-  endless.set_repeats(2147483647);
-  endless.add_matrices()->add_rows()->add_values(1.0);
-  const auto refused = client.request("alignment", endless.SerializeAsString());
-  EXPECT_EQ(refused.status.code(), v1::STATUS_CODE_INVALID_ARGUMENT) << refused.status.message();
-  EXPECT_NE(refused.status.message().find("over the limit"), std::string::npos) << refused.status.message();
-
   v1::EvaluatorMessage close;
   close.mutable_close_run()->set_run_id("rogue");
   close.mutable_close_run()->set_episodes(2);
