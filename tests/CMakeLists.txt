@@ -40,3 +40,5 @@ foreach(script demo_end_to_end paper_scans bad_input report_chromium)
   add_test(NAME cli.${script} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script}.sh $<TARGET_FILE:travel> ${CMAKE_SOURCE_DIR})
   set_tests_properties(cli.${script} PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 300)
 endforeach()
+# Headless Chromium is a dozen processes: alone, it does not starve the timing-sensitive tests.
+set_tests_properties(cli.report_chromium PROPERTIES RUN_SERIAL TRUE)

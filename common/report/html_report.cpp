@@ -48,7 +48,7 @@ tr.total td{font-weight:bold;background:#fafafa}
 .controls{margin:8px 0 12px}.controls label{margin-right:14px}
 table.grounding td,table.grounding th{padding:1px 4px;font-size:.8em;border-color:#eee}
 .lm{display:inline-block;background:#f1e6f0;border-radius:3px;padding:0 4px;margin:1px}
-.goals{font-size:.8em;color:#444}.error{color:#8e44ad}.note{color:#666;font-size:.85em}
+.goals{font-size:.8em;color:#444;white-space:nowrap}.error{color:#8e44ad}.note{color:#666;font-size:.85em}
 img.plot{width:420px;max-width:420px;border:1px solid #ddd}
 )CSS";
 
@@ -185,7 +185,10 @@ std::string episode_row(const EpisodeRecord& e, const HtmlReportInput& input, in
     landmarks += "<span class=\"lm\">L" + std::to_string(l + 1) + " " + html_escape(e.landmarks[l]) + "</span> ";
   std::string goals = "<div class=\"goals\">retrieved:";
   for (size_t g = 0; g < e.goals.size() && g < 5; ++g)
-    goals += "<br>" + html_escape(e.goals[g].first) + " " + fmt("%.3f", e.goals[g].second);
+    // Matterport viewpoint ids are 32 hex digits: the first 8 shown, the whole id on hover.
+    goals += "<br><span title=\"" + html_escape(e.goals[g].first) + "\">" +
+             html_escape(e.goals[g].first.size() > 12 ? e.goals[g].first.substr(0, 8) + "\u2026" : e.goals[g].first) +
+             "</span> " + fmt("%.3f", e.goals[g].second);
   if (e.goals.size() > 5) goals += "<br>&hellip; " + std::to_string(e.goals.size() - 5) + " more";
   h += cell((landmarks.empty() ? "<span class=\"note\">none</span>" : landmarks) + goals + "</div>");
   h += cell(grounding_table(e));
