@@ -47,3 +47,5 @@ set_tests_properties(cli.multi_host PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TI
 # deploy/ (systemd units, Kubernetes manifests): checked by parsing, no cluster or container engine.
 add_test(NAME deploy.manifests COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy/check_deploy.py ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(deploy.manifests PROPERTIES LABELS cli TIMEOUT 120)
+# Headless Chromium is a dozen processes: alone, it does not starve the timing-sensitive tests.
+set_tests_properties(cli.report_chromium PROPERTIES RUN_SERIAL TRUE)
