@@ -22,6 +22,8 @@ spec:
           args:
             - --config
             - /etc/travel/config.yaml
+            - --data
+            - /data
             - --bind
             - tcp://0.0.0.0:5556
             - --secret-key
@@ -33,11 +35,14 @@ spec:
           volumeMounts:
             - {name: config, mountPath: /etc/travel/config.yaml, subPath: config.yaml, readOnly: true}
             - {name: keys, mountPath: /etc/travel/keys, readOnly: true}
+            - {name: data, mountPath: /data, readOnly: true}   # the train split's length prior
       volumes:
         - name: config
           configMap: {name: travel-config}
         - name: keys
           secret: {secretName: travel-server-keys, defaultMode: 0440}
+        - name: data
+          persistentVolumeClaim: {claimName: travel-data, readOnly: true}
 ---
 # `travel submit --coordinator tcp://travel-coordinator.travel.svc.cluster.local:5556` (or a port-forward).
 apiVersion: v1

@@ -124,8 +124,9 @@ int launch(const Arguments& args) {
 
   std::vector<std::string> common{"--config", config_file.string()};
   if (args.log_level) common.insert(common.end(), {"--log-level", *args.log_level});
-  std::vector<std::string> world_args;  // for the processes that load the world
-  if (args.data) world_args.insert(world_args.end(), {"--data", fs::absolute(*args.data).string()});
+  std::vector<std::string> data_args;  // the coordinator reads the train split's length prior
+  if (args.data) data_args = {"--data", fs::absolute(*args.data).string()};
+  std::vector<std::string> world_args = data_args;  // for the processes that load the world
   if (args.map) world_args.insert(world_args.end(), {"--map", *args.map});
   auto join = [](std::vector<std::string> a, const std::vector<std::string>& b) {
     a.insert(a.end(), b.begin(), b.end());
@@ -210,12 +211,12 @@ int launch(const Arguments& args) {
                         .stop_order = 1});
   const auto coordinator = supervisor.start({.name = "coordinator",
                                              .executable = exe("travel-coordinator"),
-                                             .args = join(join(common, via_broker), {"--bind", coordinator_endpoint}),
+                                             .args = join(join(join(common, via_broker), data_args), {"--bind", coordinator_endpoint}),
                                              .ready_prefix = "listening ",
                                              .stop_order = 0});
   if (!wait_until([&] { return supervisor.all_ready(); }, "the services")) return shut_down(1);
   const std::string coordinator_bound = supervisor.ready_text(coordinator);
-  supervisor.set_restart_args(coordinator, join(join(common, via_broker), {"--bind", coordinator_bound}));
+  supervisor.set_restart_args(coordinator, join(join(join(common, via_broker), data_args), {"--bind", coordinator_bound}));
 
   spdlog::info("ready: {} processes, broker {}, coordinator {}, logs in {}", supervisor.size(), broker_bound,
                coordinator_bound, log_dir.string());

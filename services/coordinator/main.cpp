@@ -16,7 +16,7 @@
 
 int main(int argc, char** argv) {
   std::filesystem::path config_file = "configs/local.yaml";
-  std::optional<std::string> bind, broker;
+  std::optional<std::string> bind, broker, data;
   std::string log_level = "info";
   travel::services::SecurityFlags security;
   const travel::services::SecurityRole role{.binds = true, .connects = true};
@@ -24,6 +24,7 @@ int main(int argc, char** argv) {
   app.add_option("--config", config_file, travel::option_text::kConfig)->capture_default_str();
   app.add_option("--bind", bind, "endpoint clients connect to (default: the config's services.coordinator)");
   app.add_option("--broker", broker, travel::option_text::kBroker);
+  app.add_option("--data", data, travel::option_text::kData);
   app.add_option("--log-level", log_level, travel::option_text::kLogLevel)->capture_default_str();
   travel::services::add_security_flags(app, security, role);
   CLI11_PARSE(app, argc, argv);
@@ -47,7 +48,7 @@ int main(int argc, char** argv) {
     options.retry.max_attempts = config.services.request_retries;
     options.method = config.method;
     // Lazy grounding bounds the combined score, which needs the length prior.
-    if (options.method.lazy_grounding) travel::prepare_method(options.method, travel::DataRoot(config.data_root));
+    if (options.method.lazy_grounding) travel::prepare_method(options.method, travel::DataRoot(data.value_or(config.data_root.string())));
     options.security = travel::services::resolve_security(config.services.security, security, role);
     zmq::context_t context;
     travel::services::Coordinator coordinator(context, options);

@@ -132,6 +132,7 @@ TEST(ServicesRobustness, FramesOverTheLimitsCostTheSenderNotTheRun) {
     auto* e = batch.mutable_episodes()->add_episodes();
     e->set_id("no-such-" + std::to_string(i));
     e->set_scan("nowhere");
+    e->add_reference("nowhere-start");  // an episode without one is refused before the window is counted
   }
   ASSERT_TRUE(greedy.send(zmq::buffer(batch.SerializeAsString()), zmq::send_flags::none));
   bool told = false;
@@ -140,6 +141,19 @@ TEST(ServicesRobustness, FramesOverTheLimitsCostTheSenderNotTheRun) {
     told = answer.has_rejected() && answer.rejected().message().find("3 episodes beyond the window of 2") != std::string::npos;
   }
   EXPECT_TRUE(told);
+
+  // An episode without a reference path (reference[0] is the start) is refused, naming it.
+  v1::ClientMessage pathless;
+  pathless.mutable_episodes()->set_run_id("greedy");
+  pathless.mutable_episodes()->set_first_sequence(100);
+  pathless.mutable_episodes()->add_episodes()->set_id("pathless-0");
+  ASSERT_TRUE(greedy.send(zmq::buffer(pathless.SerializeAsString()), zmq::send_flags::none));
+  bool refused = false;
+  for (int i = 0; i < 4 && !refused; ++i) {
+    const auto answer = receive_from(greedy);
+    refused = answer.has_rejected() && answer.rejected().message().find("episode 'pathless-0' of run 'greedy' has no reference path") != std::string::npos;
+  }
+  EXPECT_TRUE(refused);
 
   // The evaluator, through the broker: a result whose choices point past its hypotheses, and
   // one with fewer choices than repeats, become error records saying so.
