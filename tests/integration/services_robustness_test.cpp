@@ -135,12 +135,15 @@ TEST(ServicesRobustness, FramesOverTheLimitsCostTheSenderNotTheRun) {
     e->add_reference("nowhere-start");  // an episode without one is refused before the window is counted
   }
   ASSERT_TRUE(greedy.send(zmq::buffer(batch.SerializeAsString()), zmq::send_flags::none));
-  bool told = false;
-  for (int i = 0; i < 4 && !told; ++i) {
-    const auto answer = receive_from(greedy);
-    told = answer.has_rejected() && answer.rejected().message().find("3 episodes beyond the window of 2") != std::string::npos;
-  }
-  EXPECT_TRUE(told);
+  // Within the next few messages (EpisodeDone of what was taken may come first), a Rejected saying `why`.
+  const auto rejected_saying = [&](const std::string& why) {
+    for (int i = 0; i < 4; ++i) {
+      const auto answer = receive_from(greedy);
+      if (answer.has_rejected() && answer.rejected().message().find(why) != std::string::npos) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(rejected_saying("3 episodes beyond the window of 2"));
 
   // An episode without a reference path (reference[0] is the start) is refused, naming it.
   v1::ClientMessage pathless;
@@ -148,12 +151,7 @@ TEST(ServicesRobustness, FramesOverTheLimitsCostTheSenderNotTheRun) {
   pathless.mutable_episodes()->set_first_sequence(100);
   pathless.mutable_episodes()->add_episodes()->set_id("pathless-0");
   ASSERT_TRUE(greedy.send(zmq::buffer(pathless.SerializeAsString()), zmq::send_flags::none));
-  bool refused = false;
-  for (int i = 0; i < 4 && !refused; ++i) {
-    const auto answer = receive_from(greedy);
-    refused = answer.has_rejected() && answer.rejected().message().find("episode 'pathless-0' of run 'greedy' has no reference path") != std::string::npos;
-  }
-  EXPECT_TRUE(refused);
+  EXPECT_TRUE(rejected_saying("episode 'pathless-0' of run 'greedy' has no reference path"));
 
   // The evaluator, through the broker: a result whose choices point past its hypotheses, and
   // one with fewer choices than repeats, become error records saying so.
