@@ -71,8 +71,7 @@ void answer_like_a_model(StandInModelServer& server, std::atomic<int>& landmark_
 
 std::filesystem::path write_config(const TempDir& dir, const std::filesystem::path& data_root,
                                    const std::filesystem::path& image_root, const std::string& base_url,
-                                   const std::string& ranking = "alignment",
-                                   const std::string& retry = "timeout_s: 10, retries: 1, backoff_initial_ms: 1, backoff_max_ms: 2") {
+                                   const std::string& ranking, const std::string& retry) {
   const std::string server = "base_url: " + base_url + ", model: stand-in, " + retry + ", cache: none";
   const std::string yaml =
       "data_root: " + data_root.string() +
@@ -90,22 +89,40 @@ std::filesystem::path write_config(const TempDir& dir, const std::filesystem::pa
   return dir.write("model-services.yaml", yaml);
 }
 
-TEST(ServicesModelBackends, UsageThroughTheServicesEqualsInProcess) {
-  TRAVEL_SKIP_WITHOUT_GLOVE();  // the embedded retriever
+// Each test: the demo world with a tiny panorama per viewpoint, and the stand-in server answering
+// like a model and counting the requests of each kind.
+class ServicesModelBackends : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    TRAVEL_SKIP_WITHOUT_GLOVE();  // the embedded retriever
+    world = make_demo_world(dir);
+    write_panoramas(world, images());
+    answer_like_a_model(server, landmark_requests, grounding_requests, rating_requests);
+  }
+  std::filesystem::path images() const { return dir.path() / "images"; }
+  std::filesystem::path config(const std::string& ranking = "alignment",
+                               const std::string& retry = "timeout_s: 10, retries: 1, backoff_initial_ms: 1, backoff_max_ms: 2") {
+    return write_config(dir, world, images(), server.base_url(), ranking, retry);
+  }
+  // `travel run` in MODE (in-process | services), its output under dir/MODE.
+  CliResult run(const std::filesystem::path& config_file, const std::string& mode) {
+    return run_travel({"run", "--mode", mode, "--config", config_file.string(), "--out", dir.file(mode)},
+                      dir.file(mode + ".stderr"));
+  }
+
   TempDir dir;
-  const auto world = make_demo_world(dir);
-  write_panoramas(world, dir.path() / "images");
+  std::filesystem::path world;
   StandInModelServer server;
   std::atomic<int> landmark_requests{0}, grounding_requests{0}, rating_requests{0};
-  answer_like_a_model(server, landmark_requests, grounding_requests, rating_requests);
-  const auto config = write_config(dir, world, dir.path() / "images", server.base_url());
+};
 
-  const auto a = run_travel({"run", "--config", config.string(), "--out", dir.file("in-process")},
-                            dir.file("in-process.stderr"));
+TEST_F(ServicesModelBackends, UsageThroughTheServicesEqualsInProcess) {
+  const auto config = this->config();
+
+  const auto a = run(config, "in-process");
   ASSERT_EQ(a.status, 0) << a.output();
   const int in_process_landmarks = landmark_requests.exchange(0), in_process_grounding = grounding_requests.exchange(0);
-  const auto b = run_travel({"run", "--mode", "services", "--config", config.string(), "--out", dir.file("services")},
-                            dir.file("services.stderr"));
+  const auto b = run(config, "services");
   ASSERT_EQ(b.status, 0) << b.output();
   EXPECT_NE(b.stdout.find(" episodes (0 errors)"), std::string::npos) << b.stdout;
   // The services asked the server exactly as often as the in-process run did.
@@ -143,22 +160,13 @@ TEST(ServicesModelBackends, UsageThroughTheServicesEqualsInProcess) {
 
 // Approach II through the services: the hypotheses go to the rating workers (which travel-launch
 // starts only for this ranking) instead of grounding + alignment; results and usage as in-process.
-TEST(ServicesModelBackends, RatingThroughTheServicesEqualsInProcess) {
-  TRAVEL_SKIP_WITHOUT_GLOVE();
-  TempDir dir;
-  const auto world = make_demo_world(dir);
-  write_panoramas(world, dir.path() / "images");
-  StandInModelServer server;
-  std::atomic<int> landmark_requests{0}, grounding_requests{0}, rating_requests{0};
-  answer_like_a_model(server, landmark_requests, grounding_requests, rating_requests);
-  const auto config = write_config(dir, world, dir.path() / "images", server.base_url(), "rating");
+TEST_F(ServicesModelBackends, RatingThroughTheServicesEqualsInProcess) {
+  const auto config = this->config("rating");
 
-  const auto a = run_travel({"run", "--config", config.string(), "--out", dir.file("in-process")},
-                            dir.file("in-process.stderr"));
+  const auto a = run(config, "in-process");
   ASSERT_EQ(a.status, 0) << a.output();
   const int in_process_ratings = rating_requests.exchange(0);
-  const auto b = run_travel({"run", "--mode", "services", "--config", config.string(), "--out", dir.file("services")},
-                            dir.file("services.stderr"));
+  const auto b = run(config, "services");
   ASSERT_EQ(b.status, 0) << b.output();
   EXPECT_NE(b.stdout.find(" episodes (0 errors)"), std::string::npos) << b.stdout;
   EXPECT_GT(in_process_ratings, 0);
@@ -194,27 +202,17 @@ std::vector<std::string> without_usage(const std::vector<std::string>& lines) {
   return out;
 }
 
-TEST(ServicesModelBackends, ServerThatErrorsThenHangsIsRetriedAndEveryEpisodeFinishesUnchanged) {
+TEST_F(ServicesModelBackends, ServerThatErrorsThenHangsIsRetriedAndEveryEpisodeFinishesUnchanged) {
   using namespace std::chrono_literals;
-  TRAVEL_SKIP_WITHOUT_GLOVE();
-  TempDir dir;
-  const auto world = make_demo_world(dir);
-  write_panoramas(world, dir.path() / "images");
-  StandInModelServer server;
-  std::atomic<int> landmark_requests{0}, grounding_requests{0}, rating_requests{0};
-  answer_like_a_model(server, landmark_requests, grounding_requests, rating_requests);
   // A retry budget of 21 attempts, each given 1 s, with jittered backoff from 100 ms up to
   // 500 ms between them: enough to outlast the faults below.
-  const auto config = write_config(dir, world, dir.path() / "images", server.base_url(), "alignment",
-                                   "timeout_s: 1, retries: 20, backoff_initial_ms: 100, backoff_max_ms: 500");
-  const auto a = run_travel({"run", "--config", config.string(), "--out", dir.file("in-process")},
-                            dir.file("in-process.stderr"));
+  const auto config = this->config("alignment", "timeout_s: 1, retries: 20, backoff_initial_ms: 100, backoff_max_ms: 500");
+  const auto a = run(config, "in-process");
   ASSERT_EQ(a.status, 0) << a.output();
 
   // From the services' first request: 1 s of HTTP 500s, then 1 s of requests held 1.5 s.
   server.faults_from_next_request({{.period = 1000ms, .status = 500}, {.period = 1000ms, .hang = 1500ms}});
-  const auto b = run_travel({"run", "--mode", "services", "--config", config.string(), "--out", dir.file("services")},
-                            dir.file("services.stderr"));
+  const auto b = run(config, "services");
   ASSERT_EQ(b.status, 0) << b.output() << "\nlandmarks-0.log:\n"
                           << read_text_file(dir.file("services/logs/landmarks-0.log"));
   EXPECT_NE(b.stdout.find("15 episodes (0 errors)"), std::string::npos) << b.stdout;
@@ -229,18 +227,10 @@ TEST(ServicesModelBackends, ServerThatErrorsThenHangsIsRetriedAndEveryEpisodeFin
   for (size_t i = 0; i < la.size(); ++i) EXPECT_EQ(la[i], lb[i]) << "episodes.jsonl line " << i + 1;
 }
 
-TEST(ServicesModelBackends, ServerThatKeepsFailingPastTheRetryBudgetLeavesExplicitErrorRecords) {
-  TRAVEL_SKIP_WITHOUT_GLOVE();
-  TempDir dir;
-  const auto world = make_demo_world(dir);
-  write_panoramas(world, dir.path() / "images");
-  StandInModelServer server;
-  std::atomic<int> landmark_requests{0}, grounding_requests{0}, rating_requests{0};
-  answer_like_a_model(server, landmark_requests, grounding_requests, rating_requests);
+TEST_F(ServicesModelBackends, ServerThatKeepsFailingPastTheRetryBudgetLeavesExplicitErrorRecords) {
   server.fail_for(std::chrono::minutes(10), 503);
-  const auto config = write_config(dir, world, dir.path() / "images", server.base_url());
-  const auto b = run_travel({"run", "--mode", "services", "--config", config.string(), "--out", dir.file("services")},
-                            dir.file("services.stderr"));
+  const auto config = this->config();
+  const auto b = run(config, "services");
   EXPECT_EQ(b.status, 1) << b.output();
   EXPECT_NE(b.stdout.find("15 episodes (15 errors)"), std::string::npos) << b.stdout;
   const auto lines = read_lines(dir.path() / "services" / "episodes.jsonl");
