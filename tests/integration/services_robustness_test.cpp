@@ -37,6 +37,17 @@ bool wait_for_log(const LaunchedServices& services, const std::string& process, 
   return false;
 }
 
+// The demo world's 15 episodes submitted afterwards all finish, and the launcher restarted nothing.
+void expect_whole_run_without_restarts(LaunchedServices& services, const std::filesystem::path& world, const TempDir& dir) {
+  const auto result = run_travel({"submit", "--coordinator", services.coordinator, "--data", world.string(), "--out",
+                                  dir.file("out"), "--timeout-s", "60"},
+                                 dir.file("submit.stderr"));
+  EXPECT_EQ(result.status, 0) << result.stderr;
+  EXPECT_NE(result.stdout.find("15 episodes (0 errors)"), std::string::npos) << result.stdout;
+  EXPECT_EQ(services.stop(), 0);
+  EXPECT_EQ(read_text_file(services.launcher_log).find("restart #"), std::string::npos);
+}
+
 TEST(ServicesRobustness, MalformedFramesAreRejectedAndEveryProcessKeepsServing) {
   TRAVEL_SKIP_WITHOUT_GLOVE();
   TempDir dir;
@@ -81,13 +92,7 @@ TEST(ServicesRobustness, MalformedFramesAreRejectedAndEveryProcessKeepsServing) 
   }
 
   // All of them still serve a whole run, and none was restarted.
-  const auto result = run_travel({"submit", "--coordinator", services.coordinator, "--data", world.string(), "--out",
-                                  dir.file("out"), "--timeout-s", "60"},
-                                 dir.file("submit.stderr"));
-  EXPECT_EQ(result.status, 0) << result.stderr;
-  EXPECT_NE(result.stdout.find("15 episodes (0 errors)"), std::string::npos) << result.stdout;
-  EXPECT_EQ(services.stop(), 0);
-  EXPECT_EQ(read_text_file(services.launcher_log).find("restart #"), std::string::npos);
+  expect_whole_run_without_restarts(services, world, dir);
 }
 
 v1::CoordinatorMessage receive_from(zmq::socket_t& socket) {
@@ -187,13 +192,7 @@ TEST(ServicesRobustness, FramesOverTheLimitsCostTheSenderNotTheRun) {
   EXPECT_EQ(read_lines(dir.path() / "rogue" / "episodes.jsonl").size(), 2u);
 
   // The run afterwards is whole, and nothing was restarted.
-  const auto result = run_travel({"submit", "--coordinator", services.coordinator, "--data", world.string(), "--out",
-                                  dir.file("out"), "--timeout-s", "60"},
-                                 dir.file("submit.stderr"));
-  EXPECT_EQ(result.status, 0) << result.stderr;
-  EXPECT_NE(result.stdout.find("15 episodes (0 errors)"), std::string::npos) << result.stdout;
-  EXPECT_EQ(services.stop(), 0);
-  EXPECT_EQ(read_text_file(services.launcher_log).find("restart #"), std::string::npos);
+  expect_whole_run_without_restarts(services, world, dir);
 }
 
 TEST(ServicesRobustness, EpisodesInErrorMakeSubmitExitOne) {
