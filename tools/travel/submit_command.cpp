@@ -18,6 +18,7 @@
 #include "common/core/progress.hpp"
 #include "common/env/data_root.hpp"
 #include "common/eval/timing.hpp"
+#include "common/net/mdp.hpp"
 #include "common/services/codec.hpp"
 #include "travel/v1/run.pb.h"
 #include "common/core/option_text.hpp"
@@ -71,7 +72,7 @@ class CoordinatorConnection {
     socket_.set(zmq::sockopt::linger, 0);
     net::secure_client_socket(socket_, security, endpoint, "travel submit");
     socket_.set(zmq::sockopt::sndtimeo, static_cast<int>(timeout.count()));
-    socket_.set(zmq::sockopt::maxmsgsize, static_cast<int64_t>(kMaxCoordinatorMessage));
+    socket_.set(zmq::sockopt::maxmsgsize, net::mdp::kDefaultMaxMessageSize);  // the coordinator's own limit
     socket_.set(zmq::sockopt::heartbeat_ivl, 1000);
     socket_.set(zmq::sockopt::heartbeat_timeout, 5000);
     const std::string monitor_endpoint = fmt::format("inproc://travel-submit-monitor-{}", static_cast<void*>(this));
@@ -158,8 +159,6 @@ class CoordinatorConnection {
                              "'ready coordinator=ENDPOINT'), and is the endpoint right?",
                              endpoint_, what, std::chrono::duration<double>(timeout_).count()));
   }
-
-  static constexpr int64_t kMaxCoordinatorMessage = 64LL * 1024 * 1024;
 
   std::string endpoint_;
   std::chrono::milliseconds timeout_;
