@@ -7,3 +7,6 @@ target_link_libraries(travel-bench-model-server PRIVATE PkgConfig::BENCH_HTTPLIB
 
 add_executable(travel-bench-write-panoramas write_panoramas.cpp)
 target_link_libraries(travel-bench-write-panoramas PRIVATE travel_common)
+
+add_executable(travel-bench-broker-roundtrip broker_roundtrip.cpp)
+target_link_libraries(travel-bench-broker-roundtrip PRIVATE travel_common CLI11::CLI11)

@@ -34,6 +34,7 @@ struct WorkerRecord {
   std::string service;
   Clock::time_point expiry;
   bool idle = true;
+  std::size_t batch = 1;  // most requests it takes at once (its READY said)
 };
 
 struct ServiceRecord {
@@ -167,34 +168,47 @@ class Broker::Impl {
 
   void handle_client(const std::string& client, Frames& frames) {
     auto command = command_byte(frames[3]);
-    if (command != static_cast<std::uint8_t>(ClientCommand::kRequest)) {
-      return malformed(client, "client command is not REQUEST");
+    const bool batch = command == static_cast<std::uint8_t>(ClientCommand::kRequests);
+    if (!batch && command != static_cast<std::uint8_t>(ClientCommand::kRequest)) {
+      return malformed(client, "client command is not REQUEST or REQUESTS");
     }
-    if (frames.size() != 1 + mdp::kClientRequestFrames) {
-      return malformed(client, "client REQUEST has " + std::to_string(frames.size() - 1) +
-                                   " frames, expected " +
+    const std::size_t count = frames.size() - 1;
+    if (!batch && count != mdp::kClientRequestFrames) {
+      return malformed(client, "client REQUEST has " + std::to_string(count) + " frames, expected " +
                                    std::to_string(mdp::kClientRequestFrames));
     }
+    if (batch && (count < mdp::kClientRequestsHeadFrames + mdp::kClientRequestsItemFrames ||
+                  (count - mdp::kClientRequestsHeadFrames) % mdp::kClientRequestsItemFrames != 0)) {
+      return malformed(client, "client REQUESTS has " + std::to_string(count) +
+                                   " frames, expected 5 + 2 per request");
+    }
+    // REQUEST: service | request-id | ttl | body; REQUESTS: service | ttl | (request-id | body) x N.
     std::string service(frame_view(frames[4]));
-    std::string request_id(frame_view(frames[5]));
-    auto ttl_ms = parse_decimal(frame_view(frames[6]));
+    auto ttl_ms = parse_decimal(frame_view(frames[batch ? 5 : 6]));
     if (service.empty()) return malformed(client, "client REQUEST names no service");
     if (!ttl_ms) return malformed(client, "client REQUEST time-to-live is not a decimal number");
-    ++requests_received_;
-
-    if (service == mdp::kServiceDiscovery) {
-      return answer_service_discovery(client, request_id, frame_view(frames[7]));
+    if (batch) {
+      for (std::size_t i = 6; i < frames.size(); i += mdp::kClientRequestsItemFrames)
+        enqueue(client, service, std::string(frame_view(frames[i])), std::move(frames[i + 1]), *ttl_ms);
+    } else {
+      enqueue(client, service, std::string(frame_view(frames[5])), std::move(frames[7]), *ttl_ms);
     }
+    if (service != mdp::kServiceDiscovery) dispatch(service);
+  }
+
+  void enqueue(const std::string& client, const std::string& service, std::string request_id, zmq::message_t body,
+               std::uint64_t ttl_ms) {
+    ++requests_received_;
+    if (service == mdp::kServiceDiscovery) return answer_service_discovery(client, request_id, frame_view(body));
     auto& record = services_[service];
     if (record.queue.size() >= options_.max_queued_requests) {
       return reject(client, service, request_id, travel::v1::STATUS_CODE_RESOURCE_EXHAUSTED,
                     "queue for service '" + service + "' is full (" +
                         std::to_string(record.queue.size()) + " requests waiting for a worker)");
     }
-    QueuedRequest request{client, std::move(request_id), std::move(frames[7]), std::nullopt};
-    if (*ttl_ms > 0) request.deadline = Clock::now() + std::chrono::milliseconds(*ttl_ms);
+    QueuedRequest request{client, std::move(request_id), std::move(body), std::nullopt};
+    if (ttl_ms > 0) request.deadline = Clock::now() + std::chrono::milliseconds(ttl_ms);
     record.queue.push_back(std::move(request));
-    dispatch(service);
   }
 
   void answer_service_discovery(const std::string& client, const std::string& request_id,
@@ -243,7 +257,7 @@ class Broker::Impl {
 
     switch (command) {
       case WorkerCommand::kReady: {
-        if (frame_count != mdp::kWorkerReadyFrames) {
+        if (frame_count != mdp::kWorkerReadyFrames && frame_count != mdp::kWorkerReadyFrames + 1) {
           return malformed(identity, "worker READY has " + std::to_string(frame_count) + " frames");
         }
         std::string service(frame_view(frames[4]));
@@ -252,13 +266,23 @@ class Broker::Impl {
           send_to_worker(identity, WorkerCommand::kDisconnect);
           return;
         }
+        std::size_t batch = 1;
+        if (frame_count == mdp::kWorkerReadyFrames + 1) {
+          const auto asked = parse_decimal(frame_view(frames[5]));
+          if (!asked || *asked == 0) {
+            malformed(identity, "worker READY batch '" + printable(frame_view(frames[5])) + "' is not a positive number");
+            send_to_worker(identity, WorkerCommand::kDisconnect);
+            return;
+          }
+          batch = static_cast<std::size_t>(std::min<std::uint64_t>(*asked, mdp::kMaxBatch));
+        }
         if (known != workers_.end()) {
           malformed(identity, "READY from an already registered worker");
           remove_worker(identity);
           send_to_worker(identity, WorkerCommand::kDisconnect);
           return;
         }
-        register_worker(identity, service);
+        register_worker(identity, service, batch);
         return dispatch(service);
       }
       case WorkerCommand::kReply:
@@ -267,18 +291,23 @@ class Broker::Impl {
           return malformed(identity, "worker " + std::string(mdp::to_string(command)) + " has " +
                                          std::to_string(frame_count) + " frames");
         }
-        if (known == workers_.end()) {
-          spdlog::warn("broker: reply from unregistered worker {}; telling it to reconnect",
-                       printable(identity));
-          send_to_worker(identity, WorkerCommand::kDisconnect);
-          return;
-        }
+        if (!registered(identity, known)) return;
         auto client_command =
             command == WorkerCommand::kReply ? ClientCommand::kReply : ClientCommand::kError;
         std::string service = known->second.service;
         send_to_client(std::string(frame_view(frames[4])), client_command, service,
                        frame_view(frames[5]), std::move(frames[6]));
         ++replies_forwarded_;
+        mark_idle(identity, known->second);
+        return dispatch(service);
+      }
+      case WorkerCommand::kReplies: {
+        if (frame_count < 3 + mdp::kWorkerRepliesItemFrames || (frame_count - 3) % mdp::kWorkerRepliesItemFrames != 0) {
+          return malformed(identity, "worker REPLIES has " + std::to_string(frame_count) + " frames, expected 3 + 4 per reply");
+        }
+        if (!registered(identity, known)) return;
+        std::string service = known->second.service;
+        forward_replies(identity, service, frames);
         mark_idle(identity, known->second);
         return dispatch(service);
       }
@@ -301,18 +330,57 @@ class Broker::Impl {
         }
         return;
       case WorkerCommand::kRequest:
+      case WorkerCommand::kRequests:
         return malformed(identity, "worker sent REQUEST, which only the broker sends");
     }
     malformed(identity, "unknown worker command " + printable(frame_view(frames[3])));
   }
 
-  void register_worker(const std::string& identity, const std::string& service) {
-    workers_[identity] = WorkerRecord{service, Clock::now() + options_.heartbeat.expiry(), true};
+  // False (and the worker told to reconnect) for a reply from a worker the broker does not know.
+  bool registered(const std::string& identity, std::unordered_map<std::string, WorkerRecord>::iterator known) {
+    if (known != workers_.end()) return true;
+    spdlog::warn("broker: reply from unregistered worker {}; telling it to reconnect", printable(identity));
+    send_to_worker(identity, WorkerCommand::kDisconnect);
+    return false;
+  }
+
+  // A worker's REPLIES, one REPLIES per client they are for (frames: 0x08 then 4 per reply).
+  void forward_replies(const std::string& identity, const std::string& service, Frames& frames) {
+    std::unordered_map<std::string, Frames> by_client;
+    for (std::size_t i = 4; i + 3 < frames.size(); i += mdp::kWorkerRepliesItemFrames) {
+      const auto worker_command = command_byte(frames[i]);
+      const bool ok = worker_command == static_cast<std::uint8_t>(WorkerCommand::kReply);
+      if (!ok && worker_command != static_cast<std::uint8_t>(WorkerCommand::kError)) {
+        malformed(identity, "REPLIES item command is neither REPLY nor ERROR");
+        continue;
+      }
+      auto& out = by_client[std::string(frame_view(frames[i + 1]))];
+      out.push_back(make_command_frame(static_cast<std::uint8_t>(ok ? ClientCommand::kReply : ClientCommand::kError)));
+      out.push_back(std::move(frames[i + 2]));
+      out.push_back(std::move(frames[i + 3]));
+      ++replies_forwarded_;
+    }
+    for (auto& [client, items] : by_client) {
+      Frames message;
+      message.reserve(mdp::kClientRepliesHeadFrames + 1 + items.size());
+      message.push_back(make_frame(client));
+      message.push_back(make_frame(""));
+      message.push_back(make_frame(mdp::kClientHeader));
+      message.push_back(make_command_frame(static_cast<std::uint8_t>(ClientCommand::kReplies)));
+      message.push_back(make_frame(service));
+      for (auto& frame : items) message.push_back(std::move(frame));
+      if (!try_send(socket_, message))
+        spdlog::debug("broker: client {} is gone; dropped {} replies", printable(client), items.size() / 3);
+    }
+  }
+
+  void register_worker(const std::string& identity, const std::string& service, std::size_t batch) {
+    workers_[identity] = WorkerRecord{service, Clock::now() + options_.heartbeat.expiry(), true, batch};
     auto& record = services_[service];
     ++record.workers;
     record.idle_workers.push_back(identity);
-    spdlog::info("broker: worker {} ready for '{}' ({} registered)", printable(identity), service,
-                 record.workers);
+    spdlog::info("broker: worker {} ready for '{}' ({} registered, batches of up to {})", printable(identity), service,
+                 record.workers, batch);
   }
 
   void mark_idle(const std::string& identity, WorkerRecord& worker) {
@@ -341,30 +409,43 @@ class Broker::Impl {
     return try_send(socket_, frames);
   }
 
+  // Each idle worker (least recently used first) takes its share of the queue: one request, or
+  // for a worker that takes batches up to ceil(queued / workers of the service).
   void dispatch(const std::string& service) {
     auto& record = services_[service];
     auto now = Clock::now();
     while (!record.idle_workers.empty() && !record.queue.empty()) {
-      QueuedRequest request = std::move(record.queue.front());
-      record.queue.pop_front();
-      if (request.deadline && *request.deadline <= now) {
-        reject_expired(service, request);
-        continue;
-      }
       std::string identity = record.idle_workers.front();
+      const std::size_t share = (record.queue.size() + record.workers - 1) / std::max<std::size_t>(record.workers, 1);
+      const std::size_t want = std::max<std::size_t>(1, std::min(workers_[identity].batch, share));
+      std::vector<QueuedRequest> batch;
+      while (batch.size() < want && !record.queue.empty()) {
+        QueuedRequest request = std::move(record.queue.front());
+        record.queue.pop_front();
+        if (request.deadline && *request.deadline <= now) {
+          reject_expired(service, request);
+          continue;
+        }
+        batch.push_back(std::move(request));
+      }
+      if (batch.empty()) continue;
       record.idle_workers.pop_front();
       Frames payload;
-      payload.push_back(make_frame(request.client));
-      payload.push_back(make_frame(request.request_id));
-      payload.push_back(zmq::message_t(request.body.data(), request.body.size()));
-      if (!send_to_worker(identity, WorkerCommand::kRequest, std::move(payload))) {
+      payload.reserve(batch.size() * mdp::kWorkerRequestsItemFrames);
+      for (const auto& request : batch) {
+        payload.push_back(make_frame(request.client));
+        payload.push_back(make_frame(request.request_id));
+        payload.push_back(zmq::message_t(request.body.data(), request.body.size()));
+      }
+      const auto command = batch.size() == 1 ? WorkerCommand::kRequest : WorkerCommand::kRequests;
+      if (!send_to_worker(identity, command, std::move(payload))) {
         spdlog::warn("broker: worker {} of '{}' unreachable; dropped", printable(identity), service);
         remove_worker(identity);
-        record.queue.push_front(std::move(request));
+        for (auto it = batch.rbegin(); it != batch.rend(); ++it) record.queue.push_front(std::move(*it));
         continue;
       }
       workers_[identity].idle = false;
-      ++requests_dispatched_;
+      requests_dispatched_ += batch.size();
     }
   }
 

@@ -73,19 +73,66 @@ RequestId Client::send(std::string service, std::string body, RetryPolicy policy
 void Client::transmit(RequestId id, Pending& pending) {
   ++pending.attempt;
   pending.attempt_deadline = Clock::now() + pending.policy.timeout;
+  outbox_.push_back(id);
+}
+
+void Client::flush() {
+  if (outbox_.empty()) return;
+  // Grouped by service and time-out, in the order they were sent; a message stays well under
+  // the size limit.
+  std::map<std::pair<std::string, std::int64_t>, std::vector<RequestId>> groups;
+  std::vector<std::pair<std::string, std::int64_t>> order;
+  for (RequestId id : std::exchange(outbox_, {})) {
+    auto found = pending_.find(id);
+    if (found == pending_.end()) continue;  // cancelled meanwhile
+    std::pair key{found->second.service, static_cast<std::int64_t>(found->second.policy.timeout.count())};
+    auto [group, inserted] = groups.try_emplace(key);
+    if (inserted) order.push_back(key);
+    group->second.push_back(id);
+  }
+  const std::size_t byte_budget = static_cast<std::size_t>(options_.max_message_size / 2);
+  for (const auto& key : order) {
+    std::vector<RequestId> batch;
+    std::size_t bytes = 0;
+    for (RequestId id : groups[key]) {
+      const std::size_t size = pending_.at(id).body.size();
+      if (!batch.empty() && (batch.size() >= mdp::kMaxBatch || bytes + size > byte_budget)) {
+        send_batch(key.first, std::chrono::milliseconds(key.second), batch);
+        batch.clear();
+        bytes = 0;
+      }
+      batch.push_back(id);
+      bytes += size;
+    }
+    if (!batch.empty()) send_batch(key.first, std::chrono::milliseconds(key.second), batch);
+  }
+}
+
+void Client::send_batch(const std::string& service, std::chrono::milliseconds ttl, const std::vector<RequestId>& ids) {
+  const bool single = ids.size() == 1;
   Frames frames;
-  frames.reserve(mdp::kClientRequestFrames);
+  frames.reserve(single ? mdp::kClientRequestFrames : mdp::kClientRequestsHeadFrames + 2 * ids.size());
   frames.push_back(make_frame(""));
   frames.push_back(make_frame(mdp::kClientHeader));
-  frames.push_back(make_command_frame(static_cast<std::uint8_t>(ClientCommand::kRequest)));
-  frames.push_back(make_frame(pending.service));
-  frames.push_back(make_frame(wire_request_id(id, pending.attempt)));
-  frames.push_back(make_frame(std::to_string(pending.policy.timeout.count())));
-  frames.push_back(make_frame(pending.body));
+  frames.push_back(make_command_frame(static_cast<std::uint8_t>(single ? ClientCommand::kRequest : ClientCommand::kRequests)));
+  frames.push_back(make_frame(service));
+  if (single) {
+    const Pending& pending = pending_.at(ids.front());
+    frames.push_back(make_frame(wire_request_id(ids.front(), pending.attempt)));
+    frames.push_back(make_frame(std::to_string(ttl.count())));
+    frames.push_back(make_frame(pending.body));
+  } else {
+    frames.push_back(make_frame(std::to_string(ttl.count())));
+    for (RequestId id : ids) {
+      const Pending& pending = pending_.at(id);
+      frames.push_back(make_frame(wire_request_id(id, pending.attempt)));
+      frames.push_back(make_frame(pending.body));
+    }
+  }
   // A message that cannot be queued now is as lost as one that gets no reply: the timeout
   // retries it.
   if (!try_send(socket_, frames)) {
-    spdlog::debug("client: could not queue request {} for '{}'", id, pending.service);
+    spdlog::debug("client: could not queue {} request(s) for '{}'", ids.size(), service);
   }
 }
 
@@ -115,7 +162,7 @@ Reply Client::request(std::string service, std::string body, RetryPolicy policy)
 }
 
 std::optional<Clock::time_point> Client::next_deadline() const {
-  if (!completed_.empty()) return Clock::now();
+  if (!completed_.empty() || !outbox_.empty()) return Clock::now();
   std::optional<Clock::time_point> due;
   for (const auto& [id, pending] : pending_)
     if (!due || pending.attempt_deadline < *due) due = pending.attempt_deadline;
@@ -130,6 +177,7 @@ void Client::pump(Clock::time_point until) {
     receive_pending_messages();
     auto now = Clock::now();
     retry_or_fail_expired(now);
+    flush();
     if (completed_.size() > completed_before || pending_.empty() || now >= until) return;
     auto due = until;
     for (const auto& [id, pending] : pending_) due = std::min(due, pending.attempt_deadline);
@@ -147,30 +195,45 @@ void Client::receive_pending_messages() {
 }
 
 void Client::handle_message(Frames& frames) {
-  if (frames.size() != mdp::kClientReplyFrames || frames[0].size() != 0 ||
-      frame_view(frames[1]) != mdp::kClientHeader) {
+  const auto command = frames.size() > 2 ? command_byte(frames[2]) : std::nullopt;
+  const bool batch = command == static_cast<std::uint8_t>(ClientCommand::kReplies);
+  const bool well_formed =
+      frames.size() >= 3 && frames[0].size() == 0 && frame_view(frames[1]) == mdp::kClientHeader &&
+      (batch ? frames.size() >= mdp::kClientRepliesHeadFrames + mdp::kClientRepliesItemFrames &&
+                   (frames.size() - mdp::kClientRepliesHeadFrames) % mdp::kClientRepliesItemFrames == 0
+             : frames.size() == mdp::kClientReplyFrames);
+  if (!well_formed) {
     spdlog::warn("client: malformed {}-frame message from the broker; ignored", frames.size());
     return;
   }
-  auto command = command_byte(frames[2]);
-  auto wire_id = parse_wire_request_id(frame_view(frames[4]));
+  if (!batch) return handle_answer(*command, frame_view(frames[4]), frames[5]);
+  for (std::size_t i = mdp::kClientRepliesHeadFrames; i < frames.size(); i += mdp::kClientRepliesItemFrames) {
+    const auto item_command = command_byte(frames[i]);
+    if (!item_command) {
+      spdlog::warn("client: REPLIES item without a command byte; ignored");
+      continue;
+    }
+    handle_answer(*item_command, frame_view(frames[i + 1]), frames[i + 2]);
+  }
+}
+
+void Client::handle_answer(std::uint8_t command, std::string_view wire_request_id, const zmq::message_t& body) {
+  auto wire_id = parse_wire_request_id(wire_request_id);
   auto pending = wire_id ? pending_.find(wire_id->id) : pending_.end();
   if (pending == pending_.end()) {
     ++late_replies_dropped_;
-    spdlog::debug("client: dropped late or duplicate answer for request {}",
-                  printable(frame_view(frames[4])));
+    spdlog::debug("client: dropped late or duplicate answer for request {}", printable(wire_request_id));
     return;
   }
   if (command == static_cast<std::uint8_t>(ClientCommand::kReply)) {
-    return complete(pending->first, pending->second, {}, std::string(frame_view(frames[5])));
+    return complete(pending->first, pending->second, {}, std::string(frame_view(body)));
   }
   if (command != static_cast<std::uint8_t>(ClientCommand::kError)) {
-    spdlog::warn("client: unknown command {} from the broker; ignored",
-                 printable(frame_view(frames[2])));
+    spdlog::warn("client: unknown command {} from the broker; ignored", static_cast<int>(command));
     return;
   }
   travel::v1::Status status;
-  if (!status.ParseFromArray(frames[5].data(), static_cast<int>(frames[5].size()))) {
+  if (!status.ParseFromArray(body.data(), static_cast<int>(body.size()))) {
     status = make_status(travel::v1::STATUS_CODE_INTERNAL, "unreadable error status");
   }
   if (status.code() == travel::v1::STATUS_CODE_DEADLINE_EXCEEDED) {

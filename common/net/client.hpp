@@ -4,6 +4,8 @@
 // Requests are assumed idempotent: an attempt that gets no reply within the timeout is sent
 // again, and the broker then gives it to whichever worker is ready. The first reply of any
 // attempt completes the request; later or duplicate replies are recognised by id and dropped.
+// Requests sent between two polls go out together: one REQUESTS message per service (mdp.hpp),
+// which the broker queues as separate requests, so batching changes the message count only.
 // Not thread-safe: use one Client per thread.
 #include <chrono>
 #include <cstdint>
@@ -85,7 +87,13 @@ class Client {
     mdp::Clock::time_point attempt_deadline{};
   };
 
+  // Starts an attempt: the request waits in the outbox for the next flush().
   void transmit(RequestId id, Pending& pending);
+  // Sends what the outbox holds, a REQUESTS message per service and time-out (or a plain
+  // REQUEST for one).
+  void flush();
+  void send_batch(const std::string& service, std::chrono::milliseconds ttl, const std::vector<RequestId>& ids);
+  void handle_answer(std::uint8_t command, std::string_view wire_request_id, const zmq::message_t& body);
   // Receives, retries and fails until something completes or `until` passes.
   void pump(mdp::Clock::time_point until);
   void receive_pending_messages();
@@ -98,6 +106,7 @@ class Client {
   zmq::socket_t socket_;
   RequestId next_id_ = 1;
   std::map<RequestId, Pending> pending_;
+  std::vector<RequestId> outbox_;  // attempts started but not sent yet, in order
   std::vector<Reply> completed_;
   std::uint64_t late_replies_dropped_ = 0;
 };

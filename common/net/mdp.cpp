@@ -7,6 +7,8 @@ std::string_view to_string(ClientCommand command) {
     case ClientCommand::kRequest: return "REQUEST";
     case ClientCommand::kReply: return "REPLY";
     case ClientCommand::kError: return "ERROR";
+    case ClientCommand::kRequests: return "REQUESTS";
+    case ClientCommand::kReplies: return "REPLIES";
   }
   return "UNKNOWN";
 }
@@ -19,6 +21,8 @@ std::string_view to_string(WorkerCommand command) {
     case WorkerCommand::kHeartbeat: return "HEARTBEAT";
     case WorkerCommand::kDisconnect: return "DISCONNECT";
     case WorkerCommand::kError: return "ERROR";
+    case WorkerCommand::kRequests: return "REQUESTS";
+    case WorkerCommand::kReplies: return "REPLIES";
   }
   return "UNKNOWN";
 }

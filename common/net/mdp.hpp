@@ -9,18 +9,27 @@
 //   REQUEST  C->B  "" | MDPC02 | 0x01 | service | request-id | ttl-ms | body
 //   REPLY    B->C  "" | MDPC02 | 0x02 | service | request-id | body
 //   ERROR    B->C  "" | MDPC02 | 0x03 | service | request-id | travel.v1.Status
+//   REQUESTS C->B  "" | MDPC02 | 0x04 | service | ttl-ms | (request-id | body) x N
+//   REPLIES  B->C  "" | MDPC02 | 0x05 | service | (0x02 or 0x03 | request-id | body) x N
 // Worker <-> broker
-//   READY      W->B  "" | MDPW02 | 0x01 | service
+//   READY      W->B  "" | MDPW02 | 0x01 | service [| batch]
 //   REQUEST    B->W  "" | MDPW02 | 0x02 | client-identity | request-id | body
 //   REPLY      W->B  "" | MDPW02 | 0x03 | client-identity | request-id | body
 //   HEARTBEAT  both  "" | MDPW02 | 0x04
 //   DISCONNECT both  "" | MDPW02 | 0x05
 //   ERROR      W->B  "" | MDPW02 | 0x06 | client-identity | request-id | travel.v1.Status
+//   REQUESTS   B->W  "" | MDPW02 | 0x07 | (client-identity | request-id | body) x N
+//   REPLIES    W->B  "" | MDPW02 | 0x08 | (0x03 or 0x06 | client-identity | request-id | body) x N
 //
 // request-id is chosen by the client and returned verbatim; the broker never interprets it.
 // ttl-ms is the request's time to live in the broker's queue as decimal ASCII ("0": no limit);
 // relative so that client and broker clocks need not agree.
-// A worker that sends REPLY or ERROR is ready for the next request. A peer that hears nothing
+// Batches: REQUESTS carries N >= 1 requests in one message, each queued and answered on its own
+// (its own ttl, worker, reply and retries), so batching saves messages, not semantics. A worker
+// whose READY names a batch above 1 may get up to that many queued requests in one REQUESTS,
+// which it answers with one REPLIES; the broker splits a service's queue over its workers
+// (ceil(queued / workers) each) so a batch never takes work an idle worker could do.
+// A worker that sends REPLY, ERROR or REPLIES is ready for the next request. A peer that hears nothing
 // from the other side for liveness x interval considers it dead.
 #include <algorithm>
 #include <chrono>
@@ -36,6 +45,8 @@ enum class ClientCommand : std::uint8_t {
   kRequest = 0x01,
   kReply = 0x02,
   kError = 0x03,
+  kRequests = 0x04,
+  kReplies = 0x05,
 };
 
 enum class WorkerCommand : std::uint8_t {
@@ -45,6 +56,8 @@ enum class WorkerCommand : std::uint8_t {
   kHeartbeat = 0x04,
   kDisconnect = 0x05,
   kError = 0x06,
+  kRequests = 0x07,
+  kReplies = 0x08,
 };
 
 // Frames each message carries, counted from the empty delimiter as the DEALER sees them.
@@ -54,6 +67,15 @@ inline constexpr std::size_t kWorkerReadyFrames = 4;
 inline constexpr std::size_t kWorkerRequestFrames = 6;
 inline constexpr std::size_t kWorkerReplyFrames = 6;
 inline constexpr std::size_t kWorkerSignalFrames = 3;  // HEARTBEAT, DISCONNECT
+// Batches: the frames before the first item, and per item.
+inline constexpr std::size_t kClientRequestsHeadFrames = 5;
+inline constexpr std::size_t kClientRequestsItemFrames = 2;
+inline constexpr std::size_t kClientRepliesHeadFrames = 4;
+inline constexpr std::size_t kClientRepliesItemFrames = 3;
+inline constexpr std::size_t kWorkerRequestsItemFrames = 3;  // after "" | MDPW02 | 0x07
+inline constexpr std::size_t kWorkerRepliesItemFrames = 4;   // after "" | MDPW02 | 0x08
+// The most requests a worker may ask for at once, and a client put into one message.
+inline constexpr std::size_t kMaxBatch = 1024;
 
 using Clock = std::chrono::steady_clock;
 

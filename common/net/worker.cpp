@@ -1,9 +1,11 @@
 #include "common/net/worker.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <deque>
 #include <exception>
 #include <optional>
+#include <stdexcept>
 #include <thread>
 #include <utility>
 
@@ -20,24 +22,62 @@ namespace {
 using mdp::Clock;
 using mdp::WorkerCommand;
 
-// One request being handled on its own thread. `connection` says which broker connection it
-// came from: a reply for an earlier connection would reach a broker that never sent it.
+// One request, or one batch of them, being handled on a thread of its own. `connection` says
+// which broker connection it came from: a reply for an earlier connection would reach a broker
+// that never sent it.
 struct Job {
-  std::string client;
-  std::string request_id;
+  struct Item {
+    std::string client;
+    std::string request_id;
+    std::string body;
+    HandlerOutcome outcome;
+  };
+  std::vector<Item> items;
+  bool batch = false;  // came as REQUESTS, answered with REPLIES
   std::uint64_t connection = 0;
   std::atomic<bool> done{false};
-  std::optional<travel::v1::Status> failure;
-  std::string reply;
   std::thread thread;
 };
 
+HandlerOutcome internal_failure(const std::string& what) {
+  return {make_status(travel::v1::STATUS_CODE_INTERNAL, what), {}};
+}
+
+BatchHandler one_by_one(RequestHandler handler, std::string service, bool parallel) {
+  return [handler = std::move(handler), service = std::move(service), parallel](const std::vector<std::string_view>& bodies) {
+    std::vector<HandlerOutcome> out(bodies.size());
+    if (!parallel || bodies.size() == 1) {
+      for (std::size_t i = 0; i < bodies.size(); ++i) out[i] = handle_one(handler, bodies[i], service);
+      return out;
+    }
+    std::vector<std::thread> threads;
+    threads.reserve(bodies.size());
+    for (std::size_t i = 0; i < bodies.size(); ++i)
+      threads.emplace_back([&, i] { out[i] = handle_one(handler, bodies[i], service); });
+    for (auto& thread : threads) thread.join();
+    return out;
+  };
+}
+
 }  // namespace
+
+HandlerOutcome handle_one(const RequestHandler& handler, std::string_view body, const std::string& service) {
+  try {
+    return {std::nullopt, handler(body)};
+  } catch (const ServiceError& error) {
+    return {make_status(error.code(), error.what()), {}};
+  } catch (const std::exception& error) {
+    return internal_failure("handler of '" + service + "' failed: " + error.what());
+  } catch (...) {
+    return internal_failure("handler of '" + service + "' threw a non-exception");
+  }
+}
 
 class Worker::Impl {
  public:
-  Impl(zmq::context_t& context, WorkerOptions options, RequestHandler handler)
+  Impl(zmq::context_t& context, WorkerOptions options, BatchHandler handler)
       : context_(context), options_(std::move(options)), handler_(std::move(handler)) {
+    options_.max_batch = std::clamp<std::size_t>(options_.max_batch, 1, mdp::kMaxBatch);
     // Here rather than at the first connect, in run(): a misconfigured worker fails at once.
     require_curve_off_loopback(options_.security, options_.broker_endpoint, "worker '" + options_.service + "'", false);
     if (options_.security.enabled()) require_curve();
@@ -120,6 +160,7 @@ class Worker::Impl {
     ++connection_;
     auto ready = make_frames({"", mdp::kWorkerHeader, "", options_.service});
     ready[2] = make_command_frame(static_cast<std::uint8_t>(WorkerCommand::kReady));
+    if (options_.max_batch > 1) ready.push_back(make_frame(std::to_string(options_.max_batch)));
     try_send(*socket_, ready);
     auto now = Clock::now();
     broker_expiry_ = now + options_.heartbeat.expiry();
@@ -163,11 +204,12 @@ class Worker::Impl {
         return false;
       case WorkerCommand::kRequest:
         if (frames.size() != mdp::kWorkerRequestFrames) break;
-        if (job_) {
-          backlog_.push_back(std::move(frames));
-        } else {
-          start_job(frames);
-        }
+        accept(std::move(frames));
+        return true;
+      case WorkerCommand::kRequests:
+        if (frames.size() < 3 + mdp::kWorkerRequestsItemFrames || (frames.size() - 3) % mdp::kWorkerRequestsItemFrames != 0)
+          break;
+        accept(std::move(frames));
         return true;
       default:
         break;
@@ -177,56 +219,82 @@ class Worker::Impl {
     return true;
   }
 
+  void accept(Frames frames) {
+    if (job_) {
+      backlog_.push_back(std::move(frames));
+    } else {
+      start_job(frames);
+    }
+  }
+
+  // frames: "" | MDPW02 | REQUEST | client | request-id | body, or REQUESTS and (client |
+  // request-id | body) x N.
   void start_job(Frames& request) {
     job_ = std::make_unique<Job>();
-    job_->client = std::string(frame_view(request[3]));
-    job_->request_id = std::string(frame_view(request[4]));
+    job_->batch = *command_byte(request[2]) == static_cast<std::uint8_t>(WorkerCommand::kRequests);
     job_->connection = connection_;
-    job_->thread = std::thread([this, job = job_.get(), body = std::string(frame_view(request[5]))] {
-      run_handler(*job, body);
+    for (std::size_t i = 3; i + 2 < request.size(); i += mdp::kWorkerRequestsItemFrames)
+      job_->items.push_back({std::string(frame_view(request[i])), std::string(frame_view(request[i + 1])),
+                             std::string(frame_view(request[i + 2])), {}});
+    job_->thread = std::thread([this, job = job_.get()] {
+      run_handler(*job);
       job->done.store(true);
       wakeup_.notify();
     });
   }
 
-  void run_handler(Job& job, const std::string& body) {
+  void run_handler(Job& job) {
+    std::vector<std::string_view> bodies;
+    for (const auto& item : job.items) bodies.push_back(item.body);
+    std::vector<HandlerOutcome> outcomes;
     try {
-      job.reply = handler_(body);
-      if (static_cast<std::int64_t>(job.reply.size()) > options_.max_message_size) {
-        job.failure = make_status(travel::v1::STATUS_CODE_RESOURCE_EXHAUSTED,
-                                  "reply of " + std::to_string(job.reply.size()) +
-                                      " bytes exceeds the message size limit of " +
-                                      std::to_string(options_.max_message_size));
-      }
-    } catch (const ServiceError& error) {
-      job.failure = make_status(error.code(), error.what());
+      outcomes = handler_(bodies);
+      if (outcomes.size() != bodies.size())
+        throw std::runtime_error("gave " + std::to_string(outcomes.size()) + " outcomes for " +
+                                 std::to_string(bodies.size()) + " requests");
     } catch (const std::exception& error) {
-      job.failure = make_status(travel::v1::STATUS_CODE_INTERNAL,
-                                "handler of '" + options_.service + "' failed: " + error.what());
+      outcomes.assign(bodies.size(), internal_failure("handler of '" + options_.service + "' failed: " + error.what()));
     } catch (...) {
-      job.failure = make_status(travel::v1::STATUS_CODE_INTERNAL,
-                                "handler of '" + options_.service + "' threw a non-exception");
+      outcomes.assign(bodies.size(), internal_failure("handler of '" + options_.service + "' threw a non-exception"));
+    }
+    for (std::size_t i = 0; i < outcomes.size(); ++i) {
+      auto& outcome = outcomes[i];
+      if (!outcome.failure && static_cast<std::int64_t>(outcome.reply.size()) > options_.max_message_size) {
+        outcome.failure = make_status(travel::v1::STATUS_CODE_RESOURCE_EXHAUSTED,
+                                      "reply of " + std::to_string(outcome.reply.size()) +
+                                          " bytes exceeds the message size limit of " +
+                                          std::to_string(options_.max_message_size));
+        outcome.reply.clear();
+      }
+      job.items[i].outcome = std::move(outcome);
     }
   }
 
   void finish_job() {
     job_->thread.join();
-    if (job_->failure) {
+    for (const auto& item : job_->items) {
+      if (!item.outcome.failure) continue;
       ++handler_failures_;
-      spdlog::warn("worker '{}': request {} failed: {}", options_.service,
-                   printable(job_->request_id), describe(*job_->failure));
+      spdlog::warn("worker '{}': request {} failed: {}", options_.service, printable(item.request_id),
+                   describe(*item.outcome.failure));
     }
     if (socket_ && job_->connection == connection_) {
-      auto command = job_->failure ? WorkerCommand::kError : WorkerCommand::kReply;
-      Frames reply;
-      reply.push_back(make_frame(""));
-      reply.push_back(make_frame(mdp::kWorkerHeader));
-      reply.push_back(make_command_frame(static_cast<std::uint8_t>(command)));
-      reply.push_back(make_frame(job_->client));
-      reply.push_back(make_frame(job_->request_id));
-      reply.push_back(make_frame(job_->failure ? job_->failure->SerializeAsString() : job_->reply));
-      try_send(*socket_, reply);
-      ++requests_served_;
+      if (job_->batch) {
+        send_replies(job_->items);
+      } else {
+        const auto& item = job_->items.front();
+        const auto& outcome = item.outcome;
+        auto command = outcome.failure ? WorkerCommand::kError : WorkerCommand::kReply;
+        Frames reply;
+        reply.push_back(make_frame(""));
+        reply.push_back(make_frame(mdp::kWorkerHeader));
+        reply.push_back(make_command_frame(static_cast<std::uint8_t>(command)));
+        reply.push_back(make_frame(item.client));
+        reply.push_back(make_frame(item.request_id));
+        reply.push_back(make_frame(outcome.failure ? outcome.failure->SerializeAsString() : outcome.reply));
+        try_send(*socket_, reply);
+      }
+      requests_served_ += job_->items.size();
     }
     job_.reset();
     if (!backlog_.empty()) {
@@ -234,6 +302,35 @@ class Worker::Impl {
       backlog_.pop_front();
       start_job(next);
     }
+  }
+
+  // REPLIES messages, each under the size limit.
+  void send_replies(const std::vector<Job::Item>& items) {
+    Frames message;
+    std::int64_t bytes = 0;
+    auto flush = [&] {
+      if (message.size() > 3) try_send(*socket_, message);
+      message.clear();
+      bytes = 0;
+    };
+    for (const auto& item : items) {
+      const auto& outcome = item.outcome;
+      std::string body = outcome.failure ? outcome.failure->SerializeAsString() : outcome.reply;
+      const auto size = static_cast<std::int64_t>(body.size() + item.client.size() + item.request_id.size() + 64);
+      if (message.size() > 3 && bytes + size > options_.max_message_size) flush();
+      if (message.empty()) {
+        message.push_back(make_frame(""));
+        message.push_back(make_frame(mdp::kWorkerHeader));
+        message.push_back(make_command_frame(static_cast<std::uint8_t>(WorkerCommand::kReplies)));
+      }
+      auto command = outcome.failure ? WorkerCommand::kError : WorkerCommand::kReply;
+      message.push_back(make_command_frame(static_cast<std::uint8_t>(command)));
+      message.push_back(make_frame(item.client));
+      message.push_back(make_frame(item.request_id));
+      message.push_back(make_frame(body));
+      bytes += size;
+    }
+    flush();
   }
 
   void send_signal(WorkerCommand command) {
@@ -244,7 +341,7 @@ class Worker::Impl {
 
   zmq::context_t& context_;
   WorkerOptions options_;
-  RequestHandler handler_;
+  BatchHandler handler_;
   std::optional<zmq::socket_t> socket_;
   std::uint64_t connection_ = 0;
   WakeupPipe wakeup_;
@@ -259,8 +356,11 @@ class Worker::Impl {
   std::atomic<std::uint64_t> reconnects_{0};
 };
 
-Worker::Worker(zmq::context_t& context, WorkerOptions options, RequestHandler handler)
+Worker::Worker(zmq::context_t& context, WorkerOptions options, BatchHandler handler)
     : impl_(std::make_unique<Impl>(context, std::move(options), std::move(handler))) {}
+
+Worker::Worker(zmq::context_t& context, WorkerOptions options, RequestHandler handler)
+    : Worker(context, options, one_by_one(std::move(handler), options.service, options.parallel_batch)) {}
 
 Worker::~Worker() = default;
 

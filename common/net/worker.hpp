@@ -1,24 +1,41 @@
 #pragma once
-// A Majordomo worker: serves one service through the broker, one request at a time. The handler
-// runs on its own thread so that heartbeats keep flowing while it works; when the broker goes
-// silent the worker reconnects and registers again, so a broker restart is survived.
+// A Majordomo worker: serves one service through the broker, one request (or, with max_batch
+// above 1, one batch of requests) at a time. The handler runs on a thread of its own so that
+// heartbeats keep flowing while it works; when the broker goes silent the worker reconnects and
+// registers again, so a broker restart is survived.
 #include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <zmq.hpp>
 
 #include "common/net/curve.hpp"
 #include "common/net/mdp.hpp"
+#include "travel/v1/envelope.pb.h"
 
 namespace travel::net {
 
 // Takes a request body, returns the reply body (both serialized protobuf, opaque here). Throwing
 // ServiceError fails the request with its code; any other exception fails it with INTERNAL.
 using RequestHandler = std::function<std::string(std::string_view request_body)>;
+
+// What became of one request: a reply body, or the status it failed with.
+struct HandlerOutcome {
+  std::optional<travel::v1::Status> failure;
+  std::string reply;
+};
+
+// Handles a batch at once (e.g. to make a whole batch durable with one disk sync): one outcome
+// per body, in order. Throwing fails every request of the batch with INTERNAL.
+using BatchHandler = std::function<std::vector<HandlerOutcome>(const std::vector<std::string_view>& request_bodies)>;
+
+// Runs a RequestHandler on one body, turning what it throws into the outcome's failure.
+HandlerOutcome handle_one(const RequestHandler& handler, std::string_view body, const std::string& service);
 
 struct WorkerOptions {
   std::string broker_endpoint;
@@ -30,6 +47,11 @@ struct WorkerOptions {
   // otherwise drop the connection); keep it equal to the broker's limit.
   std::int64_t max_message_size = mdp::kDefaultMaxMessageSize;
   CurveSecurity security{};  // this worker's key pair and the broker's public key, or plain
+  // The most requests the broker may hand over in one message (READY says it); 1: no batches.
+  std::size_t max_batch = 1;
+  // With a RequestHandler: run a batch's requests each on a thread of its own (for handlers
+  // that mostly wait, like model calls) instead of one after another.
+  bool parallel_batch = false;
 };
 
 struct WorkerCounters {
@@ -41,6 +63,7 @@ struct WorkerCounters {
 class Worker {
  public:
   Worker(zmq::context_t& context, WorkerOptions options, RequestHandler handler);
+  Worker(zmq::context_t& context, WorkerOptions options, BatchHandler handler);
   ~Worker();
   Worker(const Worker&) = delete;
   Worker& operator=(const Worker&) = delete;

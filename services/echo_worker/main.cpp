@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   app.add_option("--service", options.service, "service to serve")->capture_default_str();
   app.add_option("--name", name, "prefix of every reply")->capture_default_str();
   app.add_option("--delay-ms", delay_ms, "sleep before each reply")->capture_default_str();
+  app.add_option("--batch", options.max_batch, "most requests taken at once")->check(CLI::Range(1, 1024))->capture_default_str();
   app.add_option("--fail-on", fail_on, "throw from the handler when the body equals this");
   app.add_option("--heartbeat-ms", heartbeat_ms, "heartbeat interval in milliseconds")
       ->check(CLI::PositiveNumber)
