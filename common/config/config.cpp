@@ -156,7 +156,7 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
 
   const YAML::Node services = root["services"];
   reader.check_keys(services, "services", {"broker", "coordinator", "evaluator", "workers", "heartbeat_ms", "liveness",
-                                           "request_timeout_ms", "request_retries", "window", "grounding_batch_nodes", "log_dir",
+                                           "request_timeout_ms", "request_retries", "window", "grounding_batch_nodes", "worker_batch", "log_dir",
                                            "security", "journal_dir"});
   auto& s = c.services;
   reader.read(services, "broker", "services", s.broker);
@@ -172,6 +172,8 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
   reader.read(services, "request_retries", "services", s.request_retries);
   reader.read(services, "window", "services", s.window);
   reader.read(services, "grounding_batch_nodes", "services", s.grounding_batch_nodes);
+  reader.read(services, "worker_batch", "services", s.worker_batch);
+  if (s.worker_batch < 1 || s.worker_batch > 1024) reader.fail("services.worker_batch", "must be between 1 and 1024");
   reader.read(services, "log_dir", "services", s.log_dir);
   if (services && services["security"]) {
     const YAML::Node security = services["security"];

@@ -60,6 +60,11 @@ AppendLog::~AppendLog() {
 }
 
 void AppendLog::append(std::string_view record) {
+  write(record);
+  sync();
+}
+
+void AppendLog::write(std::string_view record) {
   if (fd_ < 0) throw Error("appending to " + file_.string() + " after it was removed");
   std::string line;
   line.reserve(record.size() + 1);
@@ -72,6 +77,10 @@ void AppendLog::append(std::string_view record) {
     if (n < 0) throw Error("could not append to " + file_.string() + ": " + errno_text());
     written += static_cast<size_t>(n);
   }
+}
+
+void AppendLog::sync() {
+  if (fd_ < 0) return;  // removed: nothing left to make durable
   if (::fdatasync(fd_) != 0) throw Error("could not sync " + file_.string() + ": " + errno_text());
 }
 

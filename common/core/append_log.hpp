@@ -29,6 +29,10 @@ class AppendLog {
   // Writes `record` and a newline and waits until they are on disk. `record` must not hold a
   // newline. Throws travel::Error naming the file.
   void append(std::string_view record);
+  // The same without waiting for the disk, for a group of records made durable together by
+  // sync(): what is not synced yet may be lost by a crash of the machine, not of the process.
+  void write(std::string_view record);
+  void sync();
 
   // Closes and deletes the file.
   void remove();

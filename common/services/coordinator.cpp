@@ -7,6 +7,7 @@
 #include <deque>
 #include <map>
 #include <optional>
+#include <set>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -74,6 +75,7 @@ class Coordinator::Impl {
       // Also when nothing arrived: an attempt whose time is up is retried or failed here.
       if (client_.in_flight() > 0)
         for (auto& reply : client_.poll(std::chrono::milliseconds(0))) handle_reply(reply);
+      announce_finished();
       log_load();
     }
   }
@@ -124,6 +126,11 @@ class Coordinator::Impl {
     std::vector<ViewpointId> round;  // the nodes of the grounding round in flight
     GroundingMatrix round_matrix;
     int batches_pending = 0;
+  };
+
+  struct Finished {
+    std::string run_id;
+    FinishedEpisode episode;
   };
 
   struct Task {
@@ -575,14 +582,34 @@ class Coordinator::Impl {
     Flight flight = std::move(flights_.at(id));
     flights_.erase(id);
     try {
-      run.journal->record({flight.sequence, flight.result.episode.id, error});
+      run.journal->write({flight.sequence, flight.result.episode.id, error});
     } catch (const std::exception& e) {
       spdlog::error("run {}: {}: episode {} would run again after a restart", run.id, e.what(), flight.result.episode.id);
     }
     run.unfinished.erase(flight.sequence);
     mark_done(run, flight.sequence, error);
-    episode_done(run, flight.result.episode.id, flight.sequence, error);
+    finished_.push_back({run.id, {flight.sequence, flight.result.episode.id, error}});
     maybe_close(run);
+  }
+
+  // The episodes finished in one turn of the loop: their journal records go to disk with one
+  // sync per run, and only then do their clients hear of them.
+  void announce_finished() {
+    if (finished_.empty()) return;
+    std::set<std::string> synced;
+    for (const auto& [run_id, episode] : finished_) {
+      const auto run = runs_.find(run_id);
+      if (run == runs_.end() || !synced.insert(run_id).second) continue;
+      try {
+        run->second.journal->sync();
+      } catch (const std::exception& e) {
+        spdlog::error("run {}: {}: its last episodes would run again after a restart", run_id, e.what());
+      }
+    }
+    for (const auto& [run_id, episode] : std::exchange(finished_, {})) {
+      const auto run = runs_.find(run_id);
+      if (run != runs_.end()) episode_done(run->second, episode.episode_id, episode.sequence, episode.error);
+    }
   }
 
   // The evaluator's request ran out of attempts (it is down, or restarting): it is the only one
@@ -706,6 +733,7 @@ class Coordinator::Impl {
   net::Client client_;
   std::map<std::string, Run> runs_;
   std::map<uint64_t, Flight> flights_;
+  std::vector<Finished> finished_;  // journaled but not yet synced and announced
   std::unordered_map<net::RequestId, Task> tasks_;
   uint64_t next_flight_ = 1;
   uint64_t next_request_ = 1;

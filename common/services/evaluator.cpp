@@ -88,8 +88,37 @@ EpisodeResult Evaluator::evaluate(EpisodeResult result) const {
 }
 
 std::string Evaluator::handle(std::string_view body) {
-  const auto message = parse_body<v1::EvaluatorMessage>(body);
   std::lock_guard lock(mutex_);
+  return handle_locked(body, nullptr);
+}
+
+std::vector<net::HandlerOutcome> Evaluator::handle_batch(const std::vector<std::string_view>& bodies) {
+  std::lock_guard lock(mutex_);
+  std::vector<net::HandlerOutcome> out(bodies.size());
+  std::vector<std::string> unsynced_run(bodies.size());  // per body: the run whose record it wrote
+  for (size_t i = 0; i < bodies.size(); ++i)
+    out[i] = net::handle_one([&](std::string_view body) { return handle_locked(body, &unsynced_run[i]); }, bodies[i],
+                             "evaluator");
+  std::map<std::string, std::string> sync_failure;  // by run id; empty: synced
+  for (const auto& run_id : unsynced_run) {
+    if (run_id.empty() || sync_failure.count(run_id)) continue;
+    const auto run = runs_.find(run_id);
+    try {
+      if (run != runs_.end()) run->second.results->sync();
+      sync_failure[run_id] = "";
+    } catch (const std::exception& e) {
+      sync_failure[run_id] = e.what();
+    }
+  }
+  for (size_t i = 0; i < bodies.size(); ++i) {
+    if (unsynced_run[i].empty() || sync_failure[unsynced_run[i]].empty()) continue;
+    out[i] = {std::nullopt, error_reply(v1::STATUS_CODE_INTERNAL, sync_failure[unsynced_run[i]]).SerializeAsString()};
+  }
+  return out;
+}
+
+std::string Evaluator::handle_locked(std::string_view body, std::string* unsynced) {
+  const auto message = parse_body<v1::EvaluatorMessage>(body);
   switch (message.kind_case()) {
     case v1::EvaluatorMessage::kOpenRun: {
       const auto& options = message.open_run();
@@ -119,7 +148,12 @@ std::string Evaluator::handle(std::string_view body) {
         return error_reply(v1::STATUS_CODE_NOT_FOUND, "run " + message.run_id() + " is not open").SerializeAsString();
       const EpisodeResult result = evaluate(from_proto(message.result()));
       try {
-        it->second.results->append(message.result());
+        if (unsynced) {
+          it->second.results->write(message.result());
+          *unsynced = message.run_id();
+        } else {
+          it->second.results->append(message.result());
+        }
       } catch (const std::exception& e) {
         return error_reply(v1::STATUS_CODE_INTERNAL, e.what()).SerializeAsString();
       }

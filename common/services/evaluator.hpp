@@ -11,10 +11,12 @@
 #include <mutex>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "common/config/config.hpp"
+#include "common/net/worker.hpp"
 #include "common/env/world.hpp"
 #include "common/eval/summary.hpp"
 #include "common/pipeline/episode_result.hpp"
@@ -35,6 +37,9 @@ class Evaluator {
 
   // One travel.v1.EvaluatorMessage in, one travel.v1.EvaluatorReply out.
   std::string handle(std::string_view body);
+  // A batch of them, in order; the results among them are made durable with one disk sync per
+  // run before any is acknowledged (a failed sync fails those results).
+  std::vector<net::HandlerOutcome> handle_batch(const std::vector<std::string_view>& bodies);
 
  private:
   struct Run {
@@ -43,6 +48,8 @@ class Evaluator {
     std::unique_ptr<ResultSpool> results;
   };
 
+  // A result's record is written but not synced when `unsynced` is given: the run id goes there.
+  std::string handle_locked(std::string_view body, std::string* unsynced);
   // The metrics, or the error record the in-process pipeline would have written.
   EpisodeResult evaluate(EpisodeResult result) const;
   // Why a result's choices cannot be evaluated (a count or index out of range), or empty.

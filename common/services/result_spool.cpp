@@ -50,10 +50,15 @@ ResultSpool::ResultSpool(const std::filesystem::path& out_dir, const std::string
 }
 
 void ResultSpool::append(const v1::EpisodeResult& result) {
+  write(result);
+  sync();
+}
+
+void ResultSpool::write(const v1::EpisodeResult& result) {
   const std::string line = dump({{"seq", result.sequence()},
                                  {"id", result.episode().id()},
                                  {"result", model::base64_encode(result.SerializeAsString())}});
-  log_.append(line);
+  log_.write(line);
   offsets_[result.sequence()] = end_;
   end_ += line.size() + 1;
 }

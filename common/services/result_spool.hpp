@@ -26,6 +26,9 @@ class ResultSpool {
   ResultSpool(const std::filesystem::path& out_dir, const std::string& run_id);
 
   void append(const v1::EpisodeResult& result);
+  // append() in two steps, so that a batch of results takes one disk sync (AppendLog::write).
+  void write(const v1::EpisodeResult& result);
+  void sync() { log_.sync(); }
 
   // Distinct sequence numbers recorded.
   [[nodiscard]] size_t size() const { return offsets_.size(); }

@@ -73,7 +73,12 @@ RunJournal::RunJournal(std::filesystem::path file, const v1::RunOptions& options
 }
 
 void RunJournal::record(const FinishedEpisode& episode) {
-  log_.append(nlohmann::json{{"done", episode.sequence}, {"id", episode.episode_id}, {"error", episode.error}}.dump(
+  write(episode);
+  sync();
+}
+
+void RunJournal::write(const FinishedEpisode& episode) {
+  log_.write(nlohmann::json{{"done", episode.sequence}, {"id", episode.episode_id}, {"error", episode.error}}.dump(
       -1, ' ', false, nlohmann::json::error_handler_t::replace));
 }
 

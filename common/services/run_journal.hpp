@@ -41,6 +41,9 @@ class RunJournal {
   [[nodiscard]] int skipped_lines() const { return skipped_; }
 
   void record(const FinishedEpisode& episode);
+  // record() in two steps, so that the episodes finished together take one disk sync.
+  void write(const FinishedEpisode& episode);
+  void sync() { log_.sync(); }
   // The run is over (its report written): the journal goes.
   void remove() { log_.remove(); }
 

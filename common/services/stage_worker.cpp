@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <iostream>
+#include <map>
 
 #include "common/net/termination_signal.hpp"
 #include "common/core/option_text.hpp"
@@ -58,9 +59,18 @@ int stage_worker_main(int argc, char** argv, const std::string& service, StageSe
     options.heartbeat.liveness = context.config.services.liveness;
     options.security = std::move(curve);
     options.reconnect_delay = std::min(options.reconnect_delay, options.heartbeat.interval);
+    options.max_batch = static_cast<std::size_t>(context.config.services.worker_batch);
+    // A model-backed stage mostly waits on its server: a batch's requests run side by side.
+    const std::map<std::string, const BackendConfig*> backend_of{{"landmarks", &context.config.landmarks},
+                                                                 {"retrieval", &context.config.retrieval},
+                                                                 {"grounding", &context.config.grounding},
+                                                                 {"rating", &context.config.rating}};
+    const auto backend = backend_of.find(service);
+    options.parallel_batch = backend != backend_of.end() && backend->second->kind != "embedded";
 
     zmq::context_t zmq_context;
-    net::Worker worker(zmq_context, options, make_handler(context));
+    net::Worker worker = std::visit(
+        [&](auto handler) { return net::Worker(zmq_context, options, std::move(handler)); }, make_handler(context));
     serving = &worker;
     if (stop_requested) worker.stop();
     spdlog::info("serving {} through {}", service, options.broker_endpoint);

@@ -6,6 +6,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <variant>
 
 #include "common/config/config.hpp"
 #include "common/env/world.hpp"
@@ -20,7 +21,9 @@ struct StageContext {
   BackendSet backends;
 };
 
-using HandlerFactory = std::function<net::RequestHandler(const StageContext&)>;
+// A handler of one request at a time, or of a whole batch (the evaluator's, to sync once).
+using StageHandler = std::variant<net::RequestHandler, net::BatchHandler>;
+using HandlerFactory = std::function<StageHandler(const StageContext&)>;
 
 int stage_worker_main(int argc, char** argv, const std::string& service, StageSelection backends,
                       const HandlerFactory& make_handler);

@@ -9,8 +9,10 @@ int main(int argc, char** argv) {
   using namespace travel::services;
   std::shared_ptr<Evaluator> evaluator;
   return stage_worker_main(argc, argv, kEvaluatorService, {.landmarks = false, .retrieval = false, .grounding = false},
-                           [&evaluator](const StageContext& c) -> travel::net::RequestHandler {
+                           [&evaluator](const StageContext& c) -> travel::net::BatchHandler {
                              evaluator = std::make_shared<Evaluator>(*c.world, c.config.method, Evaluator::report_fields(c.config));
-                             return [evaluator](std::string_view body) { return evaluator->handle(body); };
+                             return [evaluator](const std::vector<std::string_view>& bodies) {
+                               return evaluator->handle_batch(bodies);
+                             };
                            });
 }
