@@ -410,13 +410,15 @@ class Broker::Impl {
   }
 
   // Each idle worker (least recently used first) takes its share of the queue: one request, or
-  // for a worker that takes batches up to ceil(queued / workers of the service).
+  // for a worker that takes batches up to ceil(queued / workers of the service), so that a busy
+  // worker's share is left for it or for the next worker to become idle.
   void dispatch(const std::string& service) {
     auto& record = services_[service];
     auto now = Clock::now();
+    const std::size_t workers = std::max<std::size_t>(record.workers, 1);
+    const std::size_t share = (record.queue.size() + workers - 1) / workers;
     while (!record.idle_workers.empty() && !record.queue.empty()) {
       std::string identity = record.idle_workers.front();
-      const std::size_t share = (record.queue.size() + record.workers - 1) / std::max<std::size_t>(record.workers, 1);
       const std::size_t want = std::max<std::size_t>(1, std::min(workers_[identity].batch, share));
       std::vector<QueuedRequest> batch;
       while (batch.size() < want && !record.queue.empty()) {

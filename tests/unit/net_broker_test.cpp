@@ -1,7 +1,9 @@
 // Broker, workers and client in one process (threads), over real TCP sockets on ephemeral ports.
 #include <atomic>
 #include <chrono>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <set>
 #include <thread>
 #include <vector>
@@ -11,6 +13,7 @@
 
 #include "common/net/broker.hpp"
 #include "common/net/client.hpp"
+#include "common/net/frames.hpp"
 #include "common/net/service_error.hpp"
 #include "common/net/worker.hpp"
 
@@ -32,6 +35,17 @@ class NetBroker : public ::testing::Test {
 
   Worker& start_worker(const std::string& service, RequestHandler handler) {
     WorkerOptions options{broker_->endpoint(), service, kFastHeartbeat, 20ms};
+    workers_.push_back(std::make_unique<Worker>(context_, options, std::move(handler)));
+    Worker& worker = *workers_.back();
+    worker_threads_.emplace_back([&worker] { worker.run(); });
+    return worker;
+  }
+
+  template <typename Handler>
+  Worker& start_batch_worker(const std::string& service, Handler handler, std::size_t max_batch, bool parallel = false) {
+    WorkerOptions options{broker_->endpoint(), service, kFastHeartbeat, 20ms};
+    options.max_batch = max_batch;
+    options.parallel_batch = parallel;
     workers_.push_back(std::make_unique<Worker>(context_, options, std::move(handler)));
     Worker& worker = *workers_.back();
     worker_threads_.emplace_back([&worker] { worker.run(); });
@@ -190,6 +204,146 @@ TEST_F(NetBroker, StopReturnsFromRunPromptly) {
   broker_->stop();
   broker_thread_.join();
   EXPECT_LT(std::chrono::steady_clock::now() - started, 500ms);
+}
+
+// ---- batches (mdp.hpp: REQUESTS / REPLIES) ----
+
+// Waits until `client` has every request's reply, checking each against "echo:<body>".
+void expect_echoes(Client& client, const std::map<RequestId, std::string>& bodies) {
+  std::size_t completed = 0;
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while (completed < bodies.size() && std::chrono::steady_clock::now() < deadline) {
+    for (const auto& reply : client.poll(100ms)) {
+      ASSERT_TRUE(reply.ok()) << reply.status.message();
+      EXPECT_EQ(reply.body, "echo:" + bodies.at(reply.id));
+      EXPECT_EQ(reply.attempts, 1);
+      ++completed;
+    }
+  }
+  EXPECT_EQ(completed, bodies.size());
+}
+
+BatchHandler recording_echo(std::mutex& mutex, std::vector<std::size_t>& batch_sizes) {
+  return [&](const std::vector<std::string_view>& bodies) {
+    {
+      std::lock_guard lock(mutex);
+      batch_sizes.push_back(bodies.size());
+    }
+    std::vector<HandlerOutcome> out;
+    for (auto body : bodies) out.push_back({std::nullopt, echo(body)});
+    return out;
+  };
+}
+
+TEST_F(NetBroker, RequestsSentTogetherReachABatchWorkerTogetherAndEachReplyComesBackOnItsOwn) {
+  start_broker();
+  std::mutex mutex;
+  std::vector<std::size_t> batches;
+  start_batch_worker("echo", recording_echo(mutex, batches), 16);
+  auto client = make_client();
+  ASSERT_TRUE(client.request("echo", "warm-up").ok());
+  std::map<RequestId, std::string> bodies;
+  for (int i = 0; i < 40; ++i) bodies[client.send("echo", "n" + std::to_string(i))] = "n" + std::to_string(i);
+  expect_echoes(client, bodies);
+  std::lock_guard lock(mutex);
+  // The 40 went out in one client message; the broker hands them over 16 at a time.
+  EXPECT_EQ(batches, (std::vector<std::size_t>{1, 16, 16, 8}));
+  EXPECT_EQ(broker_->counters().requests_received, 41u);
+  EXPECT_EQ(broker_->counters().requests_dispatched, 41u);
+  EXPECT_EQ(broker_->counters().replies_forwarded, 41u);
+}
+
+TEST_F(NetBroker, BrokerSplitsAQueueOverTheServicesWorkersInsteadOfGivingOneAllOfIt) {
+  start_broker();
+  std::mutex mutex;
+  std::vector<std::size_t> batches;
+  start_batch_worker("echo", recording_echo(mutex, batches), 1024);
+  start_batch_worker("echo", recording_echo(mutex, batches), 1024);
+  auto client = make_client();
+  // Both registered: two requests sent together go one to each (a share of ceil(2 / 2) = 1).
+  const auto registered_deadline = std::chrono::steady_clock::now() + 5s;
+  while (std::chrono::steady_clock::now() < registered_deadline) {
+    {
+      std::lock_guard lock(mutex);
+      batches.clear();
+    }
+    std::map<RequestId, std::string> pair{{client.send("echo", "a"), "a"}, {client.send("echo", "b"), "b"}};
+    expect_echoes(client, pair);
+    std::lock_guard lock(mutex);
+    if (batches == std::vector<std::size_t>{1, 1}) break;
+  }
+  {
+    std::lock_guard lock(mutex);
+    ASSERT_EQ(batches, (std::vector<std::size_t>{1, 1})) << "the second worker never registered";
+    batches.clear();
+  }
+  std::map<RequestId, std::string> bodies;
+  for (int i = 0; i < 100; ++i) bodies[client.send("echo", "n" + std::to_string(i))] = "n" + std::to_string(i);
+  expect_echoes(client, bodies);
+  std::lock_guard lock(mutex);
+  EXPECT_EQ(batches, (std::vector<std::size_t>{50, 50}));
+}
+
+TEST_F(NetBroker, ParallelBatchRunsItsRequestsSideBySideAndAFailingOneFailsAlone) {
+  start_broker();
+  std::atomic<int> running{0}, most{0};
+  start_batch_worker(
+      "slow",
+      RequestHandler([&](std::string_view body) -> std::string {
+        const int now = ++running;
+        int seen = most.load();
+        while (now > seen && !most.compare_exchange_weak(seen, now)) {
+        }
+        std::this_thread::sleep_for(50ms);
+        --running;
+        if (body == "fail") throw ServiceError(travel::v1::STATUS_CODE_INVALID_ARGUMENT, "asked to fail");
+        return echo(body);
+      }),
+      8, /*parallel=*/true);
+  auto client = make_client({5000ms, 1});
+  ASSERT_TRUE(client.request("slow", "warm-up").ok());
+  std::map<RequestId, std::string> bodies;
+  for (int i = 0; i < 7; ++i) bodies[client.send("slow", "n" + std::to_string(i))] = "n" + std::to_string(i);
+  const RequestId failing = client.send("slow", "fail");
+  std::size_t completed = 0;
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while (completed < 8 && std::chrono::steady_clock::now() < deadline) {
+    for (const auto& reply : client.poll(100ms)) {
+      ++completed;
+      if (reply.id == failing) {
+        EXPECT_EQ(reply.status.code(), travel::v1::STATUS_CODE_INVALID_ARGUMENT);
+        EXPECT_EQ(reply.status.message(), "asked to fail");
+      } else {
+        ASSERT_TRUE(reply.ok()) << reply.status.message();
+        EXPECT_EQ(reply.body, echo(bodies.at(reply.id)));
+      }
+    }
+  }
+  EXPECT_EQ(completed, 8u);
+  EXPECT_EQ(most.load(), 8);
+}
+
+TEST_F(NetBroker, MalformedBatchesAreCountedAndDropped) {
+  start_broker();
+  zmq::socket_t peer(context_, zmq::socket_type::dealer);
+  peer.set(zmq::sockopt::linger, 0);
+  peer.connect(broker_->endpoint());
+  auto send = [&](std::vector<std::string> frames, std::uint8_t command, bool worker) {
+    Frames message;
+    message.push_back(make_frame(""));
+    message.push_back(make_frame(worker ? mdp::kWorkerHeader : mdp::kClientHeader));
+    message.push_back(make_command_frame(command));
+    for (const auto& frame : frames) message.push_back(make_frame(frame));
+    ASSERT_TRUE(try_send(peer, message));
+  };
+  send({"echo", "0", "id-without-body"}, static_cast<std::uint8_t>(mdp::ClientCommand::kRequests), false);
+  send({"echo", "0"}, static_cast<std::uint8_t>(mdp::ClientCommand::kRequests), false);
+  send({"client", "id", "body"}, static_cast<std::uint8_t>(mdp::WorkerCommand::kRequests), true);
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  while (broker_->counters().malformed_messages < 3 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(10ms);
+  EXPECT_EQ(broker_->counters().malformed_messages, 3u);
+  EXPECT_EQ(broker_->counters().requests_received, 0u);
 }
 
 TEST(NetShutdown, ContextShutdownEndsBrokerAndWorkerRuns) {

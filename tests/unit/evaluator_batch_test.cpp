@@ -1,0 +1,89 @@
+// The evaluator's batch handler (what travel-evaluator serves): each message of a batch gets its
+// own answer, and the results among them are in the run's journal before any is acknowledged.
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "common/services/evaluator.hpp"
+#include "tests/support/temp_dir.hpp"
+#include "travel/v1/run.pb.h"
+
+namespace travel {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string open_message(const std::string& run_id, const fs::path& out_dir) {
+  v1::EvaluatorMessage m;
+  m.mutable_open_run()->set_run_id(run_id);
+  m.mutable_open_run()->set_out_dir(out_dir.string());
+  m.mutable_open_run()->set_split("val_seen");
+  return m.SerializeAsString();
+}
+
+// An episode that failed in a stage: the evaluator records it as an error record.
+std::string failed_result(const std::string& run_id, uint64_t sequence) {
+  v1::EvaluatorMessage m;
+  m.set_run_id(run_id);
+  auto* result = m.mutable_result();
+  result->set_sequence(sequence);
+  result->mutable_episode()->set_id("101_" + std::to_string(sequence));
+  result->mutable_episode()->set_scan("demo_house");
+  for (const char* v : {"bed_1", "bed_2", "hall_1"}) result->mutable_episode()->add_reference(v);
+  result->set_error("landmarks service failed: test");
+  return m.SerializeAsString();
+}
+
+size_t lines_of(const fs::path& file) {
+  std::ifstream in(file);
+  size_t n = 0;
+  for (std::string line; std::getline(in, line);) ++n;
+  return n;
+}
+
+TEST(EvaluatorBatch, EachMessageGetsItsOwnAnswerAndTheResultsAreJournaledBeforeTheReplies) {
+  const fs::path demo = fs::path(TRAVEL_SOURCE_DIR) / "data" / "demo";
+  if (!fs::exists(demo)) GTEST_SKIP() << "no demo world at " << demo << " (python3 tools/demo_world/make_demo_world.py data/demo)";
+  const World world(DataRoot(demo), MapKind::kConnectivity);
+  MethodOptions method;
+  services::Evaluator evaluator(world, method);
+  testing::TempDir out;
+  v1::EvaluatorReply reply;
+  ASSERT_TRUE(reply.ParseFromString(evaluator.handle(open_message("r1", out.path()))));
+  ASSERT_EQ(reply.status().code(), v1::STATUS_CODE_OK) << reply.status().message();
+
+  std::vector<std::string> bodies;
+  for (uint64_t s = 0; s < 5; ++s) bodies.push_back(failed_result("r1", s));
+  bodies.push_back("not an EvaluatorMessage \xff\xff");
+  bodies.push_back(failed_result("unknown-run", 0));
+  const std::vector<std::string_view> views(bodies.begin(), bodies.end());
+  const auto outcomes = evaluator.handle_batch(views);
+  ASSERT_EQ(outcomes.size(), bodies.size());
+  for (size_t i = 0; i < 5; ++i) {
+    ASSERT_FALSE(outcomes[i].failure) << outcomes[i].failure->message();
+    ASSERT_TRUE(reply.ParseFromString(outcomes[i].reply));
+    EXPECT_EQ(reply.status().code(), v1::STATUS_CODE_OK) << reply.status().message();
+    EXPECT_EQ(reply.episode_error(), "landmarks service failed: test");
+  }
+  ASSERT_TRUE(outcomes[5].failure);
+  EXPECT_EQ(outcomes[5].failure->code(), v1::STATUS_CODE_INVALID_ARGUMENT);
+  ASSERT_FALSE(outcomes[6].failure);
+  ASSERT_TRUE(reply.ParseFromString(outcomes[6].reply));
+  EXPECT_EQ(reply.status().code(), v1::STATUS_CODE_NOT_FOUND);
+  // The journal header and the five results are in the file when the batch's answers exist.
+  EXPECT_EQ(lines_of(out.path() / "evaluator.journal"), 6u);
+
+  v1::EvaluatorMessage close;
+  close.mutable_close_run()->set_run_id("r1");
+  close.mutable_close_run()->set_episodes(5);
+  ASSERT_TRUE(reply.ParseFromString(evaluator.handle(close.SerializeAsString())));
+  ASSERT_EQ(reply.status().code(), v1::STATUS_CODE_OK) << reply.status().message();
+  EXPECT_EQ(lines_of(out.path() / "episodes.jsonl"), 5u);
+  EXPECT_EQ(reply.errors(), 5u);
+}
+
+}  // namespace
+}  // namespace travel
