@@ -1,5 +1,7 @@
 #include "common/text/lemmatizer.hpp"
 
+#include <sys/mman.h>
+#include <sys/stat.h>
 #include <wn.h>
 
 #include <cstdio>
@@ -36,31 +38,28 @@ std::string cheap_noun_lemma(const std::string& word) {
   return word.size() > 64 || !may_be_plural(word) ? word : base_form(word, NOUN);
 }
 
-// WordNet binary-searches its index files with fseek + getc, so every look-up of a new word
-// costs a few dozen system calls (a quarter of the CPU samples of an in-process val-seen run
-// went there). The index files (6.3 MB in all) are read once and WordNet's streams replaced
-// by memory streams over the same bytes: the same answers, no system calls.
-void keep_index_files_in_memory() {
-  static std::vector<std::string> index_files;  // the bytes WordNet's index streams read, for good
-  index_files.reserve(NUMPARTS);
+// WordNet binary-searches its index files and reads its data files with fseek + getc, so every
+// look-up of a new word costs dozens of system calls (a quarter of the CPU samples of an
+// in-process val-seen run once went there). Its index and data streams (28 MB in all) are
+// replaced by memory streams over read-only mappings of the same files: the same answers, no
+// system calls, and the pages shared by every process on the host.
+void keep_dictionary_files_in_memory(FILE** streams) {
   for (int pos = 1; pos <= NUMPARTS; ++pos) {
-    FILE* file = indexfps[pos];
-    if (!file || std::fseek(file, 0, SEEK_END) != 0) continue;
-    const long size = std::ftell(file);
-    if (size <= 0 || std::fseek(file, 0, SEEK_SET) != 0) continue;
-    std::string bytes(static_cast<size_t>(size), '\0');
-    if (std::fread(bytes.data(), 1, bytes.size(), file) != bytes.size()) {
-      std::rewind(file);
-      continue;
-    }
-    FILE* memory = ::fmemopen(bytes.data(), bytes.size(), "r");
+    FILE* file = streams[pos];
+    if (!file) continue;
+    struct stat st {};
+    if (::fstat(::fileno(file), &st) != 0 || st.st_size <= 0) continue;
+    const auto size = static_cast<size_t>(st.st_size);
+    void* bytes = ::mmap(nullptr, size, PROT_READ, MAP_SHARED, ::fileno(file), 0);
+    if (bytes == MAP_FAILED) continue;
+    // fmemopen does not write to a buffer opened "r"; the mapping stays for the process's life.
+    FILE* memory = ::fmemopen(bytes, size, "r");
     if (!memory) {
-      std::rewind(file);
+      ::munmap(bytes, size);
       continue;
     }
     std::fclose(file);
-    indexfps[pos] = memory;
-    index_files.push_back(std::move(bytes));  // moving a long std::string keeps its buffer
+    streams[pos] = memory;
   }
 }
 
@@ -78,7 +77,8 @@ Lemmatizer::Lemmatizer() {
     throw Error(std::string("cannot open the WordNet 3.0 dictionary at ") + (dir ? dir : DEFAULTPATH) +
                 "; install the Debian package wordnet-base or set WNSEARCHDIR to its dict directory");
   }
-  keep_index_files_in_memory();
+  keep_dictionary_files_in_memory(indexfps);
+  keep_dictionary_files_in_memory(datafps);
 }
 
 

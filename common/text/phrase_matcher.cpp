@@ -87,7 +87,13 @@ std::shared_ptr<const PhraseMatcher::SceneTerms> PhraseMatcher::build_terms(cons
   };
   // A source's terms: its content lemmas one by one and in adjacent pairs (plus the whole
   // phrase for object names).
+  // Captions repeat (half of them are word for word another's), so each text is read once.
+  std::unordered_map<std::string_view, std::vector<int>> caption_sources;
   auto source_of = [&](const std::string& text, bool whole_phrase) {
+    if (!whole_phrase) {
+      const auto known = caption_sources.find(text);
+      if (known != caption_sources.end()) return known->second;
+    }
     const auto lemmas = content_lemmas(text);
     std::vector<int> ids;
     for (size_t i = 0; i < lemmas.size(); ++i) {
@@ -97,6 +103,7 @@ std::shared_ptr<const PhraseMatcher::SceneTerms> PhraseMatcher::build_terms(cons
     if (whole_phrase && lemmas.size() > 2) ids.push_back(term_id(join(lemmas, 0, lemmas.size())));
     std::sort(ids.begin(), ids.end());
     ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+    if (!whole_phrase) caption_sources.emplace(text, ids);
     return ids;
   };
   for (const auto& id : terms->ids) {
@@ -129,29 +136,75 @@ std::shared_ptr<const PhraseMatcher::SceneTerms> PhraseMatcher::terms_for(const 
   return built;
 }
 
+// similarity(query, terms[t]) for each of `ids`, the same double arithmetic in the same order
+// (so the same bits), eight terms at a time: independent sums keep the FPU busy where one
+// running sum waits on each addition.
+void PhraseMatcher::score_terms(const std::vector<PhraseVector>& terms, const PhraseVector& query,
+                                const std::vector<int>& ids, std::vector<double>& out) const {
+  std::vector<int> dot_ids;
+  dot_ids.reserve(ids.size());
+  for (int t : ids) {
+    const PhraseVector& term = terms[t];
+    if (query.lemmas.empty() || term.lemmas.empty()) {
+      out[t] = 0.0;
+    } else if (query.lemmas == term.lemmas) {
+      out[t] = 1.0;
+    } else if (query.vector.empty() || term.vector.empty()) {
+      out[t] = 0.0;
+    } else {
+      dot_ids.push_back(t);
+    }
+  }
+  constexpr size_t kLanes = 8;
+  const size_t dim = query.vector.size();
+  const float* q = query.vector.data();
+  size_t i = 0;
+  for (; i + kLanes <= dot_ids.size(); i += kLanes) {
+    const float* rows[kLanes];
+    double dot[kLanes] = {};
+    for (size_t k = 0; k < kLanes; ++k) rows[k] = terms[dot_ids[i + k]].vector.data();
+    for (size_t d = 0; d < dim; ++d) {
+      const double a = q[d];
+      for (size_t k = 0; k < kLanes; ++k) dot[k] += a * rows[k][d];
+    }
+    for (size_t k = 0; k < kLanes; ++k) out[dot_ids[i + k]] = std::clamp(dot[k], 0.0, 1.0);
+  }
+  for (; i < dot_ids.size(); ++i) out[dot_ids[i]] = similarity(query, terms[dot_ids[i]]);
+}
+
 std::vector<PhraseMatcher::NodeMatch> PhraseMatcher::match(const Scene& scene, const std::string& landmark,
                                                            const std::vector<ViewpointId>& nodes) const {
   const auto terms = terms_for(scene);
   const PhraseVector query = embed(landmark);
-  // Computed on first use: grounding asks about a few nodes, so most terms are never needed.
+  // Only the terms of the asked nodes are scored: grounding asks about a few nodes, so most
+  // terms are never needed.
+  std::vector<const std::vector<std::vector<int>>*> node_sources(nodes.size(), nullptr);
   std::vector<double> term_similarity(terms->terms.size(), -1.0);
-  auto similarity_to = [&](int t) {
-    if (term_similarity[t] < 0.0) term_similarity[t] = similarity(query, terms->terms[t]);
-    return term_similarity[t];
-  };
-
-  std::vector<NodeMatch> out(nodes.size());
+  std::vector<int> needed;
   for (size_t n = 0; n < nodes.size(); ++n) {
     const auto it = terms->sources.find(nodes[n]);
     if (it == terms->sources.end() || it->second.empty()) continue;
+    node_sources[n] = &it->second;
+    for (const auto& source : it->second)
+      for (int t : source)
+        if (term_similarity[t] < 0.0) {
+          term_similarity[t] = 0.0;
+          needed.push_back(t);
+        }
+  }
+  score_terms(terms->terms, query, needed, term_similarity);
+
+  std::vector<NodeMatch> out(nodes.size());
+  for (size_t n = 0; n < nodes.size(); ++n) {
+    if (!node_sources[n]) continue;
     int supporting = 0;
-    for (const auto& source : it->second) {
+    for (const auto& source : *node_sources[n]) {
       double best = 0.0;
-      for (int t : source) best = std::max(best, similarity_to(t));
+      for (int t : source) best = std::max(best, term_similarity[t]);
       out[n].similarity = std::max(out[n].similarity, best);
       if (best >= options_.threshold) ++supporting;
     }
-    out[n].support = static_cast<double>(supporting) / static_cast<double>(it->second.size());
+    out[n].support = static_cast<double>(supporting) / static_cast<double>(node_sources[n]->size());
   }
   return out;
 }
