@@ -1,7 +1,9 @@
 #include "common/text/phrase_matcher.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstring>
 
 #include "common/core/error.hpp"
 #include "common/text/lemmatizer.hpp"
@@ -27,12 +29,49 @@ std::string join(const std::vector<std::string>& words, size_t from, size_t to) 
 
 }  // namespace
 
+namespace {
+
+constexpr size_t kLanes = 8;  // terms scored together
+
+using v4d = double __attribute__((vector_size(32)));
+using v4f = float __attribute__((vector_size(16)));
+
+// The dot products of `query` with the kLanes terms of one block (dimension-major, see
+// SceneTerms::blocks), each summed in double in dimension order: lane k computes exactly what
+// similarity() computes for term k, four lanes per instruction where the CPU has AVX2.
+__attribute__((target_clones("avx2", "default"))) void dot_block(const float* query, const float* block, size_t dim,
+                                                                   double* out) {
+  v4d low = {0, 0, 0, 0}, high = {0, 0, 0, 0};
+  for (size_t d = 0; d < dim; ++d) {
+    v4f lanes_low, lanes_high;
+    std::memcpy(&lanes_low, block + d * kLanes, sizeof lanes_low);
+    std::memcpy(&lanes_high, block + d * kLanes + 4, sizeof lanes_high);
+    const double a = query[d];
+    low += a * __builtin_convertvector(lanes_low, v4d);
+    high += a * __builtin_convertvector(lanes_high, v4d);
+  }
+  for (size_t k = 0; k < 4; ++k) {
+    out[k] = low[k];
+    out[4 + k] = high[k];
+  }
+}
+
+}  // namespace
+
 // Every distinct term of a scene once, and per viewpoint its sources as lists of term ids.
 struct PhraseMatcher::SceneTerms {
+  struct Term {
+    std::string lemmas;
+    bool has_vector = false;
+  };
   std::vector<ViewpointId> ids;  // the full graph's, to tell a stale cache entry
-  std::vector<PhraseVector> terms;
+  std::vector<Term> terms;
+  // The terms' unit vectors, kLanes terms to a block, each block dimension-major:
+  // blocks[(b * dim + d) * kLanes + k] is dimension d of term b * kLanes + k (0 without a vector).
+  std::vector<float> blocks;
   std::unordered_map<ViewpointId, std::vector<std::vector<int>>> sources;
 };
+
 
 PhraseMatcher::PhraseMatcher(std::shared_ptr<const text::WordVectors> vectors, EmbeddedTextOptions options)
     : vectors_(std::move(vectors)), options_(std::move(options)) {
@@ -79,10 +118,11 @@ double PhraseMatcher::similarity(const PhraseVector& a, const PhraseVector& b) c
 std::shared_ptr<const PhraseMatcher::SceneTerms> PhraseMatcher::build_terms(const Scene& scene) const {
   auto terms = std::make_shared<SceneTerms>();
   terms->ids = scene.full_graph().ids();
+  std::vector<PhraseVector> vectors;
   std::unordered_map<std::string, int> term_ids;
   auto term_id = [&](const std::string& phrase_lemmas) {
-    auto [it, inserted] = term_ids.emplace(phrase_lemmas, static_cast<int>(terms->terms.size()));
-    if (inserted) terms->terms.push_back(embed(phrase_lemmas));
+    auto [it, inserted] = term_ids.emplace(phrase_lemmas, static_cast<int>(vectors.size()));
+    if (inserted) vectors.push_back(embed(phrase_lemmas));
     return it->second;
   };
   // A source's terms: its content lemmas one by one and in adjacent pairs (plus the whole
@@ -119,6 +159,15 @@ std::shared_ptr<const PhraseMatcher::SceneTerms> PhraseMatcher::build_terms(cons
       for (const auto& object : obs->objects) sources.push_back(source_of(object.name, true));
     }
   }
+  const size_t dim = static_cast<size_t>(vectors_->dim());
+  terms->terms.reserve(vectors.size());
+  terms->blocks.assign((vectors.size() + kLanes - 1) / kLanes * kLanes * dim, 0.0f);
+  for (size_t t = 0; t < vectors.size(); ++t) {
+    auto& v = vectors[t];
+    terms->terms.push_back({std::move(v.lemmas), !v.vector.empty()});
+    float* block = terms->blocks.data() + t / kLanes * kLanes * dim;
+    for (size_t d = 0; d < v.vector.size(); ++d) block[d * kLanes + t % kLanes] = v.vector[d];
+  }
   return terms;
 }
 
@@ -136,40 +185,34 @@ std::shared_ptr<const PhraseMatcher::SceneTerms> PhraseMatcher::terms_for(const 
   return built;
 }
 
-// similarity(query, terms[t]) for each of `ids`, the same double arithmetic in the same order
-// (so the same bits), eight terms at a time: independent sums keep the FPU busy where one
-// running sum waits on each addition.
-void PhraseMatcher::score_terms(const std::vector<PhraseVector>& terms, const PhraseVector& query,
-                                const std::vector<int>& ids, std::vector<double>& out) const {
+// similarity(query, term) for each of `ids`, the same double arithmetic in the same order (so
+// the same bits), a block of kLanes terms at a time.
+void PhraseMatcher::score_terms(const SceneTerms& terms, const PhraseVector& query, const std::vector<int>& ids,
+                                std::vector<double>& out) const {
+  const size_t dim = static_cast<size_t>(vectors_->dim());
   std::vector<int> dot_ids;
-  dot_ids.reserve(ids.size());
   for (int t : ids) {
-    const PhraseVector& term = terms[t];
+    const auto& term = terms.terms[t];
     if (query.lemmas.empty() || term.lemmas.empty()) {
       out[t] = 0.0;
     } else if (query.lemmas == term.lemmas) {
       out[t] = 1.0;
-    } else if (query.vector.empty() || term.vector.empty()) {
+    } else if (query.vector.size() != dim || !term.has_vector) {
       out[t] = 0.0;
     } else {
       dot_ids.push_back(t);
     }
   }
-  constexpr size_t kLanes = 8;
-  const size_t dim = query.vector.size();
-  const float* q = query.vector.data();
-  size_t i = 0;
-  for (; i + kLanes <= dot_ids.size(); i += kLanes) {
-    const float* rows[kLanes];
-    double dot[kLanes] = {};
-    for (size_t k = 0; k < kLanes; ++k) rows[k] = terms[dot_ids[i + k]].vector.data();
-    for (size_t d = 0; d < dim; ++d) {
-      const double a = q[d];
-      for (size_t k = 0; k < kLanes; ++k) dot[k] += a * rows[k][d];
+  std::vector<int> slot((terms.terms.size() + kLanes - 1) / kLanes, -1);  // block -> its dots
+  std::vector<std::array<double, kLanes>> dots;
+  for (int t : dot_ids) {
+    const size_t block = static_cast<size_t>(t) / kLanes;
+    if (slot[block] < 0) {
+      slot[block] = static_cast<int>(dots.size());
+      dot_block(query.vector.data(), terms.blocks.data() + block * kLanes * dim, dim, dots.emplace_back().data());
     }
-    for (size_t k = 0; k < kLanes; ++k) out[dot_ids[i + k]] = std::clamp(dot[k], 0.0, 1.0);
+    out[t] = std::clamp(dots[static_cast<size_t>(slot[block])][static_cast<size_t>(t) % kLanes], 0.0, 1.0);
   }
-  for (; i < dot_ids.size(); ++i) out[dot_ids[i]] = similarity(query, terms[dot_ids[i]]);
 }
 
 std::vector<PhraseMatcher::NodeMatch> PhraseMatcher::match(const Scene& scene, const std::string& landmark,
@@ -192,7 +235,7 @@ std::vector<PhraseMatcher::NodeMatch> PhraseMatcher::match(const Scene& scene, c
           needed.push_back(t);
         }
   }
-  score_terms(terms->terms, query, needed, term_similarity);
+  score_terms(*terms, query, needed, term_similarity);
 
   std::vector<NodeMatch> out(nodes.size());
   for (size_t n = 0; n < nodes.size(); ++n) {

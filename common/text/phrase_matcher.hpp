@@ -69,7 +69,7 @@ class PhraseMatcher {
   struct SceneTerms;
   std::shared_ptr<const SceneTerms> terms_for(const Scene& scene) const;
   std::shared_ptr<const SceneTerms> build_terms(const Scene& scene) const;
-  void score_terms(const std::vector<PhraseVector>& terms, const PhraseVector& query, const std::vector<int>& ids,
+  void score_terms(const SceneTerms& terms, const PhraseVector& query, const std::vector<int>& ids,
                    std::vector<double>& out) const;
 
   std::shared_ptr<const text::WordVectors> vectors_;
