@@ -41,14 +41,18 @@ GroundingSchedule::GroundingSchedule(std::vector<Hypothesis> hypotheses, size_t 
     }
   }
   answers_.resize(nodes_.size());
+  hypotheses_of_column_.resize(nodes_.size());
+  missing_.resize(hypotheses_.size());
+  for (size_t h = 0; h < hypotheses_.size(); ++h) {
+    missing_[h] = path_columns_[h].size();
+    for (size_t c : path_columns_[h])
+      if (hypotheses_of_column_[c].empty() || hypotheses_of_column_[c].back() != h) hypotheses_of_column_[c].push_back(h);
+  }
+  bound_.assign(hypotheses_.size(), 0.0);
+  bound_stale_.assign(hypotheses_.size(), 1);
 }
 
-bool GroundingSchedule::finished(size_t h) const {
-  if (landmarks_ == 0) return true;
-  for (size_t c : path_columns_[h])
-    if (!answers_[c]) return false;
-  return true;
-}
+bool GroundingSchedule::finished(size_t h) const { return landmarks_ == 0 || missing_[h] == 0; }
 
 GroundingMatrix GroundingSchedule::matrix(size_t h, double unknown) const {
   const auto& columns = path_columns_[h];
@@ -72,7 +76,12 @@ std::vector<ViewpointId> GroundingSchedule::next_round() {
   std::vector<double> finished_scores;
   std::vector<std::pair<double, size_t>> open;  // (bound, hypothesis)
   for (size_t h = 0; h < hypotheses_.size(); ++h) {
-    const double score = ranking_score(hypotheses_[h], matrix(h, 1.0), cues_, options_);
+    // A bound changes only when one of the hypothesis's cells was grounded since.
+    if (bound_stale_[h]) {
+      bound_[h] = ranking_score(hypotheses_[h], matrix(h, 1.0), cues_, options_);
+      bound_stale_[h] = 0;
+    }
+    const double score = bound_[h];
     if (finished(h))
       finished_scores.push_back(score);
     else
@@ -118,6 +127,10 @@ void GroundingSchedule::record(const std::vector<ViewpointId>& nodes, const Grou
     answer.emplace(landmarks_);
     for (size_t i = 0; i < landmarks_; ++i) (*answer)[i] = columns[i][j];
     grounded_.push_back(nodes[j]);
+    for (size_t h : hypotheses_of_column_[it->second]) {
+      bound_stale_[h] = 1;
+      missing_[h] -= static_cast<size_t>(std::count(path_columns_[h].begin(), path_columns_[h].end(), it->second));
+    }
   }
 }
 

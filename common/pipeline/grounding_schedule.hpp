@@ -65,6 +65,10 @@ class GroundingSchedule {
   std::vector<std::optional<std::vector<double>>> answers_;  // per node, once grounded
   std::vector<ViewpointId> grounded_;
   bool asked_everything_ = false;
+  std::vector<std::vector<size_t>> hypotheses_of_column_;  // per node, the hypotheses visiting it
+  std::vector<size_t> missing_;                            // per hypothesis, path cells not grounded
+  std::vector<double> bound_;                              // per hypothesis, its last bound
+  std::vector<char> bound_stale_;                          // per hypothesis, grounded since bound_
 };
 
 }  // namespace travel
