@@ -1,5 +1,7 @@
 #include "common/services/codec.hpp"
 
+#include "common/core/error.hpp"
+
 namespace travel::services {
 
 v1::Episode to_proto(const Episode& e) {
@@ -59,15 +61,28 @@ std::vector<Hypothesis> from_proto(const google::protobuf::RepeatedPtrField<v1::
 }
 
 void to_proto(const GroundingMatrix& matrix, v1::Matrix* out) {
-  for (const auto& row : matrix) {
-    auto* r = out->add_rows();
-    for (double v : row) r->add_values(v);
-  }
+  const size_t columns = matrix.empty() ? 0 : matrix.front().size();
+  for (const auto& row : matrix)
+    if (row.size() != columns) throw Error("a matrix to send has rows of " + std::to_string(columns) + " and " +
+                                           std::to_string(row.size()) + " cells");
+  out->set_row_count(static_cast<uint32_t>(matrix.size()));
+  out->set_column_count(static_cast<uint32_t>(columns));
+  out->mutable_cells()->Reserve(static_cast<int>(matrix.size() * columns));
+  for (const auto& row : matrix) out->mutable_cells()->Add(row.begin(), row.end());
 }
 
 GroundingMatrix from_proto(const v1::Matrix& matrix) {
-  GroundingMatrix out;
-  for (const auto& row : matrix.rows()) out.push_back(to_vector(row.values()));
+  // Landmarks are few; a matrix of more rows is garbage, however few its cells.
+  constexpr uint32_t kMaxRows = 4096;
+  const uint64_t rows = matrix.row_count(), columns = matrix.column_count();
+  if (rows > kMaxRows) throw Error("Matrix.row_count " + std::to_string(rows) + " is more than " + std::to_string(kMaxRows));
+  if (rows * columns != static_cast<uint64_t>(matrix.cells_size()))
+    throw Error("Matrix of " + std::to_string(rows) + " x " + std::to_string(columns) + " has " +
+                std::to_string(matrix.cells_size()) + " cells");
+  GroundingMatrix out(rows);
+  for (size_t i = 0; i < rows; ++i)
+    out[i].assign(matrix.cells().begin() + static_cast<ptrdiff_t>(i * columns),
+                  matrix.cells().begin() + static_cast<ptrdiff_t>((i + 1) * columns));
   return out;
 }
 
