@@ -45,6 +45,7 @@ void read_option(const BackendConfig& backend, const std::string& stage, const s
 EmbeddedTextOptions text_options(const Config& config, bool retrieval, bool grounding) {
   EmbeddedTextOptions options;
   options.word_vectors = config.glove;
+  options.term_index_dir = default_cache_dir() / "term-index";
   if (config.grounding.kind == "embedded") {
     read_option(config.grounding, "grounding", "threshold", options.threshold);
     read_option(config.grounding, "grounding", "graded", options.graded);

@@ -4,9 +4,11 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <optional>
 
 #include "common/core/error.hpp"
 #include "common/text/lemmatizer.hpp"
+#include "common/text/term_index.hpp"
 #include "common/text/tokenizer.hpp"
 
 namespace travel {
@@ -84,9 +86,10 @@ PhraseMatcher::PhraseMatcher(EmbeddedTextOptions options)
                         options.word_vectors.empty() ? text::default_word_vectors_path() : options.word_vectors)),
                     options) {}
 
-PhraseVector PhraseMatcher::embed(const std::string& phrase) const {
+PhraseVector PhraseMatcher::embed(const std::string& phrase) const { return embed_lemmas(content_lemmas(phrase)); }
+
+PhraseVector PhraseMatcher::embed_lemmas(const std::vector<std::string>& lemmas) const {
   PhraseVector out;
-  const auto lemmas = content_lemmas(phrase);
   out.lemmas = join(lemmas, 0, lemmas.size());
   std::vector<double> sum(static_cast<size_t>(vectors_->dim()), 0.0);
   int known = 0;
@@ -115,14 +118,12 @@ double PhraseMatcher::similarity(const PhraseVector& a, const PhraseVector& b) c
   return std::clamp(dot, 0.0, 1.0);
 }
 
-std::shared_ptr<const PhraseMatcher::SceneTerms> PhraseMatcher::build_terms(const Scene& scene) const {
-  auto terms = std::make_shared<SceneTerms>();
-  terms->ids = scene.full_graph().ids();
-  std::vector<PhraseVector> vectors;
+TermIndex PhraseMatcher::index_terms(const Scene& scene) const {
+  TermIndex index;
   std::unordered_map<std::string, int> term_ids;
   auto term_id = [&](const std::string& phrase_lemmas) {
-    auto [it, inserted] = term_ids.emplace(phrase_lemmas, static_cast<int>(vectors.size()));
-    if (inserted) vectors.push_back(embed(phrase_lemmas));
+    auto [it, inserted] = term_ids.emplace(phrase_lemmas, static_cast<int>(index.terms.size()));
+    if (inserted) index.terms.push_back(content_lemmas(phrase_lemmas));  // what embed() averages
     return it->second;
   };
   // A source's terms: its content lemmas one by one and in adjacent pairs (plus the whole
@@ -146,10 +147,10 @@ std::shared_ptr<const PhraseMatcher::SceneTerms> PhraseMatcher::build_terms(cons
     if (!whole_phrase) caption_sources.emplace(text, ids);
     return ids;
   };
-  for (const auto& id : terms->ids) {
+  for (const auto& id : scene.full_graph().ids()) {
     const NodeObservation* obs = scene.observations().find(id);
     if (!obs) continue;
-    auto& sources = terms->sources[id];
+    auto& sources = index.sources.emplace_back(id, std::vector<std::vector<int>>{}).second;
     if (options_.use_captions && obs->has_captions) {
       for (const auto& sector : obs->captions)
         for (const std::string* caption : {&sector.down, &sector.middle, &sector.top})
@@ -159,11 +160,28 @@ std::shared_ptr<const PhraseMatcher::SceneTerms> PhraseMatcher::build_terms(cons
       for (const auto& object : obs->objects) sources.push_back(source_of(object.name, true));
     }
   }
+  return index;
+}
+
+std::shared_ptr<const PhraseMatcher::SceneTerms> PhraseMatcher::build_terms(const Scene& scene) const {
+  std::optional<TermIndex> index;
+  std::string key;
+  if (!options_.term_index_dir.empty()) {
+    key = term_index_key(scene, options_.use_captions, options_.use_objects);
+    index = read_term_index(options_.term_index_dir, scene.scan(), key);
+  }
+  if (!index) {
+    index = index_terms(scene);
+    if (!key.empty()) write_term_index(options_.term_index_dir, scene.scan(), key, *index);
+  }
+  auto terms = std::make_shared<SceneTerms>();
+  terms->ids = scene.full_graph().ids();
+  for (auto& [viewpoint, sources] : index->sources) terms->sources[viewpoint] = std::move(sources);
   const size_t dim = static_cast<size_t>(vectors_->dim());
-  terms->terms.reserve(vectors.size());
-  terms->blocks.assign((vectors.size() + kLanes - 1) / kLanes * kLanes * dim, 0.0f);
-  for (size_t t = 0; t < vectors.size(); ++t) {
-    auto& v = vectors[t];
+  terms->terms.reserve(index->terms.size());
+  terms->blocks.assign((index->terms.size() + kLanes - 1) / kLanes * kLanes * dim, 0.0f);
+  for (size_t t = 0; t < index->terms.size(); ++t) {
+    PhraseVector v = embed_lemmas(index->terms[t]);
     terms->terms.push_back({std::move(v.lemmas), !v.vector.empty()});
     float* block = terms->blocks.data() + t / kLanes * kLanes * dim;
     for (size_t d = 0; d < v.vector.size(); ++d) block[d * kLanes + t % kLanes] = v.vector[d];

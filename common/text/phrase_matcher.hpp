@@ -17,6 +17,7 @@
 #include "common/core/types.hpp"
 #include "common/env/scene.hpp"
 #include "common/text/glove.hpp"
+#include "common/text/term_index.hpp"
 
 namespace travel {
 
@@ -37,6 +38,9 @@ struct EmbeddedTextOptions {
   // Which observations count.
   bool use_captions = true;
   bool use_objects = true;
+  // Where scenes' term indexes are kept between processes (common/text/term_index.hpp); empty:
+  // built in memory every time.
+  std::filesystem::path term_index_dir;
 };
 
 // Lemmatised words of a phrase and their averaged, unit-length vector (empty if no word is known).
@@ -69,6 +73,8 @@ class PhraseMatcher {
   struct SceneTerms;
   std::shared_ptr<const SceneTerms> terms_for(const Scene& scene) const;
   std::shared_ptr<const SceneTerms> build_terms(const Scene& scene) const;
+  TermIndex index_terms(const Scene& scene) const;
+  PhraseVector embed_lemmas(const std::vector<std::string>& lemmas) const;
   void score_terms(const SceneTerms& terms, const PhraseVector& query, const std::vector<int>& ids,
                    std::vector<double>& out) const;
 

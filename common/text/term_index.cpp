@@ -1,0 +1,164 @@
+#include "common/text/term_index.hpp"
+
+#include <unistd.h>
+
+#include <charconv>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string_view>
+
+#include <spdlog/spdlog.h>
+
+namespace travel {
+
+namespace {
+
+// Bump when the tokenizer, the lemmatizer's use or the way terms are formed changes.
+constexpr int kFormat = 1;
+constexpr std::string_view kMagic = "travel-term-index";
+
+// FNV-1a, 64 bits: stable across builds and machines, unlike std::hash.
+struct Fnv1a {
+  uint64_t h = 1469598103934665603ULL;
+  void add(std::string_view bytes) {
+    for (unsigned char c : bytes) {
+      h ^= c;
+      h *= 1099511628211ULL;
+    }
+    h ^= 0xff;  // a separator, so that "ab"+"c" and "a"+"bc" differ
+    h *= 1099511628211ULL;
+  }
+};
+
+std::filesystem::path file_of(const std::filesystem::path& dir, const std::string& scan, const std::string& key) {
+  return dir / (scan + "-" + key + ".terms");
+}
+
+std::vector<std::string_view> split(std::string_view text, char separator) {
+  std::vector<std::string_view> out;
+  if (text.empty()) return out;
+  size_t start = 0;
+  while (true) {
+    const size_t end = text.find(separator, start);
+    out.push_back(text.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start));
+    if (end == std::string_view::npos) return out;
+    start = end + 1;
+  }
+}
+
+bool parse_int(std::string_view text, int& out) {
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), out);
+  return error == std::errc{} && end == text.data() + text.size();
+}
+
+}  // namespace
+
+std::string term_index_key(const Scene& scene, bool use_captions, bool use_objects) {
+  Fnv1a hash;
+  hash.add(std::to_string(kFormat));
+  hash.add(use_captions ? "captions" : "-");
+  hash.add(use_objects ? "objects" : "-");
+  for (const auto& id : scene.full_graph().ids()) {
+    hash.add(id);
+    const NodeObservation* obs = scene.observations().find(id);
+    if (!obs) continue;
+    hash.add(obs->has_captions ? "c" : "-");
+    for (const auto& sector : obs->captions)
+      for (const std::string* caption : {&sector.down, &sector.middle, &sector.top}) hash.add(*caption);
+    for (const auto& object : obs->objects) hash.add(object.name);
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash.h));
+  return hex;
+}
+
+// Lines: the header, "terms N", N lines of space-separated lemmas, "sources V", V lines of
+// "<viewpoint>\t<source count>\t<id,id,...>;<id,...>;...", "end".
+std::optional<TermIndex> read_term_index(const std::filesystem::path& dir, const std::string& scan,
+                                         const std::string& key) {
+  std::ifstream in(file_of(dir, scan, key), std::ios::binary);
+  if (!in) return std::nullopt;
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  const auto lines = split(text, '\n');
+  size_t at = 0;
+  auto next = [&](std::string_view& line) {
+    if (at >= lines.size()) return false;
+    line = lines[at++];
+    return true;
+  };
+  std::string_view line;
+  const std::string header = std::string(kMagic) + " " + std::to_string(kFormat) + " " + key;
+  if (!next(line) || line != header) return std::nullopt;
+  int count = 0;
+  if (!next(line) || !line.starts_with("terms ") || !parse_int(line.substr(6), count) || count < 0) return std::nullopt;
+  TermIndex index;
+  index.terms.resize(static_cast<size_t>(count));
+  for (auto& term : index.terms) {
+    if (!next(line)) return std::nullopt;
+    for (auto word : split(line, ' ')) term.emplace_back(word);
+  }
+  if (!next(line) || !line.starts_with("sources ") || !parse_int(line.substr(8), count) || count < 0) return std::nullopt;
+  index.sources.reserve(static_cast<size_t>(count));
+  for (int v = 0; v < count; ++v) {
+    if (!next(line)) return std::nullopt;
+    const auto fields = split(line, '\t');
+    int source_count = 0;
+    if (fields.size() != 3 || !parse_int(fields[1], source_count) || source_count < 0) return std::nullopt;
+    auto parts = split(fields[2], ';');
+    if (source_count == 1 && parts.empty()) parts.emplace_back();  // one source without terms
+    if (static_cast<int>(parts.size()) != source_count) return std::nullopt;
+    auto& [viewpoint, sources] = index.sources.emplace_back(std::string(fields[0]), std::vector<std::vector<int>>{});
+    for (auto source : parts) {
+      auto& ids = sources.emplace_back();
+      for (auto id : split(source, ',')) {
+        int t = 0;
+        if (!parse_int(id, t) || t < 0 || t >= static_cast<int>(index.terms.size())) return std::nullopt;
+        ids.push_back(t);
+      }
+    }
+  }
+  if (!next(line) || line != "end") return std::nullopt;
+  return index;
+}
+
+void write_term_index(const std::filesystem::path& dir, const std::string& scan, const std::string& key,
+                      const TermIndex& index) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  const auto file = file_of(dir, scan, key);
+  const auto temporary = file.string() + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    out << kMagic << ' ' << kFormat << ' ' << key << '\n' << "terms " << index.terms.size() << '\n';
+    for (const auto& term : index.terms) {
+      for (size_t i = 0; i < term.size(); ++i) out << (i ? " " : "") << term[i];
+      out << '\n';
+    }
+    out << "sources " << index.sources.size() << '\n';
+    for (const auto& [viewpoint, sources] : index.sources) {
+      out << viewpoint << '\t' << sources.size() << '\t';
+      for (size_t s = 0; s < sources.size(); ++s) {
+        if (s) out << ';';
+        for (size_t i = 0; i < sources[s].size(); ++i) out << (i ? "," : "") << sources[s][i];
+      }
+      out << '\n';
+    }
+    out << "end\n";
+    out.flush();
+    if (!out) {
+      spdlog::warn("could not write the term index cache {}: skipped", temporary);
+      std::filesystem::remove(temporary, ec);
+      return;
+    }
+  }
+  std::filesystem::rename(temporary, file, ec);
+  if (ec) {
+    spdlog::warn("could not store the term index cache {}: {}", file.string(), ec.message());
+    std::filesystem::remove(temporary, ec);
+  }
+}
+
+}  // namespace travel

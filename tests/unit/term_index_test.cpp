@@ -1,0 +1,173 @@
+// The on-disk term index (common/text/term_index.hpp): what is written reads back the same,
+// a stale or damaged file is never used, and matching with the cache gives the same bits as
+// without it.
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include "common/env/world.hpp"
+#include "common/text/phrase_matcher.hpp"
+#include "common/text/term_index.hpp"
+#include "tests/support/temp_dir.hpp"
+
+namespace travel {
+namespace {
+
+namespace fs = std::filesystem;
+
+class TermIndexCache : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    vectors_path_ = fs::temp_directory_path() / ("travel_term_index_test_" + std::to_string(::getpid()) + ".bin");
+    text::write_word_vectors(vectors_path_, {"bedroom", "bed", "kitchen", "stove", "cabinet", "hallway", "long"},
+                             {{1, 0, 0}, {0.9f, 0.1f, 0}, {0, 1, 0}, {0.1f, 0.95f, 0}, {0, 0.5f, -0.8660254f}, {0, 0, 1},
+                              {0.1f, 0, 1}});
+  }
+  static void TearDownTestSuite() { fs::remove(vectors_path_); }
+
+  static std::unique_ptr<Scene> scene(const std::string& kitchen_caption = "a kitchen with a stove") {
+    NavGraph graph("tiny", {"a", "b", "c", "d"}, {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}}, {{0, 1}, {1, 2}, {2, 3}});
+    ObservationStore observations;
+    observations.at("a").objects.push_back({1, "kitchen#cabinet", {12}});
+    auto& b = observations.at("b");
+    b.has_captions = true;
+    b.captions[0].middle = "a bedroom with a bed";
+    b.captions[1].down = "of the";  // stop words only: a source without terms
+    auto& c = observations.at("c");
+    c.has_captions = true;
+    c.captions[0].middle = kitchen_caption;
+    c.captions[1].middle = "a long hallway";
+    return std::make_unique<Scene>(std::move(graph), nullptr, std::move(observations));
+  }
+
+  PhraseMatcher matcher(const fs::path& cache) const {
+    EmbeddedTextOptions options;
+    options.word_vectors = vectors_path_;
+    options.term_index_dir = cache;
+    return PhraseMatcher(options);
+  }
+
+  static std::vector<fs::path> files_in(const fs::path& dir) {
+    std::vector<fs::path> out;
+    if (fs::exists(dir))
+      for (const auto& entry : fs::directory_iterator(dir)) out.push_back(entry.path());
+    return out;
+  }
+
+  static void expect_same(const std::vector<PhraseMatcher::NodeMatch>& a, const std::vector<PhraseMatcher::NodeMatch>& b) {
+    ASSERT_EQ(a.size(), b.size());
+    for (size_t i = 0; i < a.size(); ++i) {
+      EXPECT_EQ(a[i].similarity, b[i].similarity) << "node " << i;
+      EXPECT_EQ(a[i].support, b[i].support) << "node " << i;
+    }
+  }
+
+  static inline fs::path vectors_path_;
+  testing::TempDir dir_;
+};
+
+TEST_F(TermIndexCache, WrittenIndexReadsBackTheSame) {
+  TermIndex index;
+  index.terms = {{"kitchen"}, {"kitchen", "cabinet"}, {}, {"long", "hallway"}};
+  index.sources = {{"a", {{0, 1}, {}}}, {"b", {}}, {"c", {{}}}, {"d", {{3}, {2, 0}}}};
+  write_term_index(dir_.path(), "tiny", "0123456789abcdef", index);
+  const auto back = read_term_index(dir_.path(), "tiny", "0123456789abcdef");
+  ASSERT_TRUE(back);
+  EXPECT_EQ(back->terms, index.terms);
+  EXPECT_EQ(back->sources, index.sources);
+  EXPECT_FALSE(read_term_index(dir_.path(), "tiny", "fedcba9876543210")) << "another key's file was read";
+  EXPECT_FALSE(read_term_index(dir_.path(), "other", "0123456789abcdef"));
+}
+
+TEST_F(TermIndexCache, KeyFollowsTheObservationsAndTheOptions) {
+  const auto base = term_index_key(*scene(), true, true);
+  EXPECT_EQ(term_index_key(*scene(), true, true), base);
+  EXPECT_NE(term_index_key(*scene("a kitchen with an oven"), true, true), base);
+  EXPECT_NE(term_index_key(*scene(), false, true), base);
+  EXPECT_NE(term_index_key(*scene(), true, false), base);
+}
+
+TEST_F(TermIndexCache, DamagedFilesAreNotUsed) {
+  TermIndex index;
+  index.terms = {{"kitchen"}};
+  index.sources = {{"a", {{0}}}};
+  write_term_index(dir_.path(), "tiny", "k", index);
+  const auto file = dir_.path() / "tiny-k.terms";
+  std::string text;
+  {
+    std::ifstream in(file);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  auto write = [&](const std::string& content) { std::ofstream(file, std::ios::trunc) << content; };
+  write(text.substr(0, text.size() - 4));  // torn before "end"
+  EXPECT_FALSE(read_term_index(dir_.path(), "tiny", "k"));
+  std::string bad_id = text;
+  bad_id.replace(bad_id.find("\t1\t0"), 4, "\t1\t7");  // a term id out of range
+  write(bad_id);
+  EXPECT_FALSE(read_term_index(dir_.path(), "tiny", "k"));
+  write(text);
+  EXPECT_TRUE(read_term_index(dir_.path(), "tiny", "k"));
+}
+
+TEST_F(TermIndexCache, MatchingFromTheCacheGivesTheSameBitsAndAStaleFileIsReplaced) {
+  const auto s = scene();
+  const std::vector<ViewpointId> all = {"a", "b", "c", "d"};
+  const auto uncached = matcher({});
+  const auto writer = matcher(dir_.path());
+  for (const std::string landmark : {"kitchen", "bedroom", "long hallway", "kitchen cabinet", "stove", "piano"}) {
+    SCOPED_TRACE(landmark);
+    expect_same(writer.match(*s, landmark, all), uncached.match(*s, landmark, all));
+  }
+  ASSERT_EQ(files_in(dir_.path()).size(), 1u);
+
+  const auto reader = matcher(dir_.path());  // a new process, as far as the cache can tell
+  for (const std::string landmark : {"kitchen", "bedroom", "long hallway", "kitchen cabinet", "stove", "piano"})
+    expect_same(reader.match(*s, landmark, all), uncached.match(*s, landmark, all));
+
+  // The reader did use the file: damage its term list and a fresh matcher finds no kitchen at c.
+  const auto file = files_in(dir_.path()).front();
+  std::string text;
+  {
+    std::ifstream in(file);
+    text.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  const auto at = text.find("\nkitchen\n");
+  ASSERT_NE(at, std::string::npos);
+  std::string renamed = text;
+  renamed.replace(at, 9, "\npiano\n\n");
+  renamed.erase(at + 7, 1);
+  std::ofstream(file, std::ios::trunc) << renamed;
+  EXPECT_EQ(matcher(dir_.path()).match(*s, "piano", {"c"})[0].similarity, 1.0);
+
+  // A scene whose observations changed has another key: a second file, built from the scene.
+  const auto changed = scene("a bedroom with a lamp");
+  expect_same(matcher(dir_.path()).match(*changed, "kitchen", all), matcher({}).match(*changed, "kitchen", all));
+  EXPECT_EQ(files_in(dir_.path()).size(), 2u);
+}
+
+TEST_F(TermIndexCache, RealScanMatchesTheSameWithAndWithoutTheCache) {
+  const fs::path data = testing::shared_data_root();
+  if (data.empty()) GTEST_SKIP() << "no shared R2R data (set TRAVEL_DATA_ROOT or put it at ../shared/data)";
+  const World world(DataRoot(data), MapKind::kConnectivity);
+  const auto s = world.scene("8WUmhLawc2A");
+  EmbeddedTextOptions options;
+  options.word_vectors = text::default_word_vectors_path();
+  if (!fs::exists(options.word_vectors)) GTEST_SKIP() << "no GloVe vectors at " << options.word_vectors << " (run setup.sh)";
+  const PhraseMatcher uncached(options);
+  options.term_index_dir = dir_.path();
+  const PhraseMatcher writer(options);
+  const PhraseMatcher reader(options);
+  for (const std::string landmark : {"kitchen", "wooden table", "stairs", "glass door", "bathroom sink"}) {
+    const auto expected = uncached.match(*s, landmark, s->full_graph().ids());
+    expect_same(writer.match(*s, landmark, s->full_graph().ids()), expected);
+    expect_same(reader.match(*s, landmark, s->full_graph().ids()), expected);
+  }
+}
+
+}  // namespace
+}  // namespace travel
