@@ -43,18 +43,11 @@ HandlerOutcome internal_failure(const std::string& what) {
   return {make_status(travel::v1::STATUS_CODE_INTERNAL, what), {}};
 }
 
-BatchHandler one_by_one(RequestHandler handler, std::string service, bool parallel) {
-  return [handler = std::move(handler), service = std::move(service), parallel](const std::vector<std::string_view>& bodies) {
-    std::vector<HandlerOutcome> out(bodies.size());
-    if (!parallel || bodies.size() == 1) {
-      for (std::size_t i = 0; i < bodies.size(); ++i) out[i] = handle_one(handler, bodies[i], service);
-      return out;
-    }
-    std::vector<std::thread> threads;
-    threads.reserve(bodies.size());
-    for (std::size_t i = 0; i < bodies.size(); ++i)
-      threads.emplace_back([&, i] { out[i] = handle_one(handler, bodies[i], service); });
-    for (auto& thread : threads) thread.join();
+BatchHandler one_by_one(RequestHandler handler, std::string service) {
+  return [handler = std::move(handler), service = std::move(service)](const std::vector<std::string_view>& bodies) {
+    std::vector<HandlerOutcome> out;
+    out.reserve(bodies.size());
+    for (auto body : bodies) out.push_back(handle_one(handler, body, service));
     return out;
   };
 }
@@ -360,7 +353,7 @@ Worker::Worker(zmq::context_t& context, WorkerOptions options, BatchHandler hand
     : impl_(std::make_unique<Impl>(context, std::move(options), std::move(handler))) {}
 
 Worker::Worker(zmq::context_t& context, WorkerOptions options, RequestHandler handler)
-    : Worker(context, options, one_by_one(std::move(handler), options.service, options.parallel_batch)) {}
+    : Worker(context, options, one_by_one(std::move(handler), options.service)) {}
 
 Worker::~Worker() = default;
 

@@ -49,9 +49,6 @@ struct WorkerOptions {
   CurveSecurity security{};  // this worker's key pair and the broker's public key, or plain
   // The most requests the broker may hand over in one message (READY says it); 1: no batches.
   std::size_t max_batch = 1;
-  // With a RequestHandler: run a batch's requests each on a thread of its own (for handlers
-  // that mostly wait, like model calls) instead of one after another.
-  bool parallel_batch = false;
 };
 
 struct WorkerCounters {

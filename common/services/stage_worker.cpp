@@ -59,14 +59,16 @@ int stage_worker_main(int argc, char** argv, const std::string& service, StageSe
     options.heartbeat.liveness = context.config.services.liveness;
     options.security = std::move(curve);
     options.reconnect_delay = std::min(options.reconnect_delay, options.heartbeat.interval);
-    options.max_batch = static_cast<std::size_t>(context.config.services.worker_batch);
-    // A model-backed stage mostly waits on its server: a batch's requests run side by side.
+    // A model-backed stage takes one request at a time, so that its backend's max_concurrency
+    // bounds the calls it has in flight; batching saves messages, which cost nothing next to a
+    // model call.
     const std::map<std::string, const BackendConfig*> backend_of{{"landmarks", &context.config.landmarks},
                                                                  {"retrieval", &context.config.retrieval},
                                                                  {"grounding", &context.config.grounding},
                                                                  {"rating", &context.config.rating}};
     const auto backend = backend_of.find(service);
-    options.parallel_batch = backend != backend_of.end() && backend->second->kind != "embedded";
+    const bool model_backed = backend != backend_of.end() && backend->second->kind != "embedded";
+    options.max_batch = model_backed ? 1 : static_cast<std::size_t>(context.config.services.worker_batch);
 
     zmq::context_t zmq_context;
     net::Worker worker = std::visit(

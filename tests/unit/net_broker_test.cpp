@@ -42,10 +42,9 @@ class NetBroker : public ::testing::Test {
   }
 
   template <typename Handler>
-  Worker& start_batch_worker(const std::string& service, Handler handler, std::size_t max_batch, bool parallel = false) {
+  Worker& start_batch_worker(const std::string& service, Handler handler, std::size_t max_batch) {
     WorkerOptions options{broker_->endpoint(), service, kFastHeartbeat, 20ms};
     options.max_batch = max_batch;
-    options.parallel_batch = parallel;
     workers_.push_back(std::make_unique<Worker>(context_, options, std::move(handler)));
     Worker& worker = *workers_.back();
     worker_threads_.emplace_back([&worker] { worker.run(); });
@@ -284,35 +283,32 @@ TEST_F(NetBroker, BrokerSplitsAQueueOverTheServicesWorkersInsteadOfGivingOneAllO
   EXPECT_EQ(batches, (std::vector<std::size_t>{50, 50}));
 }
 
-TEST_F(NetBroker, ParallelBatchRunsItsRequestsSideBySideAndAFailingOneFailsAlone) {
+TEST_F(NetBroker, AFailingRequestOfABatchFailsAloneAndTheOthersAreAnswered) {
   start_broker();
-  std::atomic<int> running{0}, most{0};
-  start_batch_worker(
-      "slow",
-      RequestHandler([&](std::string_view body) -> std::string {
-        const int now = ++running;
-        int seen = most.load();
-        while (now > seen && !most.compare_exchange_weak(seen, now)) {
-        }
-        std::this_thread::sleep_for(50ms);
-        --running;
-        if (body == "fail") throw ServiceError(travel::v1::STATUS_CODE_INVALID_ARGUMENT, "asked to fail");
-        return echo(body);
-      }),
-      8, /*parallel=*/true);
+  start_batch_worker("picky",
+                     RequestHandler([](std::string_view body) -> std::string {
+                       if (body == "fail") throw ServiceError(travel::v1::STATUS_CODE_INVALID_ARGUMENT, "asked to fail");
+                       if (body == "crash") throw std::runtime_error("boom");
+                       return echo(body);
+                     }),
+                     16);
   auto client = make_client({5000ms, 1});
-  ASSERT_TRUE(client.request("slow", "warm-up").ok());
   std::map<RequestId, std::string> bodies;
-  for (int i = 0; i < 7; ++i) bodies[client.send("slow", "n" + std::to_string(i))] = "n" + std::to_string(i);
-  const RequestId failing = client.send("slow", "fail");
+  for (int i = 0; i < 6; ++i) bodies[client.send("picky", "n" + std::to_string(i))] = "n" + std::to_string(i);
+  const RequestId failing = client.send("picky", "fail");
+  const RequestId crashing = client.send("picky", "crash");
   std::size_t completed = 0;
   const auto deadline = std::chrono::steady_clock::now() + 10s;
   while (completed < 8 && std::chrono::steady_clock::now() < deadline) {
     for (const auto& reply : client.poll(100ms)) {
       ++completed;
+      EXPECT_EQ(reply.attempts, 1);
       if (reply.id == failing) {
         EXPECT_EQ(reply.status.code(), travel::v1::STATUS_CODE_INVALID_ARGUMENT);
         EXPECT_EQ(reply.status.message(), "asked to fail");
+      } else if (reply.id == crashing) {
+        EXPECT_EQ(reply.status.code(), travel::v1::STATUS_CODE_INTERNAL);
+        EXPECT_NE(reply.status.message().find("boom"), std::string::npos);
       } else {
         ASSERT_TRUE(reply.ok()) << reply.status.message();
         EXPECT_EQ(reply.body, echo(bodies.at(reply.id)));
@@ -320,7 +316,7 @@ TEST_F(NetBroker, ParallelBatchRunsItsRequestsSideBySideAndAFailingOneFailsAlone
     }
   }
   EXPECT_EQ(completed, 8u);
-  EXPECT_EQ(most.load(), 8);
+  EXPECT_EQ(workers_.back()->counters().handler_failures, 2u);
 }
 
 TEST_F(NetBroker, MalformedBatchesAreCountedAndDropped) {
