@@ -60,8 +60,9 @@ std::shared_ptr<const Scene> World::load(const std::string& scan) const {
   NavGraph full = NavGraph::from_connectivity(root_.connectivity(scan), scan);
   std::unique_ptr<NavGraph> planning;
   if (map_kind_ == MapKind::kTrainTrajectories) planning = train_map(full);
-  return std::make_shared<const Scene>(std::move(full), std::move(planning),
-                                       ObservationStore::load(root_.captions(scan), root_.objects(scan)));
+  return std::make_shared<const Scene>(
+      std::move(full), std::move(planning),
+      with_observations_ ? ObservationStore::load(root_.captions(scan), root_.objects(scan)) : ObservationStore{});
 }
 
 std::unique_ptr<NavGraph> World::train_map(const NavGraph& full) const {

@@ -21,7 +21,10 @@ std::string to_string(MapKind kind);
 
 class World {
  public:
-  World(DataRoot root, MapKind map_kind) : root_(std::move(root)), map_kind_(map_kind) {}
+  // Without observations, scenes hold graphs only: for processes that never match phrases
+  // (paths, the evaluator), which then skip reading the captions and objects.
+  World(DataRoot root, MapKind map_kind, bool with_observations = true)
+      : root_(std::move(root)), map_kind_(map_kind), with_observations_(with_observations) {}
 
   const DataRoot& data_root() const { return root_; }
   MapKind map_kind() const { return map_kind_; }
@@ -42,6 +45,7 @@ class World {
 
   DataRoot root_;
   MapKind map_kind_;
+  bool with_observations_ = true;
   mutable std::mutex mutex_;
   mutable std::map<std::string, std::shared_ptr<Slot>> slots_;
   mutable std::once_flag train_paths_once_;

@@ -49,7 +49,11 @@ int stage_worker_main(int argc, char** argv, const std::string& service, StageSe
     // Key files and the plain-tcp rule are checked before the world's slow load.
     net::CurveSecurity curve = resolve_security(context.config.services.security, security, role);
     net::require_curve_off_loopback(curve, broker.value_or(context.config.services.broker), "travel-" + service, false);
-    context.world = std::make_unique<World>(DataRoot(context.config.data_root), parse_map_kind(context.config.map));
+    // Only the embedded text backends read captions and objects.
+    const bool with_observations = (service == "retrieval" && context.config.retrieval.kind == "embedded") ||
+                                   (service == "grounding" && context.config.grounding.kind == "embedded");
+    context.world = std::make_unique<World>(DataRoot(context.config.data_root), parse_map_kind(context.config.map),
+                                            with_observations);
     context.backends = make_backends(context.config, backends);
 
     net::WorkerOptions options;
