@@ -6,38 +6,23 @@
 #include "common/core/error.hpp"
 #include "common/stages/embedded_grounder.hpp"
 #include "common/stages/embedded_retriever.hpp"
+#include "tests/support/tiny_text_scene.hpp"
 
 namespace travel {
 namespace {
 
-// Four viewpoints in a line:
-//   a: no captions, one object "kitchen#cabinet"
-//   b: one caption "a bedroom with a bed"
-//   c: captions "a kitchen with a stove" and "a long hallway"
-//   d: nothing observed
+// The tiny scene of tests/support/tiny_text_scene.hpp.
 class EmbeddedTextBackends : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     vectors_path_ = std::filesystem::temp_directory_path() /
                     ("travel_embedded_text_test_" + std::to_string(::getpid()) + ".bin");
-    text::write_word_vectors(vectors_path_, {"bedroom", "bed", "kitchen", "stove", "cabinet", "hallway", "long"},
-                             {{1, 0, 0}, {0.9f, 0.1f, 0}, {0, 1, 0}, {0.1f, 0.95f, 0}, {0, 0.5f, -0.8660254f}, {0, 0, 1},
-                              {0.1f, 0, 1}});
+    testing::write_tiny_word_vectors(vectors_path_);
   }
   static void TearDownTestSuite() { std::filesystem::remove(vectors_path_); }
 
   void SetUp() override {
-    NavGraph graph("tiny", {"a", "b", "c", "d"}, {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}}, {{0, 1}, {1, 2}, {2, 3}});
-    ObservationStore observations;
-    observations.at("a").objects.push_back({1, "kitchen#cabinet", {12}});
-    auto& b = observations.at("b");
-    b.has_captions = true;
-    b.captions[0].middle = "a bedroom with a bed";
-    auto& c = observations.at("c");
-    c.has_captions = true;
-    c.captions[0].middle = "a kitchen with a stove";
-    c.captions[1].middle = "a long hallway";
-    scene_ = std::make_unique<Scene>(std::move(graph), nullptr, std::move(observations));
+    scene_ = testing::tiny_text_scene();
     EmbeddedTextOptions options;
     options.word_vectors = vectors_path_;
     matcher_ = std::make_shared<const PhraseMatcher>(options);

@@ -14,6 +14,7 @@
 #include "common/text/phrase_matcher.hpp"
 #include "common/text/term_index.hpp"
 #include "tests/support/temp_dir.hpp"
+#include "tests/support/tiny_text_scene.hpp"
 
 namespace travel {
 namespace {
@@ -24,25 +25,13 @@ class TermIndexCache : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     vectors_path_ = fs::temp_directory_path() / ("travel_term_index_test_" + std::to_string(::getpid()) + ".bin");
-    text::write_word_vectors(vectors_path_, {"bedroom", "bed", "kitchen", "stove", "cabinet", "hallway", "long"},
-                             {{1, 0, 0}, {0.9f, 0.1f, 0}, {0, 1, 0}, {0.1f, 0.95f, 0}, {0, 0.5f, -0.8660254f}, {0, 0, 1},
-                              {0.1f, 0, 1}});
+    testing::write_tiny_word_vectors(vectors_path_);
   }
   static void TearDownTestSuite() { fs::remove(vectors_path_); }
 
+  // With a caption of stop words only at b: a source without terms.
   static std::unique_ptr<Scene> scene(const std::string& kitchen_caption = "a kitchen with a stove") {
-    NavGraph graph("tiny", {"a", "b", "c", "d"}, {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}}, {{0, 1}, {1, 2}, {2, 3}});
-    ObservationStore observations;
-    observations.at("a").objects.push_back({1, "kitchen#cabinet", {12}});
-    auto& b = observations.at("b");
-    b.has_captions = true;
-    b.captions[0].middle = "a bedroom with a bed";
-    b.captions[1].down = "of the";  // stop words only: a source without terms
-    auto& c = observations.at("c");
-    c.has_captions = true;
-    c.captions[0].middle = kitchen_caption;
-    c.captions[1].middle = "a long hallway";
-    return std::make_unique<Scene>(std::move(graph), nullptr, std::move(observations));
+    return testing::tiny_text_scene(kitchen_caption, /*stop_word_caption=*/true);
   }
 
   PhraseMatcher matcher(const fs::path& cache) const {
