@@ -25,7 +25,6 @@ NavGraph::NavGraph(std::string scan, std::vector<ViewpointId> ids, std::vector<E
     std::sort(n.begin(), n.end());
     n.erase(std::unique(n.begin(), n.end()), n.end());
   }
-  compute_distances();
 }
 
 namespace {
@@ -125,29 +124,33 @@ double NavGraph::distance(const ViewpointId& a, const ViewpointId& b) const {
   return distance(require_index(a), require_index(b));
 }
 
-void NavGraph::compute_distances() {
-  const size_t n = ids_.size();
-  const double inf = std::numeric_limits<double>::infinity();
-  distances_.assign(n * n, inf);
-  using Item = std::pair<double, int>;
-  for (size_t s = 0; s < n; ++s) {
-    double* row = &distances_[s * n];
-    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
-    row[s] = 0.0;
-    queue.emplace(0.0, static_cast<int>(s));
-    while (!queue.empty()) {
-      auto [d, u] = queue.top();
-      queue.pop();
-      if (d > row[u]) continue;
-      for (int v : adjacency_[u]) {
-        const double nd = d + (positions_[u] - positions_[v]).norm();
-        if (nd < row[v]) {
-          row[v] = nd;
-          queue.emplace(nd, v);
+const std::vector<double>& NavGraph::distances() const {
+  std::call_once(distances_->once, [this] {
+    const size_t n = ids_.size();
+    const double inf = std::numeric_limits<double>::infinity();
+    auto& table = distances_->values;
+    table.assign(n * n, inf);
+    using Item = std::pair<double, int>;
+    for (size_t s = 0; s < n; ++s) {
+      double* row = &table[s * n];
+      std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+      row[s] = 0.0;
+      queue.emplace(0.0, static_cast<int>(s));
+      while (!queue.empty()) {
+        auto [d, u] = queue.top();
+        queue.pop();
+        if (d > row[u]) continue;
+        for (int v : adjacency_[u]) {
+          const double nd = d + (positions_[u] - positions_[v]).norm();
+          if (nd < row[v]) {
+            row[v] = nd;
+            queue.emplace(nd, v);
+          }
         }
       }
     }
-  }
+  });
+  return distances_->values;
 }
 
 NavGraph::BfsTree NavGraph::bfs(int start) const {

@@ -3,6 +3,8 @@
 // length. It owns its data and cannot be copied by accident (move it instead).
 #include <Eigen/Core>
 #include <filesystem>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -48,7 +50,8 @@ class NavGraph {
   int edge_count() const;
 
   // Geodesic distance in metres (shortest path over Euclidean edge lengths); +inf if unreachable.
-  double distance(int a, int b) const { return distances_[static_cast<size_t>(a) * ids_.size() + b]; }
+  // All pairs are computed at the first call (only the metrics need them; planning uses bfs).
+  double distance(int a, int b) const { return distances()[static_cast<size_t>(a) * ids_.size() + b]; }
   double distance(const ViewpointId& a, const ViewpointId& b) const;
 
   // Breadth-first search with unit edge weights from `start`: parent[i] is the predecessor of i
@@ -64,14 +67,18 @@ class NavGraph {
   Path path_to(const BfsTree& tree, int goal) const;
 
  private:
-  void compute_distances();
+  struct DistanceTable {
+    std::once_flag once;
+    std::vector<double> values;  // row-major, size() x size()
+  };
+  const std::vector<double>& distances() const;
 
   std::string scan_;
   std::vector<ViewpointId> ids_;
   std::vector<Eigen::Vector3d> positions_;
   std::vector<std::vector<int>> adjacency_;
   std::unordered_map<ViewpointId, int> index_;
-  std::vector<double> distances_;
+  std::unique_ptr<DistanceTable> distances_ = std::make_unique<DistanceTable>();
 };
 
 }  // namespace travel
