@@ -1,12 +1,13 @@
 // The Majordomo broker (common/net/broker.cpp) receiving multipart messages from two peers.
 // One broker runs for the whole session on inproc:// with a 20 ms heartbeat, so expiry and
 // deadline timers fire between inputs. An input is a sequence of messages, each
-//   [peer byte: bit 0 picks peer-a or peer-b] [frame count byte, mod 9] then per frame
+//   [peer byte: bit 0 picks peer-a or peer-b] [frame count byte, mod 16: batches of three] then per frame
 //   [2-byte little-endian length][bytes]
 // (the last frame takes what is left when its length runs past the end). After an input, each
 // peer asks the broker's mmi.service and must get its answer within 10 s: a broker that stops
 // answering, or crashes, is a finding. The broker may only log and count bad messages.
 #include <chrono>
+#include <cstdlib>
 #include <string>
 #include <thread>
 
@@ -42,7 +43,11 @@ void probe(zmq::socket_t& peer) {
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
   while (std::chrono::steady_clock::now() < give_up) {
     zmq::pollitem_t item{peer.handle(), 0, ZMQ_POLLIN, 0};
-    zmq::poll(&item, 1, std::chrono::milliseconds(100));
+    try {
+      zmq::poll(&item, 1, std::chrono::milliseconds(100));
+    } catch (const zmq::error_t& e) {
+      if (e.num() != EINTR) throw;  // libFuzzer's timers interrupt system calls
+    }
     while (auto message = net::try_receive(peer)) {
       if (message->size() == 6 && net::frame_view((*message)[4]) == id) return;
     }
@@ -62,6 +67,12 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   options.heartbeat.liveness = 2;
   session->broker = std::make_unique<net::Broker>(session->context, options);
   session->thread = std::thread([] { session->broker->run(); });
+  // The broker stops before static destructors run: its thread would otherwise log into a
+  // logger being destroyed (one exit-time use-after-free seen after a 300 s run).
+  std::atexit([] {
+    session->broker->stop();
+    if (session->thread.joinable()) session->thread.join();
+  });
   const char* names[2] = {"peer-a", "peer-b"};
   for (int i = 0; i < 2; ++i) {
     session->peers[i] = std::make_unique<zmq::socket_t>(session->context, zmq::socket_type::dealer);
@@ -76,7 +87,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   std::string_view input = fuzz::bytes(data, size);
   while (input.size() >= 2) {
     zmq::socket_t& peer = *session->peers[input[0] & 1];
-    const int count = static_cast<uint8_t>(input[1]) % 9;
+    const int count = static_cast<uint8_t>(input[1]) % 16;
     input.remove_prefix(2);
     net::Frames message;
     for (int f = 0; f < count; ++f) {

@@ -203,7 +203,7 @@ class Broker::Impl {
     auto& record = services_[service];
     if (record.queue.size() >= options_.max_queued_requests) {
       return reject(client, service, request_id, travel::v1::STATUS_CODE_RESOURCE_EXHAUSTED,
-                    "queue for service '" + service + "' is full (" +
+                    "queue for service '" + printable(service) + "' is full (" +
                         std::to_string(record.queue.size()) + " requests waiting for a worker)");
     }
     QueuedRequest request{client, std::move(request_id), std::move(body), std::nullopt};
@@ -453,7 +453,7 @@ class Broker::Impl {
 
   void reject_expired(const std::string& service, const QueuedRequest& request) {
     reject(request.client, service, request.request_id, travel::v1::STATUS_CODE_DEADLINE_EXCEEDED,
-           "no worker of service '" + service + "' took the request before its deadline");
+           "no worker of service '" + printable(service) + "' took the request before its deadline");
   }
 
   void reject_expired_requests(Clock::time_point now) {

@@ -1,6 +1,7 @@
 #include "common/services/codec.hpp"
 
 #include "common/core/error.hpp"
+#include "common/net/service_error.hpp"
 
 namespace travel::services {
 
@@ -75,10 +76,13 @@ GroundingMatrix from_proto(const v1::Matrix& matrix) {
   // Landmarks are few; a matrix of more rows is garbage, however few its cells.
   constexpr uint32_t kMaxRows = 4096;
   const uint64_t rows = matrix.row_count(), columns = matrix.column_count();
-  if (rows > kMaxRows) throw Error("Matrix.row_count " + std::to_string(rows) + " is more than " + std::to_string(kMaxRows));
+  if (rows > kMaxRows)
+    throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT, "travel.v1.Matrix: row_count " + std::to_string(rows) +
+                                                                  " is more than " + std::to_string(kMaxRows));
   if (rows * columns != static_cast<uint64_t>(matrix.cells_size()))
-    throw Error("Matrix of " + std::to_string(rows) + " x " + std::to_string(columns) + " has " +
-                std::to_string(matrix.cells_size()) + " cells");
+    throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT,
+                            "travel.v1.Matrix: " + std::to_string(rows) + " x " + std::to_string(columns) + " but " +
+                                std::to_string(matrix.cells_size()) + " cells");
   GroundingMatrix out(rows);
   for (size_t i = 0; i < rows; ++i)
     out[i].assign(matrix.cells().begin() + static_cast<ptrdiff_t>(i * columns),

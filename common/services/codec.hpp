@@ -18,6 +18,8 @@ std::vector<ScoredNode> from_proto(const google::protobuf::RepeatedPtrField<v1::
 void to_proto(const std::vector<Hypothesis>& hypotheses, google::protobuf::RepeatedPtrField<v1::Hypothesis>* out);
 std::vector<Hypothesis> from_proto(const google::protobuf::RepeatedPtrField<v1::Hypothesis>& hypotheses);
 
+// A ragged matrix throws travel::Error; a message whose counts and cells disagree (or of more
+// rows than any instruction has landmarks) throws net::ServiceError(INVALID_ARGUMENT).
 void to_proto(const GroundingMatrix& matrix, v1::Matrix* out);
 GroundingMatrix from_proto(const v1::Matrix& matrix);
 

@@ -1,0 +1,66 @@
+// The service codec's matrices: one packed field of cells, checked on decode.
+#include <cmath>
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include "common/core/error.hpp"
+#include "common/net/service_error.hpp"
+#include "common/services/codec.hpp"
+
+namespace travel::services {
+namespace {
+
+TEST(CodecMatrix, RoundTripKeepsEveryCellIncludingNaN) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const GroundingMatrix matrix = {{1.0, 0.0, 0.25}, {nan, 0.5, 1.0}};
+  v1::Matrix message;
+  to_proto(matrix, &message);
+  EXPECT_EQ(message.row_count(), 2u);
+  EXPECT_EQ(message.column_count(), 3u);
+  EXPECT_EQ(message.cells_size(), 6);
+  v1::Matrix parsed;
+  ASSERT_TRUE(parsed.ParseFromString(message.SerializeAsString()));
+  const GroundingMatrix back = from_proto(parsed);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0], matrix[0]);
+  EXPECT_TRUE(std::isnan(back[1][0]));
+  EXPECT_EQ(back[1][1], 0.5);
+  EXPECT_EQ(back[1][2], 1.0);
+
+  v1::Matrix empty;
+  to_proto(GroundingMatrix{}, &empty);
+  EXPECT_TRUE(from_proto(empty).empty());
+  v1::Matrix rows_without_columns;
+  to_proto(GroundingMatrix{{}, {}}, &rows_without_columns);
+  EXPECT_EQ(from_proto(rows_without_columns), (GroundingMatrix{{}, {}}));
+}
+
+TEST(CodecMatrix, CountsThatDisagreeWithTheCellsAreRefusedNamingTheMessage) {
+  v1::Matrix message;
+  message.set_row_count(2);
+  message.set_column_count(3);
+  for (int i = 0; i < 5; ++i) message.add_cells(1.0);
+  try {
+    (void)from_proto(message);
+    FAIL() << "a 2 x 3 matrix of 5 cells was accepted";
+  } catch (const net::ServiceError& e) {
+    EXPECT_EQ(e.code(), v1::STATUS_CODE_INVALID_ARGUMENT);
+    EXPECT_NE(std::string(e.what()).find("travel.v1.Matrix: 2 x 3 but 5 cells"), std::string::npos) << e.what();
+  }
+  v1::Matrix tall;
+  tall.set_row_count(4000000000u);  // no cells: 0 columns; would allocate billions of rows
+  EXPECT_THROW((void)from_proto(tall), net::ServiceError);
+  v1::Matrix huge;
+  huge.set_row_count(4096);
+  huge.set_column_count(1u << 31);  // 2^43 cells claimed: the product is checked in 64 bits
+  EXPECT_THROW((void)from_proto(huge), net::ServiceError);
+}
+
+TEST(CodecMatrix, ARaggedMatrixIsNotSent) {
+  v1::Matrix message;
+  EXPECT_THROW(to_proto(GroundingMatrix{{1.0, 2.0}, {3.0}}, &message), Error);
+}
+
+}  // namespace
+}  // namespace travel::services
