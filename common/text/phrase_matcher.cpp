@@ -29,10 +29,6 @@ std::string join(const std::vector<std::string>& words, size_t from, size_t to) 
   return s;
 }
 
-}  // namespace
-
-namespace {
-
 constexpr size_t kLanes = 8;  // terms scored together
 
 using v4d = double __attribute__((vector_size(32)));
