@@ -2,16 +2,9 @@
 
 #include <random>
 
-namespace travel {
+#include "common/core/stable_hash.hpp"
 
-uint64_t stable_hash(const std::string& text, uint64_t basis) {
-  uint64_t h = basis;
-  for (unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  return h;
-}
+namespace travel {
 
 std::vector<int> select_best(const std::vector<double>& scores, uint64_t seed, const std::string& episode_id,
                              int repeats) {

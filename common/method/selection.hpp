@@ -13,7 +13,4 @@ namespace travel {
 std::vector<int> select_best(const std::vector<double>& scores, uint64_t seed, const std::string& episode_id,
                              int repeats);
 
-// FNV-1a, stable across platforms and builds (std::hash is not).
-uint64_t stable_hash(const std::string& text, uint64_t basis = 14695981039346656037ull);
-
 }  // namespace travel

@@ -2,6 +2,7 @@
 
 #include <sstream>
 
+#include "common/core/stable_hash.hpp"
 #include "common/model/model_errors.hpp"
 
 namespace travel::model {

@@ -4,7 +4,6 @@
 #include <cstdio>
 
 #include "common/core/error.hpp"
-#include "common/method/selection.hpp"
 
 namespace travel::model {
 
@@ -34,18 +33,6 @@ class Statement {
 };
 
 }  // namespace
-
-std::string content_hash(const std::vector<std::string_view>& parts) {
-  uint64_t a = 14695981039346656037ull, b = 0x84222325cbf29ce4ull;
-  for (const auto part : parts) {
-    const std::string bytes = std::to_string(part.size()) + ":" + std::string(part);
-    a = stable_hash(bytes, a);
-    b = stable_hash(bytes, b);
-  }
-  char hex[33];
-  std::snprintf(hex, sizeof hex, "%016llx%016llx", static_cast<unsigned long long>(a), static_cast<unsigned long long>(b));
-  return hex;
-}
 
 ReplyCache::ReplyCache(const std::filesystem::path& file) : file_(file) {
   std::error_code ec;

@@ -21,10 +21,6 @@ struct CacheKey {
   std::string image_hash;  // content_hash of the request's images, "" for none
 };
 
-// A 128-bit hex digest of the byte strings in order (two FNV-1a 64 passes with distinct
-// offset bases, lengths mixed in); stable across builds and hosts.
-std::string content_hash(const std::vector<std::string_view>& parts);
-
 class ReplyCache {
  public:
   // Opens or creates the file (and its directory). Throws travel::Error naming the file.

@@ -3,12 +3,13 @@
 #include <unistd.h>
 
 #include <charconv>
-#include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string_view>
 
 #include <spdlog/spdlog.h>
+
+#include "common/core/stable_hash.hpp"
 
 namespace travel {
 
@@ -17,19 +18,6 @@ namespace {
 // Bump when the tokenizer, the lemmatizer's use or the way terms are formed changes.
 constexpr int kFormat = 1;
 constexpr std::string_view kMagic = "travel-term-index";
-
-// FNV-1a, 64 bits: stable across builds and machines, unlike std::hash.
-struct Fnv1a {
-  uint64_t h = 1469598103934665603ULL;
-  void add(std::string_view bytes) {
-    for (unsigned char c : bytes) {
-      h ^= c;
-      h *= 1099511628211ULL;
-    }
-    h ^= 0xff;  // a separator, so that "ab"+"c" and "a"+"bc" differ
-    h *= 1099511628211ULL;
-  }
-};
 
 std::filesystem::path file_of(const std::filesystem::path& dir, const std::string& scan, const std::string& key) {
   return dir / (scan + "-" + key + ".terms");
@@ -55,22 +43,18 @@ bool parse_int(std::string_view text, int& out) {
 }  // namespace
 
 std::string term_index_key(const Scene& scene, bool use_captions, bool use_objects) {
-  Fnv1a hash;
-  hash.add(std::to_string(kFormat));
-  hash.add(use_captions ? "captions" : "-");
-  hash.add(use_objects ? "objects" : "-");
+  const std::string format = std::to_string(kFormat);
+  std::vector<std::string_view> parts = {format, use_captions ? "captions" : "-", use_objects ? "objects" : "-"};
   for (const auto& id : scene.full_graph().ids()) {
-    hash.add(id);
+    parts.push_back(id);
     const NodeObservation* obs = scene.observations().find(id);
     if (!obs) continue;
-    hash.add(obs->has_captions ? "c" : "-");
+    parts.push_back(obs->has_captions ? "c" : "-");
     for (const auto& sector : obs->captions)
-      for (const std::string* caption : {&sector.down, &sector.middle, &sector.top}) hash.add(*caption);
-    for (const auto& object : obs->objects) hash.add(object.name);
+      for (const std::string* caption : {&sector.down, &sector.middle, &sector.top}) parts.push_back(*caption);
+    for (const auto& object : obs->objects) parts.push_back(object.name);
   }
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash.h));
-  return hex;
+  return content_hash(parts);
 }
 
 // Lines: the header, "terms N", N lines of space-separated lemmas, "sources V", V lines of

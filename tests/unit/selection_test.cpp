@@ -1,4 +1,5 @@
 #include "common/method/selection.hpp"
+#include "common/core/stable_hash.hpp"
 
 #include <gtest/gtest.h>
 
