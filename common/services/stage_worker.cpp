@@ -49,9 +49,16 @@ int stage_worker_main(int argc, char** argv, const std::string& service, StageSe
     // Key files and the plain-tcp rule are checked before the world's slow load.
     net::CurveSecurity curve = resolve_security(context.config.services.security, security, role);
     net::require_curve_off_loopback(curve, broker.value_or(context.config.services.broker), "travel-" + service, false);
-    // Only the embedded text backends read captions and objects.
-    const bool with_observations = (service == "retrieval" && context.config.retrieval.kind == "embedded") ||
-                                   (service == "grounding" && context.config.grounding.kind == "embedded");
+    // The backend this stage runs (none for paths, alignment and the evaluator).
+    const std::map<std::string, const BackendConfig*> backend_of{{"landmarks", &context.config.landmarks},
+                                                                 {"retrieval", &context.config.retrieval},
+                                                                 {"grounding", &context.config.grounding},
+                                                                 {"rating", &context.config.rating}};
+    const auto found = backend_of.find(service);
+    const BackendConfig* backend = found == backend_of.end() ? nullptr : found->second;
+    // Only the embedded text backends (retrieval and grounding) read captions and objects.
+    const bool with_observations =
+        backend && backend->kind == "embedded" && (service == "retrieval" || service == "grounding");
     context.world = std::make_unique<World>(DataRoot(context.config.data_root), parse_map_kind(context.config.map),
                                             with_observations);
     context.backends = make_backends(context.config, backends);
@@ -66,12 +73,7 @@ int stage_worker_main(int argc, char** argv, const std::string& service, StageSe
     // A model-backed stage takes one request at a time, so that its backend's max_concurrency
     // bounds the calls it has in flight; batching saves messages, which cost nothing next to a
     // model call.
-    const std::map<std::string, const BackendConfig*> backend_of{{"landmarks", &context.config.landmarks},
-                                                                 {"retrieval", &context.config.retrieval},
-                                                                 {"grounding", &context.config.grounding},
-                                                                 {"rating", &context.config.rating}};
-    const auto backend = backend_of.find(service);
-    const bool model_backed = backend != backend_of.end() && backend->second->kind != "embedded";
+    const bool model_backed = backend && backend->kind != "embedded";
     options.max_batch = model_backed ? 1 : static_cast<std::size_t>(context.config.services.worker_batch);
 
     zmq::context_t zmq_context;

@@ -54,6 +54,16 @@ __attribute__((target_clones("avx2", "default"))) void dot_block(const float* qu
   }
 }
 
+// similarity() where it needs no dot product: no words on a side, the same lemmas, or no
+// known word on a side; nullopt where it is the vectors' cosine.
+std::optional<double> similarity_without_dot(const std::string& a_lemmas, bool a_has_vector, const std::string& b_lemmas,
+                                             bool b_has_vector) {
+  if (a_lemmas.empty() || b_lemmas.empty()) return 0.0;
+  if (a_lemmas == b_lemmas) return 1.0;
+  if (!a_has_vector || !b_has_vector) return 0.0;
+  return std::nullopt;
+}
+
 }  // namespace
 
 // Every distinct term of a scene once, and per viewpoint its sources as lists of term ids.
@@ -106,9 +116,7 @@ PhraseVector PhraseMatcher::embed_lemmas(const std::vector<std::string>& lemmas)
 }
 
 double PhraseMatcher::similarity(const PhraseVector& a, const PhraseVector& b) const {
-  if (a.lemmas.empty() || b.lemmas.empty()) return 0.0;
-  if (a.lemmas == b.lemmas) return 1.0;
-  if (a.vector.empty() || b.vector.empty()) return 0.0;
+  if (const auto known = similarity_without_dot(a.lemmas, !a.vector.empty(), b.lemmas, !b.vector.empty())) return *known;
   double dot = 0.0;
   for (size_t d = 0; d < a.vector.size(); ++d) dot += static_cast<double>(a.vector[d]) * b.vector[d];
   return std::clamp(dot, 0.0, 1.0);
@@ -207,15 +215,10 @@ void PhraseMatcher::score_terms(const SceneTerms& terms, const PhraseVector& que
   std::vector<int> dot_ids;
   for (int t : ids) {
     const auto& term = terms.terms[t];
-    if (query.lemmas.empty() || term.lemmas.empty()) {
-      out[t] = 0.0;
-    } else if (query.lemmas == term.lemmas) {
-      out[t] = 1.0;
-    } else if (query.vector.size() != dim || !term.has_vector) {
-      out[t] = 0.0;
-    } else {
+    if (const auto known = similarity_without_dot(query.lemmas, query.vector.size() == dim, term.lemmas, term.has_vector))
+      out[t] = *known;
+    else
       dot_ids.push_back(t);
-    }
   }
   std::vector<int> slot((terms.terms.size() + kLanes - 1) / kLanes, -1);  // block -> its dots
   std::vector<std::array<double, kLanes>> dots;
