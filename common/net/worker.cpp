@@ -6,12 +6,12 @@
 #include <exception>
 #include <optional>
 #include <stdexcept>
-#include <thread>
 #include <utility>
 
 #include <spdlog/spdlog.h>
 
 #include "common/net/frames.hpp"
+#include "common/net/job_thread.hpp"
 #include "common/net/service_error.hpp"
 #include "common/net/status.hpp"
 #include "common/net/wakeup_pipe.hpp"
@@ -22,7 +22,7 @@ namespace {
 using mdp::Clock;
 using mdp::WorkerCommand;
 
-// One request, or one batch of them, being handled on a thread of its own. `connection` says
+// One request, or one batch of them, being handled on the job thread. `connection` says
 // which broker connection it came from: a reply for an earlier connection would reach a broker
 // that never sent it.
 struct Job {
@@ -36,7 +36,6 @@ struct Job {
   bool batch = false;  // came as REQUESTS, answered with REPLIES
   std::uint64_t connection = 0;
   std::atomic<bool> done{false};
-  std::thread thread;
 };
 
 HandlerOutcome internal_failure(const std::string& what) {
@@ -76,10 +75,6 @@ class Worker::Impl {
     if (options_.security.enabled()) require_curve();
   }
 
-  ~Impl() {
-    if (job_ && job_->thread.joinable()) job_->thread.join();
-  }
-
   void stop() noexcept {
     stop_requested_.store(true);
     wakeup_.notify();
@@ -102,7 +97,7 @@ class Worker::Impl {
     if (job_ && context_alive) {
       finish_job();
     } else if (job_) {
-      job_->thread.join();
+      jobs_.wait();
       job_.reset();
     }
     if (socket_ && context_alive) {
@@ -229,7 +224,7 @@ class Worker::Impl {
     for (std::size_t i = 3; i + 2 < request.size(); i += mdp::kWorkerRequestsItemFrames)
       job_->items.push_back({std::string(frame_view(request[i])), std::string(frame_view(request[i + 1])),
                              std::string(frame_view(request[i + 2])), {}});
-    job_->thread = std::thread([this, job = job_.get()] {
+    jobs_.run([this, job = job_.get()] {
       run_handler(*job);
       job->done.store(true);
       wakeup_.notify();
@@ -264,7 +259,7 @@ class Worker::Impl {
   }
 
   void finish_job() {
-    job_->thread.join();
+    jobs_.wait();
     for (const auto& item : job_->items) {
       if (!item.outcome.failure) continue;
       ++handler_failures_;
@@ -347,6 +342,7 @@ class Worker::Impl {
   std::atomic<std::uint64_t> requests_served_{0};
   std::atomic<std::uint64_t> handler_failures_{0};
   std::atomic<std::uint64_t> reconnects_{0};
+  JobThread jobs_;  // last: its thread ends (after the job in hand) before the members it uses
 };
 
 Worker::Worker(zmq::context_t& context, WorkerOptions options, BatchHandler handler)

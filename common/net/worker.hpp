@@ -1,8 +1,8 @@
 #pragma once
 // A Majordomo worker: serves one service through the broker, one request (or, with max_batch
-// above 1, one batch of requests) at a time. The handler runs on a thread of its own so that
-// heartbeats keep flowing while it works; when the broker goes silent the worker reconnects and
-// registers again, so a broker restart is survived.
+// above 1, one batch of requests) at a time. The handler runs on one long-lived thread of the
+// worker's (common/net/job_thread.hpp) so that heartbeats keep flowing while it works; when the
+// broker goes silent the worker reconnects and registers again, so a broker restart is survived.
 #include <chrono>
 #include <cstdint>
 #include <functional>
