@@ -54,14 +54,16 @@ GroundingSchedule::GroundingSchedule(std::vector<Hypothesis> hypotheses, size_t 
 
 bool GroundingSchedule::finished(size_t h) const { return landmarks_ == 0 || missing_[h] == 0; }
 
-GroundingMatrix GroundingSchedule::matrix(size_t h, double unknown) const {
+void GroundingSchedule::fill(size_t h, double unknown, GroundingMatrix& out) const {
   const auto& columns = path_columns_[h];
-  GroundingMatrix m(landmarks_, std::vector<double>(columns.size(), unknown));
+  out.resize(landmarks_);
+  for (auto& row : out) row.assign(columns.size(), unknown);
   for (size_t j = 0; j < columns.size(); ++j)
     if (const auto& answer = answers_[columns[j]])
-      for (size_t i = 0; i < landmarks_; ++i) m[i][j] = (*answer)[i];
-  return m;
+      for (size_t i = 0; i < landmarks_; ++i) out[i][j] = (*answer)[i];
 }
+
+void GroundingSchedule::ranking_matrix(size_t h, GroundingMatrix& out) const { fill(h, 1.0, out); }
 
 std::vector<ViewpointId> GroundingSchedule::next_round() {
   if (landmarks_ == 0 || nodes_.empty()) return {};
@@ -78,7 +80,8 @@ std::vector<ViewpointId> GroundingSchedule::next_round() {
   for (size_t h = 0; h < hypotheses_.size(); ++h) {
     // A bound changes only when one of the hypothesis's cells was grounded since.
     if (bound_stale_[h]) {
-      bound_[h] = ranking_score(hypotheses_[h], matrix(h, 1.0), cues_, options_);
+      fill(h, 1.0, scratch_);
+      bound_[h] = ranking_score(hypotheses_[h], scratch_, cues_, options_);
       bound_stale_[h] = 0;
     }
     const double score = bound_[h];
@@ -135,17 +138,26 @@ void GroundingSchedule::record(const std::vector<ViewpointId>& nodes, const Grou
 }
 
 std::vector<GroundingMatrix> GroundingSchedule::ranking_matrices() const {
-  std::vector<GroundingMatrix> out;
-  out.reserve(hypotheses_.size());
-  for (size_t h = 0; h < hypotheses_.size(); ++h) out.push_back(matrix(h, 1.0));
+  std::vector<GroundingMatrix> out(hypotheses_.size());
+  for (size_t h = 0; h < hypotheses_.size(); ++h) fill(h, 1.0, out[h]);
+  return out;
+}
+
+std::vector<GroundingMatrix> GroundingSchedule::result_matrices(const std::vector<size_t>& hypotheses) const {
+  std::vector<GroundingMatrix> out(hypotheses.size());
+  for (size_t i = 0; i < hypotheses.size(); ++i) {
+    if (hypotheses[i] >= hypotheses_.size())
+      throw Error("result matrix of hypothesis " + std::to_string(hypotheses[i]) + " of " +
+                  std::to_string(hypotheses_.size()));
+    fill(hypotheses[i], std::numeric_limits<double>::quiet_NaN(), out[i]);
+  }
   return out;
 }
 
 std::vector<GroundingMatrix> GroundingSchedule::result_matrices() const {
-  std::vector<GroundingMatrix> out;
-  out.reserve(hypotheses_.size());
-  for (size_t h = 0; h < hypotheses_.size(); ++h) out.push_back(matrix(h, std::numeric_limits<double>::quiet_NaN()));
-  return out;
+  std::vector<size_t> all(hypotheses_.size());
+  std::iota(all.begin(), all.end(), 0);
+  return result_matrices(all);
 }
 
 }  // namespace travel

@@ -43,14 +43,19 @@ class GroundingSchedule {
 
   // The nodes grounded so far, in the order they were asked for.
   const std::vector<ViewpointId>& grounded() const { return grounded_; }
-  // One matrix per hypothesis (landmarks x path nodes), cells not grounded set to 1: what
-  // the ranking scores (unfinished hypotheses get their bound).
+  // Hypothesis h's matrix (landmarks x path nodes) with cells not grounded set to 1: what the
+  // ranking scores (an unfinished hypothesis gets its bound). Written into `out`, reusing its
+  // storage.
+  void ranking_matrix(size_t h, GroundingMatrix& out) const;
+  // Every hypothesis's ranking matrix.
   std::vector<GroundingMatrix> ranking_matrices() const;
-  // The same with cells not grounded as NaN: what the result carries.
+  // The matrices of `hypotheses` (indices) with cells not grounded as NaN: what the result
+  // carries; without an argument, of every hypothesis.
+  std::vector<GroundingMatrix> result_matrices(const std::vector<size_t>& hypotheses) const;
   std::vector<GroundingMatrix> result_matrices() const;
 
  private:
-  GroundingMatrix matrix(size_t hypothesis, double unknown) const;
+  void fill(size_t hypothesis, double unknown, GroundingMatrix& out) const;
   bool finished(size_t hypothesis) const;
 
   std::vector<Hypothesis> hypotheses_;
@@ -69,6 +74,7 @@ class GroundingSchedule {
   std::vector<size_t> missing_;                            // per hypothesis, path cells not grounded
   std::vector<double> bound_;                              // per hypothesis, its last bound
   std::vector<char> bound_stale_;                          // per hypothesis, grounded since bound_
+  GroundingMatrix scratch_;                                // next_round's bound matrices
 };
 
 }  // namespace travel

@@ -1,6 +1,7 @@
 #include "common/pipeline/in_process_pipeline.hpp"
 
 #include <exception>
+#include <optional>
 
 #include "common/core/error.hpp"
 #include "common/pipeline/grounding_schedule.hpp"
@@ -22,21 +23,22 @@ EpisodeResult InProcessPipeline::run(const Episode& episode) const {
     result.note = set.problem;
     if (set.kept_short) result.note = kKeptShortNote;
     Alignment alignment;
+    std::optional<GroundingSchedule> schedule;
     if (options_.ranking == Ranking::kRating) {
       if (!backends_.rater) throw Error("method.ranking is rating but no path rater is configured (backends.rating)");
       alignment = rate_hypotheses(*scene, *backends_.rater, episode, result.landmarks, result.hypotheses, options_);
     } else {
-      GroundingSchedule schedule(result.hypotheses, result.landmarks.size(), episode.instruction, options_);
-      for (auto round = schedule.next_round(); !round.empty(); round = schedule.next_round())
-        schedule.record(round, backends_.grounder->ground(*scene, result.landmarks, round));
-      result.count_grounding(schedule.grounded());
+      schedule.emplace(result.hypotheses, result.landmarks.size(), episode.instruction, options_);
+      for (auto round = schedule->next_round(); !round.empty(); round = schedule->next_round())
+        schedule->record(round, backends_.grounder->ground(*scene, result.landmarks, round));
+      result.count_grounding(schedule->grounded());
       alignment =
-          rank_hypotheses(result.hypotheses, schedule.ranking_matrices(), episode.instruction, options_, episode.id);
-      result.grounding = schedule.result_matrices();
+          rank_hypotheses(result.hypotheses, schedule->ranking_matrices(), episode.instruction, options_, episode.id);
     }
     result.scores = std::move(alignment.scores);
     result.chosen = std::move(alignment.chosen);
-    if (options_.hypotheses == HypothesisMode::kAllNodes) keep_best_hypotheses(result, options_.keep_hypotheses);
+    const std::vector<size_t> written = keep_written_hypotheses(result, options_);
+    if (schedule) result.grounding = schedule->result_matrices(written);
     evaluate_episode(*scene, options_, result);
   } catch (const std::exception& e) {
     return failed_result(episode, e.what());

@@ -123,9 +123,14 @@ Alignment rank_hypotheses(const std::vector<Hypothesis>& hypotheses, const std::
                      options, episode_id);
 }
 
-void keep_best_hypotheses(EpisodeResult& result, size_t keep) {
+std::vector<size_t> keep_best_hypotheses(EpisodeResult& result, size_t keep) {
   const size_t n = result.hypotheses.size();
-  if (n <= keep || result.scores.size() != n) return;
+  std::vector<size_t> kept_indices;
+  if (n <= keep || result.scores.size() != n) {
+    kept_indices.resize(n);
+    std::iota(kept_indices.begin(), kept_indices.end(), 0);
+    return kept_indices;
+  }
   std::vector<size_t> order(n);
   std::iota(order.begin(), order.end(), 0);
   std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return result.scores[a] > result.scores[b]; });
@@ -140,6 +145,7 @@ void keep_best_hypotheses(EpisodeResult& result, size_t keep) {
   for (size_t i = 0; i < n; ++i) {
     if (!kept[i]) continue;
     new_index[i] = static_cast<int>(hypotheses.size());
+    kept_indices.push_back(i);
     hypotheses.push_back(std::move(result.hypotheses[i]));
     if (i < result.grounding.size()) grounding.push_back(std::move(result.grounding[i]));
     scores.push_back(result.scores[i]);
@@ -149,6 +155,13 @@ void keep_best_hypotheses(EpisodeResult& result, size_t keep) {
   result.hypotheses = std::move(hypotheses);
   result.grounding = std::move(grounding);
   result.scores = std::move(scores);
+  return kept_indices;
+}
+
+std::vector<size_t> keep_written_hypotheses(EpisodeResult& result, const MethodOptions& options) {
+  const size_t keep = options.hypotheses == HypothesisMode::kAllNodes ? static_cast<size_t>(std::max(0, options.keep_hypotheses))
+                                                                        : result.hypotheses.size();
+  return keep_best_hypotheses(result, keep);
 }
 
 Alignment rate_hypotheses(const Scene& scene, const PathRater& rater, const Episode& episode,

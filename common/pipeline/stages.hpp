@@ -93,8 +93,11 @@ Alignment rank_hypotheses(const std::vector<Hypothesis>& hypotheses, const std::
                           const std::string& episode_id);
 
 // With many hypotheses, keeps the `keep` best-scoring ones and every chosen one (in their
-// original order) so a result line stays readable; chosen indices are remapped.
-void keep_best_hypotheses(EpisodeResult& result, size_t keep);
+// original order) so a result line stays readable; chosen indices are remapped. Returns the
+// original indices of the hypotheses kept (all of them when none is dropped).
+std::vector<size_t> keep_best_hypotheses(EpisodeResult& result, size_t keep);
+// keep_best_hypotheses with options.keep_hypotheses under all_nodes; otherwise keeps them all.
+std::vector<size_t> keep_written_hypotheses(EpisodeResult& result, const MethodOptions& options);
 
 // Approach II: the rater's 1-5 rating of each hypothesis are the scores; the best wins, ties
 // broken as for alignment.

@@ -462,7 +462,11 @@ class Coordinator::Impl {
     f.result.count_grounding(f.schedule->grounded());
     v1::AlignmentRequest request;
     fill_header(request.mutable_header(), id, "alignment");
-    for (const auto& m : f.schedule->ranking_matrices()) to_proto(m, request.add_matrices());
+    GroundingMatrix matrix;
+    for (size_t h = 0; h < f.result.hypotheses.size(); ++h) {
+      f.schedule->ranking_matrix(h, matrix);
+      to_proto(matrix, request.add_matrices());
+    }
     request.set_repeats(options_.method.repeats);
     request.set_seed(options_.method.seed);
     if (options_.method.ranking == Ranking::kCombined) {
@@ -492,9 +496,7 @@ class Coordinator::Impl {
       return fail(id, "alignment service replied with " + problem);
     f.result.scores = to_vector(reply.scores());
     f.result.chosen = to_vector(reply.chosen());
-    f.result.grounding = f.schedule->result_matrices();
-    if (options_.method.hypotheses == HypothesisMode::kAllNodes)
-      keep_best_hypotheses(f.result, static_cast<size_t>(options_.method.keep_hypotheses));
+    f.result.grounding = f.schedule->result_matrices(keep_written_hypotheses(f.result, options_.method));
     evaluate(id);
   }
 
@@ -521,8 +523,7 @@ class Coordinator::Impl {
       return fail(id, "rating service replied with " + problem);
     f.result.scores = to_vector(reply.scores());
     f.result.chosen = to_vector(reply.chosen());
-    if (options_.method.hypotheses == HypothesisMode::kAllNodes)
-      keep_best_hypotheses(f.result, static_cast<size_t>(options_.method.keep_hypotheses));
+    keep_written_hypotheses(f.result, options_.method);
     evaluate(id);
   }
 

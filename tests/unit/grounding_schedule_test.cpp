@@ -124,7 +124,9 @@ void expect_same_outcome(const MethodOptions& options, const char* instruction, 
     // and below the chosen one's.
     for (size_t h = 0; h < e.hypotheses.size(); ++h) {
       EXPECT_GE(b.scores[h], a.scores[h]);
-      if (b.scores[h] != a.scores[h] && !b.chosen.empty()) EXPECT_LT(b.scores[h], b.scores[b.chosen[0]]);
+      if (b.scores[h] != a.scores[h] && !b.chosen.empty()) {
+        EXPECT_LT(b.scores[h], b.scores[b.chosen[0]]);
+      }
     }
   }
 }
@@ -179,6 +181,16 @@ TEST(GroundingSchedule, AHypothesisThatCouldTieIsGroundedOneThatCannotIsNot) {
   EXPECT_TRUE(std::isnan(written[2][0][2]));
   EXPECT_EQ(written[2][0][1], 0.0);
   EXPECT_EQ(schedule.ranking_matrices()[2][1][2], 1.0);
+  // A subset of the written matrices, and one ranking matrix into storage of another shape.
+  const auto some = schedule.result_matrices({2, 0});
+  ASSERT_EQ(some.size(), 2u);
+  EXPECT_TRUE(std::isnan(some[0][0][2]));
+  EXPECT_EQ(some[0][0][1], written[2][0][1]);
+  EXPECT_EQ(some[1], written[0]);
+  EXPECT_THROW(schedule.result_matrices({3}), Error);
+  GroundingMatrix reused{{7, 7, 7, 7}, {7}, {7, 7}};
+  schedule.ranking_matrix(1, reused);
+  EXPECT_EQ(reused, schedule.ranking_matrices()[1]);
   const Outcome lazy = rank(hypotheses, answers, 2, options, "");
   EXPECT_EQ(lazy.scores, (std::vector<double>{1.0, 0.5, 2.0 / 3.0}));
 
