@@ -20,8 +20,7 @@ GroundingMatrix EmbeddedGrounder::ground(const Scene& scene, const std::vector<s
   const double threshold = matcher_->options().threshold;
   const bool graded = matcher_->options().graded;
   const double floor = std::min(matcher_->options().graded_floor, 0.999);
-  for (const auto& landmark : landmarks) {
-    const auto matches = matcher_->match(scene, landmark, nodes);
+  for (const auto& matches : matcher_->match(scene, landmarks, nodes)) {
     auto& row = a.emplace_back(nodes.size(), 0.0);
     for (size_t n = 0; n < nodes.size(); ++n)
       row[n] = graded ? std::max(0.0, (matches[n].similarity - floor) / (1.0 - floor))

@@ -54,6 +54,33 @@ __attribute__((target_clones("avx2", "default"))) void dot_block(const float* qu
   }
 }
 
+constexpr size_t kQueryLanes = 4;  // landmarks scored together
+constexpr size_t kTermsAtOnce = 4;
+
+// The dot products of a chunk of kQueryLanes queries (dimension-major, in double) with
+// kTermsAtOnce terms, each term read from its lane of a block: out[k * kQueryLanes + l] is
+// query l with term k, summed in double in dimension order, the products those of dot_block
+// (so the same bits). Four terms at a time keep four independent sums in flight.
+__attribute__((target_clones("avx2", "default"))) void dot_terms(const double* queries, const float* const* terms,
+                                                                   size_t dim, double* out) {
+  v4d sum0 = {0, 0, 0, 0}, sum1 = {0, 0, 0, 0}, sum2 = {0, 0, 0, 0}, sum3 = {0, 0, 0, 0};
+  for (size_t d = 0; d < dim; ++d) {
+    v4d q;
+    std::memcpy(&q, queries + d * kQueryLanes, sizeof q);
+    const size_t at = d * kLanes;
+    sum0 += q * static_cast<double>(terms[0][at]);
+    sum1 += q * static_cast<double>(terms[1][at]);
+    sum2 += q * static_cast<double>(terms[2][at]);
+    sum3 += q * static_cast<double>(terms[3][at]);
+  }
+  for (size_t l = 0; l < kQueryLanes; ++l) {
+    out[l] = sum0[l];
+    out[kQueryLanes + l] = sum1[l];
+    out[2 * kQueryLanes + l] = sum2[l];
+    out[3 * kQueryLanes + l] = sum3[l];
+  }
+}
+
 // similarity() where it needs no dot product: no words on a side, the same lemmas, or no
 // known word on a side; nullopt where it is the vectors' cosine.
 std::optional<double> similarity_without_dot(const std::string& a_lemmas, bool a_has_vector, const std::string& b_lemmas,
@@ -232,40 +259,121 @@ void PhraseMatcher::score_terms(const SceneTerms& terms, const PhraseVector& que
   }
 }
 
-std::vector<PhraseMatcher::NodeMatch> PhraseMatcher::match(const Scene& scene, const std::string& landmark,
-                                                           const std::vector<ViewpointId>& nodes) const {
-  const auto terms = terms_for(scene);
-  const PhraseVector query = embed(landmark);
-  // Only the terms of the asked nodes are scored: grounding asks about a few nodes, so most
-  // terms are never needed.
-  std::vector<const std::vector<std::vector<int>>*> node_sources(nodes.size(), nullptr);
-  std::vector<double> term_similarity(terms->terms.size(), -1.0);
+// The terms the asked nodes' sources use, each once, and per asked node its sources (null
+// where the node has none).
+struct PhraseMatcher::NodeTerms {
+  std::vector<const std::vector<std::vector<int>>*> sources;
   std::vector<int> needed;
+};
+
+PhraseMatcher::NodeTerms PhraseMatcher::node_terms(const SceneTerms& terms, const std::vector<ViewpointId>& nodes) const {
+  NodeTerms asked;
+  asked.sources.assign(nodes.size(), nullptr);
+  std::vector<char> seen(terms.terms.size(), 0);
   for (size_t n = 0; n < nodes.size(); ++n) {
-    const auto it = terms->sources.find(nodes[n]);
-    if (it == terms->sources.end() || it->second.empty()) continue;
-    node_sources[n] = &it->second;
+    const auto it = terms.sources.find(nodes[n]);
+    if (it == terms.sources.end() || it->second.empty()) continue;
+    asked.sources[n] = &it->second;
     for (const auto& source : it->second)
       for (int t : source)
-        if (term_similarity[t] < 0.0) {
-          term_similarity[t] = 0.0;
-          needed.push_back(t);
+        if (!seen[t]) {
+          seen[t] = 1;
+          asked.needed.push_back(t);
         }
   }
-  score_terms(*terms, query, needed, term_similarity);
+  return asked;
+}
 
-  std::vector<NodeMatch> out(nodes.size());
-  for (size_t n = 0; n < nodes.size(); ++n) {
-    if (!node_sources[n]) continue;
+// A node's similarity is its best source's, its support the share of sources reaching the
+// threshold; term_similarity is indexed by term id.
+std::vector<PhraseMatcher::NodeMatch> PhraseMatcher::node_matches(const NodeTerms& asked,
+                                                                  const double* term_similarity) const {
+  std::vector<NodeMatch> out(asked.sources.size());
+  for (size_t n = 0; n < asked.sources.size(); ++n) {
+    if (!asked.sources[n]) continue;
     int supporting = 0;
-    for (const auto& source : *node_sources[n]) {
+    for (const auto& source : *asked.sources[n]) {
       double best = 0.0;
       for (int t : source) best = std::max(best, term_similarity[t]);
       out[n].similarity = std::max(out[n].similarity, best);
       if (best >= options_.threshold) ++supporting;
     }
-    out[n].support = static_cast<double>(supporting) / static_cast<double>(node_sources[n]->size());
+    out[n].support = static_cast<double>(supporting) / static_cast<double>(asked.sources[n]->size());
   }
+  return out;
+}
+
+// Only the terms of the asked nodes are scored: grounding asks about a few nodes, so most
+// terms are never needed.
+std::vector<PhraseMatcher::NodeMatch> PhraseMatcher::match(const Scene& scene, const std::string& landmark,
+                                                           const std::vector<ViewpointId>& nodes) const {
+  const auto terms = terms_for(scene);
+  const PhraseVector query = embed(landmark);
+  const NodeTerms asked = node_terms(*terms, nodes);
+  std::vector<double> term_similarity(terms->terms.size(), 0.0);
+  score_terms(*terms, query, asked.needed, term_similarity);
+  return node_matches(asked, term_similarity.data());
+}
+
+// score_terms for several queries: out[q * terms + t] is similarity(queries[q], term t), each
+// dot product the same double arithmetic as similarity()'s, kQueryLanes queries by
+// kTermsAtOnce terms at a time.
+void PhraseMatcher::score_terms(const SceneTerms& terms, const std::vector<PhraseVector>& queries,
+                                const std::vector<int>& ids, std::vector<double>& out) const {
+  const size_t dim = static_cast<size_t>(vectors_->dim());
+  const size_t count = terms.terms.size();
+  const size_t chunks = (queries.size() + kQueryLanes - 1) / kQueryLanes;
+  std::vector<double> chunk_queries(chunks * dim * kQueryLanes, 0.0);  // [chunk][dimension][lane]
+  for (size_t q = 0; q < queries.size(); ++q)
+    if (queries[q].vector.size() == dim)
+      for (size_t d = 0; d < dim; ++d)
+        chunk_queries[(q / kQueryLanes * dim + d) * kQueryLanes + q % kQueryLanes] = queries[q].vector[d];
+  constexpr double kNeedsDot = -1.0;  // similarities are in [0, 1]
+  std::vector<int> dot_ids;
+  for (int t : ids) {
+    const auto& term = terms.terms[t];
+    bool dot = false;
+    for (size_t q = 0; q < queries.size(); ++q) {
+      const auto known = similarity_without_dot(queries[q].lemmas, queries[q].vector.size() == dim, term.lemmas,
+                                                term.has_vector);
+      out[q * count + t] = known ? *known : kNeedsDot;
+      dot = dot || !known;
+    }
+    if (dot) dot_ids.push_back(t);
+  }
+  for (size_t i = 0; i < dot_ids.size(); i += kTermsAtOnce) {
+    const size_t group = std::min(kTermsAtOnce, dot_ids.size() - i);
+    std::array<const float*, kTermsAtOnce> columns;
+    for (size_t k = 0; k < kTermsAtOnce; ++k) {
+      const auto t = static_cast<size_t>(dot_ids[i + std::min(k, group - 1)]);  // a short group repeats its last
+      columns[k] = terms.blocks.data() + t / kLanes * kLanes * dim + t % kLanes;
+    }
+    for (size_t c = 0; c < chunks; ++c) {
+      std::array<double, kTermsAtOnce * kQueryLanes> dots;
+      dot_terms(chunk_queries.data() + c * dim * kQueryLanes, columns.data(), dim, dots.data());
+      for (size_t k = 0; k < group; ++k)
+        for (size_t l = 0; l < kQueryLanes && c * kQueryLanes + l < queries.size(); ++l) {
+          double& cell = out[(c * kQueryLanes + l) * count + static_cast<size_t>(dot_ids[i + k])];
+          if (cell == kNeedsDot) cell = std::clamp(dots[k * kQueryLanes + l], 0.0, 1.0);
+        }
+    }
+  }
+}
+
+std::vector<std::vector<PhraseMatcher::NodeMatch>> PhraseMatcher::match(const Scene& scene,
+                                                                        const std::vector<std::string>& landmarks,
+                                                                        const std::vector<ViewpointId>& nodes) const {
+  const auto terms = terms_for(scene);
+  std::vector<PhraseVector> queries;
+  queries.reserve(landmarks.size());
+  for (const auto& landmark : landmarks) queries.push_back(embed(landmark));
+  const NodeTerms asked = node_terms(*terms, nodes);
+  const size_t count = terms->terms.size();
+  std::vector<double> term_similarity(queries.size() * count, 0.0);
+  score_terms(*terms, queries, asked.needed, term_similarity);
+  std::vector<std::vector<NodeMatch>> out;
+  out.reserve(queries.size());
+  for (size_t q = 0; q < queries.size(); ++q) out.push_back(node_matches(asked, term_similarity.data() + q * count));
   return out;
 }
 

@@ -62,6 +62,10 @@ class PhraseMatcher {
   // One entry per viewpoint in `nodes` (any viewpoint of the scene; unobserved ones score 0).
   std::vector<NodeMatch> match(const Scene& scene, const std::string& landmark,
                                const std::vector<ViewpointId>& nodes) const;
+  // match() of each landmark, [landmark][node], the same numbers to the bit: the few nodes of
+  // a grounding request scored against all its landmarks at once.
+  std::vector<std::vector<NodeMatch>> match(const Scene& scene, const std::vector<std::string>& landmarks,
+                                            const std::vector<ViewpointId>& nodes) const;
 
   PhraseVector embed(const std::string& phrase) const;
   double similarity(const PhraseVector& a, const PhraseVector& b) const;
@@ -77,6 +81,11 @@ class PhraseMatcher {
   PhraseVector embed_lemmas(const std::vector<std::string>& lemmas) const;
   void score_terms(const SceneTerms& terms, const PhraseVector& query, const std::vector<int>& ids,
                    std::vector<double>& out) const;
+  void score_terms(const SceneTerms& terms, const std::vector<PhraseVector>& queries, const std::vector<int>& ids,
+                   std::vector<double>& out) const;
+  struct NodeTerms;
+  NodeTerms node_terms(const SceneTerms& terms, const std::vector<ViewpointId>& nodes) const;
+  std::vector<NodeMatch> node_matches(const NodeTerms& asked, const double* term_similarity) const;
 
   std::shared_ptr<const text::WordVectors> vectors_;
   EmbeddedTextOptions options_;
