@@ -40,7 +40,7 @@ const std::vector<std::function<void(std::string_view)>> kMessages = {
     [](auto b) {
       decode<v1::AlignmentRequest>(b, [](const auto& m) {
         for (const auto& matrix : m.matrices()) (void)from_proto(matrix);
-        (void)from_proto(m.hypotheses());
+        (void)from_proto(m.paths());
       });
     },
     [](auto b) { decode<v1::AlignmentReply>(b); },

@@ -107,7 +107,7 @@ int main(int argc, char** argv) {
     for (const auto& g : r.grounding) services::to_proto(g, alignment.add_matrices());
     alignment.set_repeats(method.repeats);
     alignment.set_seed(method.seed);
-    services::to_proto(r.hypotheses, alignment.mutable_hypotheses());
+    services::to_proto(path_features(r.hypotheses), alignment.mutable_paths());
     alignment.set_instruction(episode.instruction);
     v1::AlignmentReply alignment_reply;
     for (double s : r.scores) alignment_reply.add_scores(s);

@@ -42,24 +42,25 @@ bool floor_agrees(InstructionCues::Vertical vertical, double rise) {
   return true;
 }
 
-double combined_score(const Hypothesis& hyp, const GroundingMatrix& a, const InstructionCues& cues,
+double combined_score(const PathFeatures& path, const GroundingMatrix& a, const InstructionCues& cues,
                       const LengthPrior& prior, const RankingWeights& w) {
-  const int hops = static_cast<int>(hyp.path.size()) - 1;
-  double s = w.goal * hyp.goal_score + w.alignment * landmark_coverage(a) +
-             w.length_prior * prior.log_probability(cues.words, hops);
-  if (turn_agrees(cues.first_turn, hyp.first_turn_deg)) s += w.direction;
-  if (floor_agrees(cues.vertical, hyp.rise)) s += w.floor;
+  double s = w.goal * path.goal_score + w.alignment * landmark_coverage(a) +
+             w.length_prior * prior.log_probability(cues.words, path.hops);
+  if (turn_agrees(cues.first_turn, path.first_turn_deg)) s += w.direction;
+  if (floor_agrees(cues.vertical, path.rise)) s += w.floor;
   if (a.size() >= 2 && !a[a.size() - 2].empty()) s += w.penultimate * a[a.size() - 2].back();
   return s;
 }
 
-std::vector<double> combined_scores(const std::vector<Hypothesis>& hypotheses,
+std::vector<double> combined_scores(const std::vector<PathFeatures>& paths,
                                     const std::vector<GroundingMatrix>& matrices, const InstructionCues& cues,
                                     const LengthPrior& prior, const RankingWeights& w) {
-  if (matrices.size() != hypotheses.size()) throw Error("combined ranking: one grounding matrix per hypothesis needed");
+  if (matrices.size() != paths.size())
+    throw Error("combined ranking: " + std::to_string(matrices.size()) + " grounding matrices for " +
+                std::to_string(paths.size()) + " hypotheses");
   std::vector<double> scores;
-  scores.reserve(hypotheses.size());
-  for (size_t h = 0; h < hypotheses.size(); ++h) scores.push_back(combined_score(hypotheses[h], matrices[h], cues, prior, w));
+  scores.reserve(paths.size());
+  for (size_t h = 0; h < paths.size(); ++h) scores.push_back(combined_score(paths[h], matrices[h], cues, prior, w));
   return scores;
 }
 

@@ -45,10 +45,10 @@ bool floor_agrees(InstructionCues::Vertical vertical, double rise);
 
 // One hypothesis's score. It never decreases when a cell of `a` grows while the alignment
 // and penultimate weights are >= 0 (lazy grounding bounds it that way).
-double combined_score(const Hypothesis& hypothesis, const GroundingMatrix& a, const InstructionCues& cues,
+double combined_score(const PathFeatures& path, const GroundingMatrix& a, const InstructionCues& cues,
                       const LengthPrior& prior, const RankingWeights& weights);
 
-std::vector<double> combined_scores(const std::vector<Hypothesis>& hypotheses,
+std::vector<double> combined_scores(const std::vector<PathFeatures>& paths,
                                     const std::vector<GroundingMatrix>& matrices, const InstructionCues& cues,
                                     const LengthPrior& prior, const RankingWeights& weights);
 

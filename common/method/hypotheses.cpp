@@ -73,4 +73,15 @@ void describe_geometry(const NavGraph& map, double heading, Hypothesis& h) {
   h.first_turn_deg = turn * 180.0 / std::numbers::pi;
 }
 
+PathFeatures path_features(const Hypothesis& h) {
+  return {h.goal_score, static_cast<int>(h.path.size()) - 1, h.first_turn_deg, h.rise};
+}
+
+std::vector<PathFeatures> path_features(const std::vector<Hypothesis>& hypotheses) {
+  std::vector<PathFeatures> out;
+  out.reserve(hypotheses.size());
+  for (const auto& h : hypotheses) out.push_back(path_features(h));
+  return out;
+}
+
 }  // namespace travel

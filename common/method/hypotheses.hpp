@@ -21,6 +21,17 @@ struct Hypothesis {
   double rise = 0.0;
 };
 
+// What the ranking reads of a hypothesis besides its grounding: the goal's retrieval score,
+// the path's length and geometry (the path's nodes are the grounding matrix's columns).
+struct PathFeatures {
+  double goal_score = 0.0;
+  int hops = 0;  // path nodes - 1
+  double first_turn_deg = 0.0;
+  double rise = 0.0;
+};
+PathFeatures path_features(const Hypothesis& hypothesis);
+std::vector<PathFeatures> path_features(const std::vector<Hypothesis>& hypotheses);
+
 struct HypothesisSet {
   std::vector<Hypothesis> hypotheses;
   // Set when the start is not on the planning map or no goal is reachable from it.

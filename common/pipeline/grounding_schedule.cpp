@@ -18,9 +18,9 @@ bool bound_holds(const MethodOptions& options) {
 
 }  // namespace
 
-GroundingSchedule::GroundingSchedule(std::vector<Hypothesis> hypotheses, size_t landmarks,
+GroundingSchedule::GroundingSchedule(const std::vector<Hypothesis>& hypotheses, size_t landmarks,
                                      const std::string& instruction, const MethodOptions& options)
-    : hypotheses_(std::move(hypotheses)),
+    : paths_(path_features(hypotheses)),
       landmarks_(landmarks),
       cues_(options.ranking == Ranking::kCombined ? read_cues(instruction) : InstructionCues{}),
       options_(options),
@@ -30,8 +30,8 @@ GroundingSchedule::GroundingSchedule(std::vector<Hypothesis> hypotheses, size_t 
                     : 1) {
   if (lazy_ && options.ranking == Ranking::kCombined && !options.length_prior)
     throw Error("combined ranking without a length prior (prepare_method was not called)");
-  path_columns_.reserve(hypotheses_.size());
-  for (const auto& h : hypotheses_) {
+  path_columns_.reserve(hypotheses.size());
+  for (const auto& h : hypotheses) {
     auto& columns = path_columns_.emplace_back();
     columns.reserve(h.path.size());
     for (const auto& vp : h.path) {
@@ -42,14 +42,14 @@ GroundingSchedule::GroundingSchedule(std::vector<Hypothesis> hypotheses, size_t 
   }
   answers_.resize(nodes_.size());
   hypotheses_of_column_.resize(nodes_.size());
-  missing_.resize(hypotheses_.size());
-  for (size_t h = 0; h < hypotheses_.size(); ++h) {
+  missing_.resize(paths_.size());
+  for (size_t h = 0; h < paths_.size(); ++h) {
     missing_[h] = path_columns_[h].size();
     for (size_t c : path_columns_[h])
       if (hypotheses_of_column_[c].empty() || hypotheses_of_column_[c].back() != h) hypotheses_of_column_[c].push_back(h);
   }
-  bound_.assign(hypotheses_.size(), 0.0);
-  bound_stale_.assign(hypotheses_.size(), 1);
+  bound_.assign(paths_.size(), 0.0);
+  bound_stale_.assign(paths_.size(), 1);
 }
 
 bool GroundingSchedule::finished(size_t h) const { return landmarks_ == 0 || missing_[h] == 0; }
@@ -77,11 +77,11 @@ std::vector<ViewpointId> GroundingSchedule::next_round() {
   }
   std::vector<double> finished_scores;
   std::vector<std::pair<double, size_t>> open;  // (bound, hypothesis)
-  for (size_t h = 0; h < hypotheses_.size(); ++h) {
+  for (size_t h = 0; h < paths_.size(); ++h) {
     // A bound changes only when one of the hypothesis's cells was grounded since.
     if (bound_stale_[h]) {
       fill(h, 1.0, scratch_);
-      bound_[h] = ranking_score(hypotheses_[h], scratch_, cues_, options_);
+      bound_[h] = ranking_score(paths_[h], scratch_, cues_, options_);
       bound_stale_[h] = 0;
     }
     const double score = bound_[h];
@@ -138,24 +138,24 @@ void GroundingSchedule::record(const std::vector<ViewpointId>& nodes, const Grou
 }
 
 std::vector<GroundingMatrix> GroundingSchedule::ranking_matrices() const {
-  std::vector<GroundingMatrix> out(hypotheses_.size());
-  for (size_t h = 0; h < hypotheses_.size(); ++h) fill(h, 1.0, out[h]);
+  std::vector<GroundingMatrix> out(paths_.size());
+  for (size_t h = 0; h < paths_.size(); ++h) fill(h, 1.0, out[h]);
   return out;
 }
 
 std::vector<GroundingMatrix> GroundingSchedule::result_matrices(const std::vector<size_t>& hypotheses) const {
   std::vector<GroundingMatrix> out(hypotheses.size());
   for (size_t i = 0; i < hypotheses.size(); ++i) {
-    if (hypotheses[i] >= hypotheses_.size())
+    if (hypotheses[i] >= paths_.size())
       throw Error("result matrix of hypothesis " + std::to_string(hypotheses[i]) + " of " +
-                  std::to_string(hypotheses_.size()));
+                  std::to_string(paths_.size()));
     fill(hypotheses[i], std::numeric_limits<double>::quiet_NaN(), out[i]);
   }
   return out;
 }
 
 std::vector<GroundingMatrix> GroundingSchedule::result_matrices() const {
-  std::vector<size_t> all(hypotheses_.size());
+  std::vector<size_t> all(paths_.size());
   std::iota(all.begin(), all.end(), 0);
   return result_matrices(all);
 }

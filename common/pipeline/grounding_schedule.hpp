@@ -31,10 +31,12 @@ namespace travel {
 
 class GroundingSchedule {
  public:
-  GroundingSchedule(std::vector<Hypothesis> hypotheses, size_t landmarks, const std::string& instruction,
+  GroundingSchedule(const std::vector<Hypothesis>& hypotheses, size_t landmarks, const std::string& instruction,
                     const MethodOptions& options);
 
   bool lazy() const { return lazy_; }
+  // What the ranking reads of each hypothesis besides its matrix.
+  const std::vector<PathFeatures>& paths() const { return paths_; }
   // The nodes to ground next, none of them grounded before; empty when grounding is done.
   std::vector<ViewpointId> next_round();
   // The grounder's answer for `nodes` (a round): landmarks x nodes.size(). Throws
@@ -58,7 +60,7 @@ class GroundingSchedule {
   void fill(size_t hypothesis, double unknown, GroundingMatrix& out) const;
   bool finished(size_t hypothesis) const;
 
-  std::vector<Hypothesis> hypotheses_;
+  std::vector<PathFeatures> paths_;  // per hypothesis
   size_t landmarks_;
   InstructionCues cues_;
   MethodOptions options_;

@@ -33,7 +33,7 @@ EpisodeResult InProcessPipeline::run(const Episode& episode) const {
         schedule->record(round, backends_.grounder->ground(*scene, result.landmarks, round));
       result.count_grounding(schedule->grounded());
       alignment =
-          rank_hypotheses(result.hypotheses, schedule->ranking_matrices(), episode.instruction, options_, episode.id);
+          rank_hypotheses(schedule->paths(), schedule->ranking_matrices(), episode.instruction, options_, episode.id);
     }
     result.scores = std::move(alignment.scores);
     result.chosen = std::move(alignment.chosen);

@@ -100,11 +100,11 @@ Alignment choose_best(std::vector<double> scores, const MethodOptions& options, 
 
 }  // namespace
 
-double ranking_score(const Hypothesis& hypothesis, const GroundingMatrix& matrix, const InstructionCues& cues,
+double ranking_score(const PathFeatures& path, const GroundingMatrix& matrix, const InstructionCues& cues,
                      const MethodOptions& options) {
   if (options.ranking != Ranking::kCombined) return pano2land_score(matrix);
   if (!options.length_prior) throw Error("combined ranking without a length prior (prepare_method was not called)");
-  return combined_score(hypothesis, matrix, cues, *options.length_prior, options.weights);
+  return combined_score(path, matrix, cues, *options.length_prior, options.weights);
 }
 
 Alignment align_hypotheses(const std::vector<GroundingMatrix>& matrices, const MethodOptions& options,
@@ -114,12 +114,12 @@ Alignment align_hypotheses(const std::vector<GroundingMatrix>& matrices, const M
   return choose_best(std::move(scores), options, episode_id);
 }
 
-Alignment rank_hypotheses(const std::vector<Hypothesis>& hypotheses, const std::vector<GroundingMatrix>& matrices,
+Alignment rank_hypotheses(const std::vector<PathFeatures>& paths, const std::vector<GroundingMatrix>& matrices,
                           const std::string& instruction, const MethodOptions& options,
                           const std::string& episode_id) {
   if (options.ranking != Ranking::kCombined) return align_hypotheses(matrices, options, episode_id);
   if (!options.length_prior) throw Error("combined ranking without a length prior (prepare_method was not called)");
-  return choose_best(combined_scores(hypotheses, matrices, read_cues(instruction), *options.length_prior, options.weights),
+  return choose_best(combined_scores(paths, matrices, read_cues(instruction), *options.length_prior, options.weights),
                      options, episode_id);
 }
 

@@ -81,14 +81,14 @@ struct Alignment {
 };
 // The ranking score of one hypothesis (alignment: Pano2Land; combined: combined_score);
 // `cues` are only read by the combined ranking.
-double ranking_score(const Hypothesis& hypothesis, const GroundingMatrix& matrix, const InstructionCues& cues,
+double ranking_score(const PathFeatures& path, const GroundingMatrix& matrix, const InstructionCues& cues,
                      const MethodOptions& options);
 
 Alignment align_hypotheses(const std::vector<GroundingMatrix>& matrices, const MethodOptions& options,
                            const std::string& episode_id);
 
 // Step 5 with the configured ranking (alignment or combined; rating has its own function).
-Alignment rank_hypotheses(const std::vector<Hypothesis>& hypotheses, const std::vector<GroundingMatrix>& matrices,
+Alignment rank_hypotheses(const std::vector<PathFeatures>& paths, const std::vector<GroundingMatrix>& matrices,
                           const std::string& instruction, const MethodOptions& options,
                           const std::string& episode_id);
 

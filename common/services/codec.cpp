@@ -61,6 +61,24 @@ std::vector<Hypothesis> from_proto(const google::protobuf::RepeatedPtrField<v1::
   return out;
 }
 
+void to_proto(const std::vector<PathFeatures>& paths, google::protobuf::RepeatedPtrField<v1::PathFeatures>* out) {
+  out->Reserve(static_cast<int>(paths.size()));
+  for (const auto& p : paths) {
+    auto* m = out->Add();
+    m->set_goal_score(p.goal_score);
+    m->set_hops(p.hops);
+    m->set_first_turn_deg(p.first_turn_deg);
+    m->set_rise(p.rise);
+  }
+}
+
+std::vector<PathFeatures> from_proto(const google::protobuf::RepeatedPtrField<v1::PathFeatures>& paths) {
+  std::vector<PathFeatures> out;
+  out.reserve(static_cast<size_t>(paths.size()));
+  for (const auto& p : paths) out.push_back({p.goal_score(), p.hops(), p.first_turn_deg(), p.rise()});
+  return out;
+}
+
 void to_proto(const GroundingMatrix& matrix, v1::Matrix* out) {
   const size_t columns = matrix.empty() ? 0 : matrix.front().size();
   for (const auto& row : matrix)

@@ -17,6 +17,8 @@ std::vector<ScoredNode> from_proto(const google::protobuf::RepeatedPtrField<v1::
 
 void to_proto(const std::vector<Hypothesis>& hypotheses, google::protobuf::RepeatedPtrField<v1::Hypothesis>* out);
 std::vector<Hypothesis> from_proto(const google::protobuf::RepeatedPtrField<v1::Hypothesis>& hypotheses);
+void to_proto(const std::vector<PathFeatures>& paths, google::protobuf::RepeatedPtrField<v1::PathFeatures>* out);
+std::vector<PathFeatures> from_proto(const google::protobuf::RepeatedPtrField<v1::PathFeatures>& paths);
 
 // A ragged matrix throws travel::Error; a message whose counts and cells disagree (or of more
 // rows than any instruction has landmarks) throws net::ServiceError(INVALID_ARGUMENT).

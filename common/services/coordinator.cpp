@@ -470,7 +470,7 @@ class Coordinator::Impl {
     request.set_repeats(options_.method.repeats);
     request.set_seed(options_.method.seed);
     if (options_.method.ranking == Ranking::kCombined) {
-      to_proto(f.result.hypotheses, request.mutable_hypotheses());
+      to_proto(f.schedule->paths(), request.mutable_paths());
       request.set_instruction(f.result.episode.instruction);
     }
     send(Stage::kAlignment, id, kAlignmentService, request.SerializeAsString());

@@ -87,7 +87,7 @@ net::RequestHandler alignment_handler(MethodOptions defaults) {
         options.seed = request.seed();
         std::vector<GroundingMatrix> matrices;
         for (const auto& m : request.matrices()) matrices.push_back(from_proto(m));
-        const Alignment a = rank_hypotheses(from_proto(request.hypotheses()), matrices, request.instruction(), options,
+        const Alignment a = rank_hypotheses(from_proto(request.paths()), matrices, request.instruction(), options,
                                             request.header().episode_id());
         for (double s : a.scores) reply.add_scores(s);
         for (int c : a.chosen) reply.add_chosen(c);

@@ -1,4 +1,5 @@
-// The service codec's matrices: one packed field of cells, checked on decode.
+// The service codec's matrices (one packed field of cells, checked on decode) and the path
+// features an alignment request carries instead of whole hypotheses.
 #include <cmath>
 #include <limits>
 
@@ -60,6 +61,21 @@ TEST(CodecMatrix, CountsThatDisagreeWithTheCellsAreRefusedNamingTheMessage) {
 TEST(CodecMatrix, ARaggedMatrixIsNotSent) {
   v1::Matrix message;
   EXPECT_THROW(to_proto(GroundingMatrix{{1.0, 2.0}, {3.0}}, &message), Error);
+}
+
+TEST(CodecPathFeatures, AlignmentRequestCarriesWhatTheRankingReadsOfEachHypothesis) {
+  const std::vector<Hypothesis> hypotheses{{"g1", 0.75, {"s", "a", "g1"}, -35.5, 0.0}, {"s", 0.0, {"s"}, 0.0, -2.5}};
+  v1::AlignmentRequest request;
+  to_proto(path_features(hypotheses), request.mutable_paths());
+  v1::AlignmentRequest parsed;
+  ASSERT_TRUE(parsed.ParseFromString(request.SerializeAsString()));
+  const auto back = from_proto(parsed.paths());
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].goal_score, 0.75);
+  EXPECT_EQ(back[0].hops, 2);
+  EXPECT_EQ(back[0].first_turn_deg, -35.5);
+  EXPECT_EQ(back[1].hops, 0);
+  EXPECT_EQ(back[1].rise, -2.5);
 }
 
 }  // namespace

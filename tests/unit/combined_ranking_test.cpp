@@ -54,7 +54,7 @@ TEST(CombinedScores, AddsTheWeightedTerms) {
   Hypothesis left{"b", 0.4, {"a", "b"}, -80.0, 0.0};
   Hypothesis right{"c", 0.9, {"a", "c", "d"}, 80.0, 0.0};
   const RankingWeights w{1.0, 2.0, 0.5, 0.3, 1.0, 0.0};
-  const auto scores = combined_scores({left, right}, {{{0, 1}}, {{0, 0, 0}}}, read_cues(e.instruction), prior, w);
+  const auto scores = combined_scores(path_features({left, right}), {{{0, 1}}, {{0, 0, 0}}}, read_cues(e.instruction), prior, w);
   ASSERT_EQ(scores.size(), 2u);
   // left: goal 0.4 + coverage 2 * 1 + prior 0.5 * log 1 + direction 0.3 + level floor 1.0
   EXPECT_NEAR(scores[0], 0.4 + 2.0 + 0.0 + 0.3 + 1.0, 1e-12);
@@ -70,7 +70,7 @@ TEST(CombinedScores, PenultimateLandmarkAtTheGoal) {
   const Hypothesis h{"b", 0.0, {"a", "b"}};
   RankingWeights only_penultimate{0, 0, 0, 0, 0, 2.0};
   // Rows: kitchen, fridge; the kitchen is seen at the goal with 0.5.
-  const auto scores = combined_scores({h}, {{{0, 0.5}, {0, 1}}}, read_cues(e.instruction), prior, only_penultimate);
+  const auto scores = combined_scores(path_features(std::vector<Hypothesis>{h}), {{{0, 0.5}, {0, 1}}}, read_cues(e.instruction), prior, only_penultimate);
   EXPECT_DOUBLE_EQ(scores[0], 1.0);
 }
 

@@ -48,7 +48,7 @@ Outcome rank(const std::vector<Hypothesis>& hypotheses, const Answers& answers, 
              const MethodOptions& options, const std::string& instruction) {
   GroundingSchedule schedule(hypotheses, landmarks, instruction, options);
   ground_all_rounds(schedule, answers, landmarks);
-  const Alignment a = rank_hypotheses(hypotheses, schedule.ranking_matrices(), instruction, options, "ep_0");
+  const Alignment a = rank_hypotheses(path_features(hypotheses), schedule.ranking_matrices(), instruction, options, "ep_0");
   return {a.scores, a.chosen, schedule.result_matrices(), schedule.grounded().size()};
 }
 
