@@ -1,11 +1,13 @@
 #include "common/env/nav_graph.hpp"
 
 #include <algorithm>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <queue>
 
 #include "common/core/error.hpp"
-#include "common/core/json_file.hpp"
+#include "common/env/connectivity_json.hpp"
 
 namespace travel {
 
@@ -29,57 +31,24 @@ NavGraph::NavGraph(std::string scan, std::vector<ViewpointId> ids, std::vector<E
 
 namespace {
 
-NavGraph connectivity_from_json(const nlohmann::json& doc, const std::string& source, const std::string& scan);
+NavGraph from_connectivity_text(std::string_view text, const std::string& source, const std::string& scan) {
+  ConnectivityGraph graph = parse_connectivity_json(text, source);
+  return NavGraph(scan, std::move(graph.ids), std::move(graph.positions), graph.edges);
+}
 
 }  // namespace
 
 NavGraph NavGraph::from_connectivity(const std::filesystem::path& file, const std::string& scan) {
-  return connectivity_from_json(read_json_file(file), file.string(), scan);
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw Error("could not open " + file.string() + ": is the path valid?");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw Error("could not read " + file.string());
+  return from_connectivity_text(text, file.string(), scan);
 }
 
 NavGraph NavGraph::parse_connectivity(std::string_view json_text, const std::string& source, const std::string& scan) {
-  return connectivity_from_json(parse_json_text(json_text, source), source, scan);
+  return from_connectivity_text(json_text, source, scan);
 }
-
-namespace {
-
-NavGraph connectivity_from_json(const nlohmann::json& doc, const std::string& source, const std::string& scan) {
-  if (!doc.is_array()) throw Error(source + ": expected a JSON array of viewpoints");
-  const size_t n = doc.size();
-  std::vector<char> included(n, 0);
-  std::vector<int> new_index(n, -1);
-  std::vector<ViewpointId> ids;
-  std::vector<Eigen::Vector3d> positions;
-  for (size_t i = 0; i < n; ++i) {
-    const auto& e = doc[i];
-    const std::string where = source + ": entry " + std::to_string(i);
-    try {
-      if (!e.at("included").get<bool>()) continue;
-      const auto& pose = e.at("pose");
-      if (!pose.is_array() || pose.size() != 16) throw Error(where + ": field 'pose' must hold 16 numbers");
-      included[i] = 1;
-      new_index[i] = static_cast<int>(ids.size());
-      ids.push_back(e.at("image_id").get<std::string>());
-      positions.emplace_back(pose[3].get<double>(), pose[7].get<double>(), pose[11].get<double>());
-      const auto& flags = e.at("unobstructed");
-      if (!flags.is_array() || flags.size() != n)
-        throw Error(where + ": field 'unobstructed' must be an array of one flag per viewpoint");
-    } catch (const nlohmann::json::exception& ex) {
-      throw Error(where + ": " + ex.what());
-    }
-  }
-  std::vector<std::pair<int, int>> edges;
-  for (size_t i = 0; i < n; ++i) {
-    if (!included[i]) continue;
-    const auto& flags = doc[i]["unobstructed"];
-    for (size_t j = i + 1; j < n; ++j) {
-      if (included[j] && flags[j].is_boolean() && flags[j].get<bool>()) edges.emplace_back(new_index[i], new_index[j]);
-    }
-  }
-  return NavGraph(scan, std::move(ids), std::move(positions), edges);
-}
-
-}  // namespace
 
 NavGraph NavGraph::from_trajectories(const NavGraph& full, const std::vector<Path>& trajectories) {
   std::vector<ViewpointId> ids;

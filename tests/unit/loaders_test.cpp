@@ -64,6 +64,55 @@ TEST(Connectivity, MissingFieldNamesTheEntry) {
   EXPECT_NE(e.find("pose"), std::string::npos);
 }
 
+TEST(Connectivity, EachKindOfBadEntryNamesTheEntryAndField) {
+  const std::string pose = R"("pose":[1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1])";
+  const std::vector<std::pair<std::string, std::string>> cases{
+      {R"({"a": 1})", "expected a JSON array of viewpoints"},
+      {"3", "expected a JSON array of viewpoints"},
+      {R"([[true]])", "entry 0: expected an object"},
+      {R"([{"included":true,"image_id":"a",)" + pose + R"(,"unobstructed":[false]}, 7])", "entry 1: expected an object"},
+      {R"([{"image_id":"a"}])", "entry 0: field 'included' is missing"},
+      {R"([{"included":"yes"}])", "entry 0: field 'included' must be true or false"},
+      {R"([{"included":true,"image_id":"a","pose":[1,2,3],"unobstructed":[false]}])", "entry 0: field 'pose' must hold 16 numbers"},
+      {R"([{"included":true,"image_id":"a","pose":[1,0,0,"x", 0,1,0,0, 0,0,1,0, 0,0,0,1],"unobstructed":[false]}])",
+       "entry 0: field 'pose' must hold 16 numbers"},
+      {R"([{"included":true,"image_id":7,)" + pose + R"(,"unobstructed":[false]}])", "entry 0: field 'image_id' must be a string"},
+      {R"([{"included":true,)" + pose + R"(,"unobstructed":[false]}])", "entry 0: field 'image_id' is missing"},
+      {R"([{"included":true,"image_id":"a",)" + pose + R"(,"unobstructed":{"b":true}}])",
+       "entry 0: field 'unobstructed' must be an array of one flag per viewpoint"},
+      {R"([{"included":true,"image_id":"a",)" + pose + R"(,"unobstructed":[false,true]}])",
+       "entry 0: field 'unobstructed' must be an array of one flag per viewpoint"},
+      {R"([{"included":true,"image_id":"a",)" + pose + R"(,"unobstructed":[false]}] x)", "malformed JSON"},
+  };
+  for (const auto& [text, expected] : cases) {
+    const std::string e = error_of([&] { NavGraph::parse_connectivity(text, "s_connectivity.json", "s"); });
+    EXPECT_NE(e.find("s_connectivity.json"), std::string::npos) << text << " -> " << e;
+    EXPECT_NE(e.find(expected), std::string::npos) << text << " -> " << e;
+  }
+}
+
+TEST(Connectivity, FieldsNobodyReadsMayHoldAnythingAndARepeatedKeyCountsOnce) {
+  // "visible" and "height" hold nested junk; b's second "included" wins; c is excluded, so its
+  // broken fields are never looked at; flags that are not the boolean true make no edge.
+  const NavGraph g = NavGraph::parse_connectivity(R"([
+    {"image_id":"a","pose":[1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1],"included":true,"visible":[[1,{"x":[]}],null],
+     "unobstructed":[false,true,true],"height":{"m":[1.5]}},
+    {"image_id":"b","pose":[1,0,0,3, 0,1,0,4, 0,0,1,0, 0,0,0,1],"included":false,"included":true,
+     "unobstructed":[true,false,1]},
+    {"image_id":5,"pose":"none","included":false,"unobstructed":null}
+  ])",
+                                                  "s_connectivity.json", "s");
+  EXPECT_EQ(g.size(), 2);
+  EXPECT_EQ(g.edge_count(), 1);
+  EXPECT_DOUBLE_EQ(g.distance("a", "b"), 5.0);
+  const NavGraph no_edges = NavGraph::parse_connectivity(R"([
+    {"image_id":"a","pose":[1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1],"included":true,"unobstructed":[false,"true"]},
+    {"image_id":"b","pose":[1,0,0,3, 0,1,0,4, 0,0,1,0, 0,0,0,1],"included":true,"unobstructed":[[true],false]}
+  ])",
+                                                         "s_connectivity.json", "s");
+  EXPECT_EQ(no_edges.edge_count(), 0);
+}
+
 TEST(Episodes, OneEpisodePerInstructionFilteredByScan) {
   TempDir dir;
   const auto file = dir.write("R2R_x.json", R"([
