@@ -16,6 +16,11 @@ bool bound_holds(const MethodOptions& options) {
   return false;
 }
 
+// Heap order of (bound, hypothesis): a higher bound first, ties to the lower index.
+bool lower_priority(const std::pair<double, size_t>& a, const std::pair<double, size_t>& b) {
+  return a.first != b.first ? a.first < b.first : a.second > b.second;
+}
+
 }  // namespace
 
 GroundingSchedule::GroundingSchedule(const std::vector<Hypothesis>& hypotheses, size_t landmarks,
@@ -30,41 +35,75 @@ GroundingSchedule::GroundingSchedule(const std::vector<Hypothesis>& hypotheses, 
                     : 1) {
   if (lazy_ && options.ranking == Ranking::kCombined && !options.length_prior)
     throw Error("combined ranking without a length prior (prepare_method was not called)");
-  path_columns_.reserve(hypotheses.size());
+  size_t cells = 0;
+  for (const auto& h : hypotheses) cells += h.path.size();
+  path_columns_.starts.reserve(hypotheses.size() + 1);
+  path_columns_.items.reserve(cells);
+  column_.reserve(cells);
   for (const auto& h : hypotheses) {
-    auto& columns = path_columns_.emplace_back();
-    columns.reserve(h.path.size());
     for (const auto& vp : h.path) {
       auto [it, inserted] = column_.emplace(vp, nodes_.size());
       if (inserted) nodes_.push_back(vp);
-      columns.push_back(it->second);
+      path_columns_.items.push_back(it->second);
     }
+    path_columns_.starts.push_back(path_columns_.items.size());
   }
-  answers_.resize(nodes_.size());
-  hypotheses_of_column_.resize(nodes_.size());
+  answers_.assign(nodes_.size() * landmarks_, 0.0);
+  answered_.assign(nodes_.size(), 0);
+  // Each node's hypotheses, in order, each once: counted, then placed.
+  std::vector<size_t> count(nodes_.size() + 1, 0), last(nodes_.size(), SIZE_MAX);
   missing_.resize(paths_.size());
   for (size_t h = 0; h < paths_.size(); ++h) {
-    missing_[h] = path_columns_[h].size();
-    for (size_t c : path_columns_[h])
-      if (hypotheses_of_column_[c].empty() || hypotheses_of_column_[c].back() != h) hypotheses_of_column_[c].push_back(h);
+    missing_[h] = path_columns_.size(h);
+    for (auto c = path_columns_.begin(h); c != path_columns_.end(h); ++c)
+      if (last[*c] != h) last[*c] = h, ++count[*c + 1];
   }
+  for (size_t c = 0; c < nodes_.size(); ++c) count[c + 1] += count[c];
+  hypotheses_of_column_.starts = count;
+  hypotheses_of_column_.items.resize(count.back());
+  std::fill(last.begin(), last.end(), SIZE_MAX);
+  for (size_t h = 0; h < paths_.size(); ++h)
+    for (auto c = path_columns_.begin(h); c != path_columns_.end(h); ++c)
+      if (last[*c] != h) last[*c] = h, hypotheses_of_column_.items[count[*c]++] = h;
   bound_.assign(paths_.size(), 0.0);
   bound_stale_.assign(paths_.size(), 1);
+  in_round_.assign(nodes_.size(), 0);
+  for (size_t h = 0; h < paths_.size(); ++h) {  // every bound unknown yet: all at the top, by index
+    if (finished(h))
+      newly_finished_.push_back(h);
+    else
+      open_.emplace_back(std::numeric_limits<double>::infinity(), h);
+  }
+  std::make_heap(open_.begin(), open_.end(), lower_priority);
 }
 
 bool GroundingSchedule::finished(size_t h) const { return landmarks_ == 0 || missing_[h] == 0; }
 
 void GroundingSchedule::fill(size_t h, double unknown, GroundingMatrix& out) const {
-  const auto& columns = path_columns_[h];
+  const size_t* columns = path_columns_.begin(h);
+  const size_t width = path_columns_.size(h);
   out.resize(landmarks_);
-  for (auto& row : out) row.assign(columns.size(), unknown);
-  for (size_t j = 0; j < columns.size(); ++j)
-    if (const auto& answer = answers_[columns[j]])
-      for (size_t i = 0; i < landmarks_; ++i) out[i][j] = (*answer)[i];
+  for (auto& row : out) row.assign(width, unknown);
+  for (size_t j = 0; j < width; ++j)
+    if (answered_[columns[j]]) {
+      const double* answer = answers_.data() + columns[j] * landmarks_;
+      for (size_t i = 0; i < landmarks_; ++i) out[i][j] = answer[i];
+    }
 }
 
 void GroundingSchedule::ranking_matrix(size_t h, GroundingMatrix& out) const { fill(h, 1.0, out); }
 
+double GroundingSchedule::refresh_bound(size_t h) {
+  fill(h, 1.0, scratch_);
+  bound_[h] = ranking_score(paths_[h], scratch_, cues_, options_);
+  bound_stale_[h] = 0;
+  return bound_[h];
+}
+
+// The unfinished hypotheses wait in a heap keyed by their last bound. Grounding only lowers a
+// bound, so a key is never below its hypothesis's bound: when the top is fresh it is the best
+// bound of all (what sorting every refreshed bound would put first), and only hypotheses that
+// come to the top are re-scored.
 std::vector<ViewpointId> GroundingSchedule::next_round() {
   if (landmarks_ == 0 || nodes_.empty()) return {};
   if (!lazy_) {
@@ -72,45 +111,53 @@ std::vector<ViewpointId> GroundingSchedule::next_round() {
     asked_everything_ = true;
     std::vector<ViewpointId> all;
     for (size_t c = 0; c < nodes_.size(); ++c)
-      if (!answers_[c]) all.push_back(nodes_[c]);
+      if (!answered_[c]) all.push_back(nodes_[c]);
     return all;
   }
-  std::vector<double> finished_scores;
-  std::vector<std::pair<double, size_t>> open;  // (bound, hypothesis)
-  for (size_t h = 0; h < paths_.size(); ++h) {
-    // A bound changes only when one of the hypothesis's cells was grounded since.
-    if (bound_stale_[h]) {
-      fill(h, 1.0, scratch_);
-      bound_[h] = ranking_score(paths_[h], scratch_, cues_, options_);
-      bound_stale_[h] = 0;
+  for (size_t h : newly_finished_) {  // the bar_rank_ best finished scores, the lowest on top
+    best_finished_.push_back(refresh_bound(h));
+    std::push_heap(best_finished_.begin(), best_finished_.end(), std::greater<>());
+    if (best_finished_.size() > bar_rank_) {
+      std::pop_heap(best_finished_.begin(), best_finished_.end(), std::greater<>());
+      best_finished_.pop_back();
     }
-    const double score = bound_[h];
-    if (finished(h))
-      finished_scores.push_back(score);
-    else
-      open.emplace_back(score, h);
   }
-  double bar = -std::numeric_limits<double>::infinity();
-  if (finished_scores.size() >= bar_rank_) {
-    std::nth_element(finished_scores.begin(), finished_scores.begin() + (bar_rank_ - 1), finished_scores.end(),
-                     std::greater<>());
-    bar = finished_scores[bar_rank_ - 1];
-  }
-  std::erase_if(open, [bar](const auto& entry) { return entry.first < bar; });
-  std::sort(open.begin(), open.end(), [](const auto& a, const auto& b) {
-    return a.first != b.first ? a.first > b.first : a.second < b.second;
-  });
+  newly_finished_.clear();
+  for (size_t h : taken_)  // a round normally finishes what it took; if not, it waits again
+    if (!finished(h)) {
+      open_.emplace_back(bound_[h], h);
+      std::push_heap(open_.begin(), open_.end(), lower_priority);
+    }
+  taken_.clear();
+  const double bar =
+      best_finished_.size() >= bar_rank_ ? best_finished_.front() : -std::numeric_limits<double>::infinity();
+
   std::vector<ViewpointId> round;
-  std::vector<char> in_round(nodes_.size(), 0);
   const size_t round_nodes = static_cast<size_t>(std::max(1, options_.lazy_round_nodes));
-  for (const auto& [bound, h] : open) {
-    for (size_t c : path_columns_[h])
-      if (!answers_[c] && !in_round[c]) {
-        in_round[c] = 1;
-        round.push_back(nodes_[c]);
+  while (!open_.empty()) {
+    const auto [key, h] = open_.front();
+    std::pop_heap(open_.begin(), open_.end(), lower_priority);
+    open_.pop_back();
+    if (finished(h)) continue;  // finished by other rounds: its score is among best_finished_
+    if (bound_stale_[h]) {
+      open_.emplace_back(refresh_bound(h), h);
+      std::push_heap(open_.begin(), open_.end(), lower_priority);
+      continue;
+    }
+    if (key < bar) {  // the best bound left cannot reach the bar: it waits, unasked
+      open_.emplace_back(key, h);
+      std::push_heap(open_.begin(), open_.end(), lower_priority);
+      break;
+    }
+    taken_.push_back(h);
+    for (auto c = path_columns_.begin(h); c != path_columns_.end(h); ++c)
+      if (!answered_[*c] && !in_round_[*c]) {
+        in_round_[*c] = 1;
+        round.push_back(nodes_[*c]);
       }
     if (round.size() >= round_nodes) break;
   }
+  for (const auto& vp : round) in_round_[column_.at(vp)] = 0;
   return round;
 }
 
@@ -125,14 +172,15 @@ void GroundingSchedule::record(const std::vector<ViewpointId>& nodes, const Grou
   for (size_t j = 0; j < nodes.size(); ++j) {
     const auto it = column_.find(nodes[j]);
     if (it == column_.end()) throw Error("grounding answered for node " + nodes[j] + ", which no hypothesis visits");
-    auto& answer = answers_[it->second];
-    if (answer) continue;
-    answer.emplace(landmarks_);
-    for (size_t i = 0; i < landmarks_; ++i) (*answer)[i] = columns[i][j];
+    const size_t c = it->second;
+    if (answered_[c]) continue;
+    answered_[c] = 1;
+    for (size_t i = 0; i < landmarks_; ++i) answers_[c * landmarks_ + i] = columns[i][j];
     grounded_.push_back(nodes[j]);
-    for (size_t h : hypotheses_of_column_[it->second]) {
-      bound_stale_[h] = 1;
-      missing_[h] -= static_cast<size_t>(std::count(path_columns_[h].begin(), path_columns_[h].end(), it->second));
+    for (auto h = hypotheses_of_column_.begin(c); h != hypotheses_of_column_.end(c); ++h) {
+      bound_stale_[*h] = 1;
+      missing_[*h] -= static_cast<size_t>(std::count(path_columns_.begin(*h), path_columns_.end(*h), c));
+      if (missing_[*h] == 0) newly_finished_.push_back(*h);
     }
   }
 }

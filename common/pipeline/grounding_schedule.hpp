@@ -19,7 +19,6 @@
 // Lazy evaluation is off for the combined ranking with a negative alignment or penultimate
 // weight (the bound would not hold) and for the rating ranking (nothing is grounded).
 #include <cstddef>
-#include <optional>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -58,6 +57,7 @@ class GroundingSchedule {
 
  private:
   void fill(size_t hypothesis, double unknown, GroundingMatrix& out) const;
+  double refresh_bound(size_t hypothesis);
   bool finished(size_t hypothesis) const;
 
   std::vector<PathFeatures> paths_;  // per hypothesis
@@ -66,17 +66,35 @@ class GroundingSchedule {
   MethodOptions options_;
   bool lazy_;
   size_t bar_rank_;  // the bar is the bar_rank_-th best finished score (1 = the best)
+  // A hypothesis's path (as node indices), or a node's hypotheses: all lists in one buffer.
+  struct Lists {
+    std::vector<size_t> starts{0};  // list i is items[starts[i], starts[i + 1])
+    std::vector<size_t> items;
+    size_t size(size_t i) const { return starts[i + 1] - starts[i]; }
+    const size_t* begin(size_t i) const { return items.data() + starts[i]; }
+    const size_t* end(size_t i) const { return items.data() + starts[i + 1]; }
+  };
+
   std::vector<ViewpointId> nodes_;                    // distinct, first-seen order
   std::unordered_map<ViewpointId, size_t> column_;    // node -> index into nodes_
-  std::vector<std::vector<size_t>> path_columns_;     // per hypothesis, its path as indices
-  std::vector<std::optional<std::vector<double>>> answers_;  // per node, once grounded
+  Lists path_columns_;                                // per hypothesis, its path as node indices
+  std::vector<double> answers_;                       // node c's cells at [c * landmarks_, ...)
+  std::vector<char> answered_;                        // per node
   std::vector<ViewpointId> grounded_;
   bool asked_everything_ = false;
-  std::vector<std::vector<size_t>> hypotheses_of_column_;  // per node, the hypotheses visiting it
-  std::vector<size_t> missing_;                            // per hypothesis, path cells not grounded
+  Lists hypotheses_of_column_;                        // per node, the hypotheses visiting it
+  std::vector<size_t> missing_;                       // per hypothesis, path cells not grounded
   std::vector<double> bound_;                              // per hypothesis, its last bound
   std::vector<char> bound_stale_;                          // per hypothesis, grounded since bound_
   GroundingMatrix scratch_;                                // next_round's bound matrices
+  // Lazy rounds: the unfinished hypotheses as a heap of (bound when pushed, hypothesis); those
+  // taken by the last round; those finished since the last round; the bar_rank_ best finished
+  // scores (a min-heap).
+  std::vector<std::pair<double, size_t>> open_;
+  std::vector<size_t> taken_;
+  std::vector<size_t> newly_finished_;
+  std::vector<double> best_finished_;
+  std::vector<char> in_round_;  // per node, while a round is planned
 };
 
 }  // namespace travel

@@ -395,15 +395,20 @@ class Coordinator::Impl {
     send(Stage::kRetrieval, id, kRetrievalService, request.SerializeAsString());
   }
 
-  void on_retrieval(uint64_t id, const v1::RetrievalReply& reply) {
+  // The reply's goals (all_nodes: every node of the scan, scored) move on to the paths
+  // service; the result keeps the top_k it writes.
+  void on_retrieval(uint64_t id, v1::RetrievalReply reply) {
     Flight& f = flights_.at(id);
     add_usage(f, reply.usage());
-    f.result.goals = from_proto(reply.goals());
+    const int written = std::clamp(options_.method.top_k, 0, reply.goals_size());
+    f.result.goals.clear();
+    f.result.goals.reserve(static_cast<size_t>(written));
+    for (int i = 0; i < written; ++i) f.result.goals.push_back({reply.goals(i).id(), reply.goals(i).score()});
     v1::PathsRequest request;
     fill_header(request.mutable_header(), id, "paths");
     request.set_scan(f.result.episode.scan);
     request.set_start(f.result.episode.reference.front());
-    *request.mutable_goals() = reply.goals();
+    request.mutable_goals()->Swap(reply.mutable_goals());
     request.set_landmark_count(static_cast<int>(f.result.landmarks.size()));
     request.set_heading(f.result.episode.heading);
     send(Stage::kPaths, id, kPathsService, request.SerializeAsString());
@@ -412,7 +417,6 @@ class Coordinator::Impl {
   void on_paths(uint64_t id, const v1::PathsReply& reply) {
     Flight& f = flights_.at(id);
     f.result.hypotheses = from_proto(reply.hypotheses());
-    if (f.result.goals.size() > static_cast<size_t>(options_.method.top_k)) f.result.goals.resize(options_.method.top_k);
     f.result.note = reply.problem();
     if (reply.kept_short()) f.result.note = kKeptShortNote;
     if (options_.method.ranking == Ranking::kRating) return request_rating(id);

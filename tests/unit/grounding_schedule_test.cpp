@@ -162,6 +162,29 @@ TEST(GroundingSchedule, CombinedRankingChoosesAndKeepsAsFullGroundingDoes) {
   EXPECT_LT(lazy, full);
 }
 
+// A grounder that answers only part of each round (the first node) leaves hypotheses the
+// round took unfinished; they wait again and the end is what grounding everything gives.
+TEST(GroundingSchedule, RoundsAnsweredInPartsEndAsFullGroundingDoes) {
+  std::mt19937_64 rng(11);
+  for (int trial = 0; trial < 300; ++trial) {
+    const RandomEpisode e = random_episode(rng, trial % 2 == 1);
+    MethodOptions options;
+    options.lazy_round_nodes = 1 + trial % 5;
+    GroundingSchedule schedule(e.hypotheses, e.landmarks, "", options);
+    for (auto round = schedule.next_round(); !round.empty(); round = schedule.next_round()) {
+      GroundingMatrix first(e.landmarks, std::vector<double>(1));
+      for (size_t i = 0; i < e.landmarks; ++i) first[i][0] = e.answers.at(round[0])[i];
+      schedule.record({round[0]}, first);
+    }
+    const Alignment parts = rank_hypotheses(path_features(e.hypotheses), schedule.ranking_matrices(), "", options, "ep_0");
+    MethodOptions full = options;
+    full.lazy_grounding = false;
+    const Outcome everything = rank(e.hypotheses, e.answers, e.landmarks, full, "");
+    ASSERT_EQ(parts.chosen, everything.chosen) << "trial " << trial;
+    for (int c : parts.chosen) EXPECT_EQ(parts.scores[c], everything.scores[c]) << "trial " << trial;
+  }
+}
+
 // Two landmarks; h0 = s-a, h1 = s-b, h2 = s-b-c. s sees landmark 1, a landmark 2, so h0
 // scores 2/2 = 1 after the first round. h1 could still tie (b unknown: bound 1), so it is
 // grounded: b sees nothing, h1 = 1/2. h2 then cannot reach 1 (at most 2/3): c is never asked.
