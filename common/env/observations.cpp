@@ -1,13 +1,26 @@
 #include "common/env/observations.hpp"
 
+#include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "common/core/error.hpp"
 #include "common/core/json_file.hpp"
+#include "common/core/stable_hash.hpp"
 
 namespace travel {
 
 namespace {
+
+std::optional<std::string> read_if_present(const std::filesystem::path& file) {
+  if (!std::filesystem::exists(file)) return std::nullopt;
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw Error("could not open " + file.string() + ": is the path valid?");
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw Error("could not read " + file.string());
+  return bytes;
+}
+
 
 // "down: a hallway" -> ("down", "a hallway")
 bool split_field(const std::string& line, std::string& key, std::string& value) {
@@ -80,6 +93,20 @@ void ObservationStore::add_objects(const nlohmann::json& doc, const std::string&
       throw Error(source + ": viewpoint " + vp + ": " + e.what());
     }
   }
+}
+
+ObservationFiles ObservationFiles::read(const std::filesystem::path& captions_file,
+                                        const std::filesystem::path& objects_file) {
+  return {captions_file, objects_file, read_if_present(captions_file), read_if_present(objects_file)};
+}
+
+std::string ObservationFiles::digest() const {
+  return content_hash({"observation files 1", captions ? "captions" : "-", captions ? *captions : "",
+                       objects ? "objects" : "-", objects ? *objects : ""});
+}
+
+ObservationStore ObservationFiles::parse() const {
+  return ObservationStore::parse(captions, captions_path.string(), objects, objects_path.string());
 }
 
 ObservationStore ObservationStore::load(const std::filesystem::path& captions_file,

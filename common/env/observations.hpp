@@ -37,6 +37,21 @@ struct NodeObservation {
   std::vector<ObjectSighting> objects;
 };
 
+class ObservationStore;
+
+// A scan's observation files as bytes (nullopt where a file is absent): read once to tell
+// what they hold (digest) without parsing them.
+struct ObservationFiles {
+  std::filesystem::path captions_path, objects_path;
+  std::optional<std::string> captions, objects;
+
+  // Throws travel::Error naming the file when one exists but cannot be read.
+  static ObservationFiles read(const std::filesystem::path& captions_file, const std::filesystem::path& objects_file);
+  // A content hash of both files' bytes (and which are absent).
+  std::string digest() const;
+  ObservationStore parse() const;
+};
+
 class ObservationStore {
  public:
   ObservationStore() = default;

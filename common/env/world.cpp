@@ -60,9 +60,19 @@ std::shared_ptr<const Scene> World::load(const std::string& scan) const {
   NavGraph full = NavGraph::from_connectivity(root_.connectivity(scan), scan);
   std::unique_ptr<NavGraph> planning;
   if (map_kind_ == MapKind::kTrainTrajectories) planning = train_map(full);
-  return std::make_shared<const Scene>(
-      std::move(full), std::move(planning),
-      with_observations_ ? ObservationStore::load(root_.captions(scan), root_.objects(scan)) : ObservationStore{});
+  if (!with_observations_) return std::make_shared<const Scene>(std::move(full), std::move(planning), ObservationStore{});
+  // Read now to tell what they hold, parsed only when first used; a file that changed in
+  // between is refused rather than mixed up with what the digest named.
+  const auto captions = root_.captions(scan), objects = root_.objects(scan);
+  std::string digest = ObservationFiles::read(captions, objects).digest();
+  auto load = [captions, objects, digest, scan] {
+    const ObservationFiles files = ObservationFiles::read(captions, objects);
+    if (files.digest() != digest)
+      throw Error("the observations of scan " + scan + " (" + captions.string() + ", " + objects.string() +
+                  ") changed while it was in use");
+    return files.parse();
+  };
+  return std::make_shared<const Scene>(std::move(full), std::move(planning), std::move(load), std::move(digest));
 }
 
 std::unique_ptr<NavGraph> World::train_map(const NavGraph& full) const {

@@ -45,15 +45,8 @@ bool parse_int(std::string_view text, int& out) {
 std::string term_index_key(const Scene& scene, bool use_captions, bool use_objects) {
   const std::string format = std::to_string(kFormat);
   std::vector<std::string_view> parts = {format, use_captions ? "captions" : "-", use_objects ? "objects" : "-"};
-  for (const auto& id : scene.full_graph().ids()) {
-    parts.push_back(id);
-    const NodeObservation* obs = scene.observations().find(id);
-    if (!obs) continue;
-    parts.push_back(obs->has_captions ? "c" : "-");
-    for (const auto& sector : obs->captions)
-      for (const std::string* caption : {&sector.down, &sector.middle, &sector.top}) parts.push_back(*caption);
-    for (const auto& object : obs->objects) parts.push_back(object.name);
-  }
+  for (const auto& id : scene.full_graph().ids()) parts.push_back(id);
+  parts.push_back(scene.observations_digest());
   return content_hash(parts);
 }
 

@@ -6,7 +6,9 @@
 // content, and read back by any process on the host that needs the same index:
 //
 //   <dir>/<scan>-<key>.terms   (key: a hash of the format version, the options that shape the
-//                               index and every viewpoint's observations, in graph order)
+//                               index, the graph's viewpoints and Scene::observations_digest():
+//                               for a World's scene, of the observation files' bytes, so a
+//                               process that finds the file never parses the observations)
 //
 // A file that is missing, unreadable or of another key is ignored and written anew; files are
 // written to a temporary name and renamed, so a reader never sees half a file.

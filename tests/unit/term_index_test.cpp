@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include "common/core/error.hpp"
 #include "common/env/world.hpp"
 #include "common/text/phrase_matcher.hpp"
 #include "common/text/term_index.hpp"
@@ -137,6 +138,59 @@ TEST_F(TermIndexCache, MatchingFromTheCacheGivesTheSameBitsAndAStaleFileIsReplac
   const auto changed = scene("a bedroom with a lamp");
   expect_same(matcher(dir_.path()).match(*changed, "kitchen", all), matcher({}).match(*changed, "kitchen", all));
   EXPECT_EQ(files_in(dir_.path()).size(), 2u);
+}
+
+// A World's scene is keyed by its observation files' bytes: found in the cache, its
+// observations are never parsed (the captions file is gone by then, and reading it would
+// throw); other bytes make another key.
+TEST_F(TermIndexCache, AWorldSceneFoundInTheCacheNeverParsesItsObservations) {
+  const fs::path demo = fs::path(TRAVEL_SOURCE_DIR) / "data" / "demo";
+  if (!fs::exists(demo)) GTEST_SKIP() << "no demo world at " << demo;
+  testing::TempDir world_dir;
+  fs::copy(demo, world_dir.path(), fs::copy_options::recursive);
+  const DataRoot root(world_dir.path());
+  const fs::path cache = dir_.path() / "terms";
+  std::vector<PhraseMatcher::NodeMatch> expected;
+  std::string first_key;
+  {
+    const World world(root, MapKind::kConnectivity);
+    const auto s = world.scene("demo_house");
+    expected = matcher(cache).match(*s, "kitchen", s->full_graph().ids());
+    first_key = term_index_key(*s, true, true);
+  }
+  ASSERT_EQ(files_in(cache).size(), 1u);
+  {
+    const World world(root, MapKind::kConnectivity);
+    const auto s = world.scene("demo_house");
+    EXPECT_EQ(term_index_key(*s, true, true), first_key);
+    fs::remove(root.captions("demo_house"));
+    expect_same(matcher(cache).match(*s, "kitchen", s->full_graph().ids()), expected);
+    EXPECT_THROW(s->observations(), Error);  // a parse now fails: the match above made none
+  }
+  std::ofstream(root.captions("demo_house")) << "{}";
+  const World world(root, MapKind::kConnectivity);
+  const auto s = world.scene("demo_house");
+  EXPECT_NE(term_index_key(*s, true, true), first_key);
+  (void)matcher(cache).match(*s, "kitchen", s->full_graph().ids());
+  EXPECT_EQ(files_in(cache).size(), 2u);
+}
+
+TEST_F(TermIndexCache, AMalformedObservationFileIsNamedWhenTheObservationsAreFirstUsed) {
+  const fs::path demo = fs::path(TRAVEL_SOURCE_DIR) / "data" / "demo";
+  if (!fs::exists(demo)) GTEST_SKIP() << "no demo world at " << demo;
+  testing::TempDir world_dir;
+  fs::copy(demo, world_dir.path(), fs::copy_options::recursive);
+  const DataRoot root(world_dir.path());
+  std::ofstream(root.objects("demo_house")) << "{\"x\": ";
+  const World world(root, MapKind::kConnectivity);
+  const auto s = world.scene("demo_house");
+  try {
+    (void)matcher(dir_.path()).match(*s, "kitchen", s->full_graph().ids());
+    FAIL() << "a malformed objects file was not reported";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(root.objects("demo_house").string()), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(files_in(dir_.path()).empty());
 }
 
 TEST_F(TermIndexCache, RealScanMatchesTheSameWithAndWithoutTheCache) {
