@@ -2,7 +2,7 @@
 
 #include <cmath>
 #include <numbers>
-#include <unordered_map>
+#include <optional>
 
 #include "common/core/error.hpp"
 
@@ -44,14 +44,14 @@ HypothesisSet plan_all_hypotheses(const NavGraph& map, const ViewpointId& start,
                                   int max_hops, size_t landmark_count) {
   const int from = map.index_of(start);
   if (from < 0) return {{}, "start " + start + " is not on the planning map", false};
-  std::unordered_map<ViewpointId, double> score;
-  for (const ScoredNode& g : goals) score.emplace(g.id, g.score);
+  std::vector<std::optional<double>> score(static_cast<size_t>(map.size()));  // a node's first score in goals
+  for (const ScoredNode& g : goals)
+    if (const int v = map.index_of(g.id); v >= 0 && !score[v]) score[v] = g.score;
   const NavGraph::BfsTree tree = map.bfs(from);
   std::vector<Hypothesis> reachable;
   for (int v = 0; v < map.size(); ++v) {
     if (tree.hops[v] < 1 || tree.hops[v] > max_hops) continue;
-    auto it = score.find(map.id(v));
-    reachable.push_back({map.id(v), it == score.end() ? 0.0 : it->second, map.path_to(tree, v)});
+    reachable.push_back({map.id(v), score[v].value_or(0.0), map.path_to(tree, v)});
   }
   return keep_long_enough(std::move(reachable), landmark_count);
 }
