@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <numbers>
-#include <optional>
 
 #include "common/core/error.hpp"
 
@@ -40,18 +39,31 @@ HypothesisSet plan_hypotheses(const NavGraph& map, const ViewpointId& start, con
   return keep_long_enough(std::move(reachable), landmark_count);
 }
 
+std::vector<double> node_scores(const NavGraph& map, const std::vector<ScoredNode>& goals) {
+  std::vector<double> scores(static_cast<size_t>(map.size()), 0.0);
+  std::vector<char> seen(scores.size(), 0);
+  for (const ScoredNode& g : goals)
+    if (const int v = map.index_of(g.id); v >= 0 && !seen[v]) seen[v] = 1, scores[v] = g.score;
+  return scores;
+}
+
 HypothesisSet plan_all_hypotheses(const NavGraph& map, const ViewpointId& start, const std::vector<ScoredNode>& goals,
                                   int max_hops, size_t landmark_count) {
+  return plan_all_hypotheses(map, start, node_scores(map, goals), max_hops, landmark_count);
+}
+
+HypothesisSet plan_all_hypotheses(const NavGraph& map, const ViewpointId& start, const std::vector<double>& scores,
+                                  int max_hops, size_t landmark_count) {
+  if (scores.size() != static_cast<size_t>(map.size()))
+    throw Error(std::to_string(scores.size()) + " node scores for the " + std::to_string(map.size()) +
+                " nodes of the planning map of " + map.scan());
   const int from = map.index_of(start);
   if (from < 0) return {{}, "start " + start + " is not on the planning map", false};
-  std::vector<std::optional<double>> score(static_cast<size_t>(map.size()));  // a node's first score in goals
-  for (const ScoredNode& g : goals)
-    if (const int v = map.index_of(g.id); v >= 0 && !score[v]) score[v] = g.score;
   const NavGraph::BfsTree tree = map.bfs(from);
   std::vector<Hypothesis> reachable;
   for (int v = 0; v < map.size(); ++v) {
     if (tree.hops[v] < 1 || tree.hops[v] > max_hops) continue;
-    reachable.push_back({map.id(v), score[v].value_or(0.0), map.path_to(tree, v)});
+    reachable.push_back({map.id(v), scores[v], map.path_to(tree, v)});
   }
   return keep_long_enough(std::move(reachable), landmark_count);
 }

@@ -51,6 +51,12 @@ HypothesisSet plan_hypotheses(const NavGraph& map, const ViewpointId& start, con
 // serves all of them; the dropping rule of plan_hypotheses applies.
 HypothesisSet plan_all_hypotheses(const NavGraph& map, const ViewpointId& start, const std::vector<ScoredNode>& goals,
                                   int max_hops, size_t landmark_count);
+// The same from every node's score in map order (node_scores); throws travel::Error when
+// there is not one score per node of `map`.
+HypothesisSet plan_all_hypotheses(const NavGraph& map, const ViewpointId& start, const std::vector<double>& scores,
+                                  int max_hops, size_t landmark_count);
+// Every node's score in map order: its first entry in `goals`, 0 where it has none.
+std::vector<double> node_scores(const NavGraph& map, const std::vector<ScoredNode>& goals);
 
 // Fills first_turn_deg and rise. `heading` is the simulator's: radians, 0 facing +y, clockwise.
 void describe_geometry(const NavGraph& map, double heading, Hypothesis& hypothesis);

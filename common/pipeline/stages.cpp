@@ -88,6 +88,15 @@ HypothesisSet plan_stage(const NavGraph& map, const ViewpointId& start, double h
   return set;
 }
 
+HypothesisSet plan_stage(const NavGraph& map, const ViewpointId& start, double heading,
+                         const std::vector<double>& node_scores, const MethodOptions& options) {
+  if (options.hypotheses != HypothesisMode::kAllNodes)
+    throw Error("node scores plan every node's hypothesis (hypotheses: all_nodes), not top_k");
+  HypothesisSet set = plan_all_hypotheses(map, start, node_scores, options.max_hops, 0);
+  for (auto& h : set.hypotheses) describe_geometry(map, heading, h);
+  return set;
+}
+
 namespace {
 
 Alignment choose_best(std::vector<double> scores, const MethodOptions& options, const std::string& episode_id) {

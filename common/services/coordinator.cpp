@@ -391,12 +391,15 @@ class Coordinator::Impl {
     fill_header(request.mutable_header(), id, "retrieval");
     request.set_scan(f.result.episode.scan);
     for (const auto& l : f.result.landmarks) request.add_landmarks(l);
-    request.set_k(retrieval_k(options_.method));
+    // all_nodes: the top_k goals it writes, and every node's score for the paths service.
+    const bool all_nodes = options_.method.hypotheses == HypothesisMode::kAllNodes;
+    request.set_k(all_nodes ? options_.method.top_k : retrieval_k(options_.method));
+    request.set_node_scores(all_nodes);
     send(Stage::kRetrieval, id, kRetrievalService, request.SerializeAsString());
   }
 
-  // The reply's goals (all_nodes: every node of the scan, scored) move on to the paths
-  // service; the result keeps the top_k it writes.
+  // The reply's goals, or under all_nodes its node scores, move on to the paths service; the
+  // result keeps the top_k goals it writes.
   void on_retrieval(uint64_t id, v1::RetrievalReply reply) {
     Flight& f = flights_.at(id);
     add_usage(f, reply.usage());
@@ -408,7 +411,10 @@ class Coordinator::Impl {
     fill_header(request.mutable_header(), id, "paths");
     request.set_scan(f.result.episode.scan);
     request.set_start(f.result.episode.reference.front());
-    request.mutable_goals()->Swap(reply.mutable_goals());
+    if (options_.method.hypotheses == HypothesisMode::kAllNodes)
+      request.mutable_node_scores()->Swap(reply.mutable_node_scores());
+    else
+      request.mutable_goals()->Swap(reply.mutable_goals());
     request.set_landmark_count(static_cast<int>(f.result.landmarks.size()));
     request.set_heading(f.result.episode.heading);
     send(Stage::kPaths, id, kPathsService, request.SerializeAsString());

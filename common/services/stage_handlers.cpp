@@ -1,5 +1,8 @@
 #include "common/services/stage_handlers.hpp"
 
+#include <algorithm>
+#include <limits>
+
 #include "common/core/error.hpp"
 #include "common/net/service_error.hpp"
 #include "common/pipeline/episode_usage.hpp"
@@ -55,16 +58,31 @@ net::RequestHandler retrieval_handler(const World& world, const Retriever& retri
   return handler<v1::RetrievalRequest, v1::RetrievalReply>(
       [&world, &retriever](const v1::RetrievalRequest& request, v1::RetrievalReply& reply) {
         const auto scene = world.scene(request.scan());
-        to_proto(retriever.retrieve(*scene, to_vector(request.landmarks()), request.k()), reply.mutable_goals());
+        const auto landmarks = to_vector(request.landmarks());
+        if (!request.node_scores()) {
+          to_proto(retriever.retrieve(*scene, landmarks, request.k()), reply.mutable_goals());
+          return;
+        }
+        std::vector<ScoredNode> all = retriever.retrieve(*scene, landmarks, std::numeric_limits<int>::max());
+        for (double s : node_scores(scene->planning_map(), all)) reply.add_node_scores(s);
+        all.resize(std::min(all.size(), static_cast<size_t>(std::max(0, request.k()))));
+        to_proto(all, reply.mutable_goals());
       });
 }
 
 net::RequestHandler paths_handler(const World& world, MethodOptions method) {
   return handler<v1::PathsRequest, v1::PathsReply>([&world, method](const v1::PathsRequest& request, v1::PathsReply& reply) {
     const auto scene = world.scene(request.scan());
-    const HypothesisSet set = plan_stage(scene->planning_map(), request.start(), request.heading(),
-                                         from_proto(request.goals()),
-                                         static_cast<size_t>(std::max(0, request.landmark_count())), method);
+    const auto& map = scene->planning_map();
+    if (request.node_scores_size() > 0 && request.node_scores_size() != map.size())
+      throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT,
+                              "PathsRequest: " + std::to_string(request.node_scores_size()) + " node scores for the " +
+                                  std::to_string(map.size()) + " nodes of the planning map of " + request.scan());
+    const HypothesisSet set =
+        request.node_scores_size() > 0
+            ? plan_stage(map, request.start(), request.heading(), to_vector(request.node_scores()), method)
+            : plan_stage(map, request.start(), request.heading(), from_proto(request.goals()),
+                         static_cast<size_t>(std::max(0, request.landmark_count())), method);
     to_proto(set.hypotheses, reply.mutable_hypotheses());
     reply.set_problem(set.problem);
     reply.set_kept_short(set.kept_short);

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "common/core/error.hpp"
+
 namespace travel {
 namespace {
 
@@ -72,6 +74,26 @@ TEST(AllNodeHypotheses, EveryNodeWithinReachIsAGoal) {
   EXPECT_EQ(with_d.hypotheses[2].goal, "d");  // map order
   EXPECT_DOUBLE_EQ(with_d.hypotheses[2].goal_score, 0.9);
   EXPECT_EQ(with_d.hypotheses[2].path, (Path{"a", "b", "c", "d"}));
+}
+
+TEST(AllNodeHypotheses, NodeScoresInMapOrderPlanWhatTheGoalsPlan) {
+  const NavGraph g = diamond();
+  // A node's first score counts; a goal off the map is ignored.
+  const std::vector<ScoredNode> goals{{"d", 0.9}, {"b", 0.4}, {"d", 0.1}, {"elsewhere", 2.0}};
+  const std::vector<double> scores = node_scores(g, goals);
+  ASSERT_EQ(scores.size(), static_cast<size_t>(g.size()));
+  EXPECT_DOUBLE_EQ(scores[g.index_of("d")], 0.9);
+  EXPECT_DOUBLE_EQ(scores[g.index_of("b")], 0.4);
+  EXPECT_DOUBLE_EQ(scores[g.index_of("c")], 0.0);
+  const auto from_goals = plan_all_hypotheses(g, "a", goals, 3, 0);
+  const auto from_scores = plan_all_hypotheses(g, "a", scores, 3, 0);
+  ASSERT_EQ(from_goals.hypotheses.size(), from_scores.hypotheses.size());
+  for (size_t i = 0; i < from_goals.hypotheses.size(); ++i) {
+    EXPECT_EQ(from_goals.hypotheses[i].goal, from_scores.hypotheses[i].goal);
+    EXPECT_EQ(from_goals.hypotheses[i].goal_score, from_scores.hypotheses[i].goal_score);
+    EXPECT_EQ(from_goals.hypotheses[i].path, from_scores.hypotheses[i].path);
+  }
+  EXPECT_THROW(plan_all_hypotheses(g, "a", std::vector<double>{0.5}, 3, 0), Error);
 }
 
 TEST(Geometry, FirstTurnAndRise) {

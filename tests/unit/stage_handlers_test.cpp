@@ -1,0 +1,92 @@
+// The retrieval and paths handlers under all_nodes: node scores in map order instead of a
+// list of every scored node, the same hypotheses either way, a count that does not fit the
+// map refused naming the message.
+#include <filesystem>
+#include <limits>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "common/config/config.hpp"
+#include "common/net/service_error.hpp"
+#include "common/services/codec.hpp"
+#include "common/services/stage_handlers.hpp"
+#include "common/stages/backend_factory.hpp"
+#include "common/text/glove.hpp"
+
+namespace travel::services {
+namespace {
+
+namespace fs = std::filesystem;
+
+class AllNodesHandlers : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const fs::path demo = fs::path(TRAVEL_SOURCE_DIR) / "data" / "demo";
+    if (!fs::exists(demo)) GTEST_SKIP() << "no demo world at " << demo;
+    config_ = load_config(fs::path(TRAVEL_SOURCE_DIR) / "configs" / "local.yaml");
+    if (!fs::exists(text::default_word_vectors_path()))
+      GTEST_SKIP() << "no GloVe vectors at " << text::default_word_vectors_path() << " (run setup.sh)";
+    config_.data_root = demo;
+    world_.emplace(DataRoot(demo), MapKind::kConnectivity);
+    backends_ = make_backends(config_, {.landmarks = false, .retrieval = true, .grounding = false, .rating = false});
+  }
+
+  v1::RetrievalReply retrieve(bool node_scores, int k) const {
+    v1::RetrievalRequest request;
+    request.set_scan("demo_house");
+    request.add_landmarks("bathroom sink");
+    request.set_k(k);
+    request.set_node_scores(node_scores);
+    v1::RetrievalReply reply;
+    EXPECT_TRUE(reply.ParseFromString(retrieval_handler(*world_, *backends_.retriever)(request.SerializeAsString())));
+    return reply;
+  }
+
+  v1::PathsRequest paths_request() const {
+    v1::PathsRequest request;
+    request.set_scan("demo_house");
+    request.set_start("bed_1");
+    request.set_heading(1.5708);
+    return request;
+  }
+
+  Config config_;
+  std::optional<World> world_;
+  BackendSet backends_;
+};
+
+TEST_F(AllNodesHandlers, NodeScoresPlanTheSameHypothesesAsEveryScoredNode) {
+  const v1::RetrievalReply dense = retrieve(true, 3);
+  const v1::RetrievalReply all = retrieve(false, std::numeric_limits<int>::max());
+  const auto& map = world_->scene("demo_house")->planning_map();
+  ASSERT_EQ(dense.node_scores_size(), map.size());
+  ASSERT_EQ(dense.goals_size(), 3);
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(dense.goals(i).id(), all.goals(i).id());
+  for (const auto& goal : all.goals()) EXPECT_EQ(dense.node_scores(map.index_of(goal.id())), goal.score()) << goal.id();
+
+  MethodOptions method = config_.method;
+  v1::PathsRequest by_scores = paths_request(), by_goals = paths_request();
+  *by_scores.mutable_node_scores() = dense.node_scores();
+  *by_goals.mutable_goals() = all.goals();
+  v1::PathsReply a, b;
+  ASSERT_TRUE(a.ParseFromString(paths_handler(*world_, method)(by_scores.SerializeAsString())));
+  ASSERT_TRUE(b.ParseFromString(paths_handler(*world_, method)(by_goals.SerializeAsString())));
+  EXPECT_GT(a.hypotheses_size(), 3);
+  EXPECT_EQ(a.SerializeAsString(), b.SerializeAsString());
+}
+
+TEST_F(AllNodesHandlers, NodeScoresThatDoNotFitTheMapAreRefused) {
+  v1::PathsRequest request = paths_request();
+  request.add_node_scores(0.5);
+  try {
+    (void)paths_handler(*world_, config_.method)(request.SerializeAsString());
+    FAIL() << "one score for the whole map was accepted";
+  } catch (const net::ServiceError& e) {
+    EXPECT_EQ(e.code(), v1::STATUS_CODE_INVALID_ARGUMENT);
+    EXPECT_NE(std::string(e.what()).find("PathsRequest"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace travel::services
