@@ -57,6 +57,13 @@ class TermIndexCache : public ::testing::Test {
     }
   }
 
+  static inline const fs::path kDemo = fs::path(TRAVEL_SOURCE_DIR) / "data" / "demo";
+  // The demo world copied into `dir`, for a test to change its files.
+  static DataRoot copy_of_demo_world(const testing::TempDir& dir) {
+    fs::copy(kDemo, dir.path(), fs::copy_options::recursive);
+    return DataRoot(dir.path());
+  }
+
   static inline fs::path vectors_path_;
   testing::TempDir dir_;
 };
@@ -144,11 +151,9 @@ TEST_F(TermIndexCache, MatchingFromTheCacheGivesTheSameBitsAndAStaleFileIsReplac
 // observations are never parsed (the captions file is gone by then, and reading it would
 // throw); other bytes make another key.
 TEST_F(TermIndexCache, AWorldSceneFoundInTheCacheNeverParsesItsObservations) {
-  const fs::path demo = fs::path(TRAVEL_SOURCE_DIR) / "data" / "demo";
-  if (!fs::exists(demo)) GTEST_SKIP() << "no demo world at " << demo;
+  if (!fs::exists(kDemo)) GTEST_SKIP() << "no demo world at " << kDemo;
   testing::TempDir world_dir;
-  fs::copy(demo, world_dir.path(), fs::copy_options::recursive);
-  const DataRoot root(world_dir.path());
+  const DataRoot root = copy_of_demo_world(world_dir);
   const fs::path cache = dir_.path() / "terms";
   std::vector<PhraseMatcher::NodeMatch> expected;
   std::string first_key;
@@ -176,11 +181,9 @@ TEST_F(TermIndexCache, AWorldSceneFoundInTheCacheNeverParsesItsObservations) {
 }
 
 TEST_F(TermIndexCache, AMalformedObservationFileIsNamedWhenTheObservationsAreFirstUsed) {
-  const fs::path demo = fs::path(TRAVEL_SOURCE_DIR) / "data" / "demo";
-  if (!fs::exists(demo)) GTEST_SKIP() << "no demo world at " << demo;
+  if (!fs::exists(kDemo)) GTEST_SKIP() << "no demo world at " << kDemo;
   testing::TempDir world_dir;
-  fs::copy(demo, world_dir.path(), fs::copy_options::recursive);
-  const DataRoot root(world_dir.path());
+  const DataRoot root = copy_of_demo_world(world_dir);
   std::ofstream(root.objects("demo_house")) << "{\"x\": ";
   const World world(root, MapKind::kConnectivity);
   const auto s = world.scene("demo_house");
