@@ -391,10 +391,9 @@ class Coordinator::Impl {
     fill_header(request.mutable_header(), id, "retrieval");
     request.set_scan(f.result.episode.scan);
     for (const auto& l : f.result.landmarks) request.add_landmarks(l);
-    // all_nodes: the top_k goals it writes, and every node's score for the paths service.
-    const bool all_nodes = options_.method.hypotheses == HypothesisMode::kAllNodes;
-    request.set_k(all_nodes ? options_.method.top_k : retrieval_k(options_.method));
-    request.set_node_scores(all_nodes);
+    // The top_k goals it writes; under all_nodes also every node's score, for the paths service.
+    request.set_k(options_.method.top_k);
+    request.set_node_scores(options_.method.hypotheses == HypothesisMode::kAllNodes);
     send(Stage::kRetrieval, id, kRetrievalService, request.SerializeAsString());
   }
 
