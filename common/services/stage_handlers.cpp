@@ -78,6 +78,9 @@ net::RequestHandler paths_handler(const World& world, MethodOptions method) {
       throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT,
                               "PathsRequest: " + std::to_string(request.node_scores_size()) + " node scores for the " +
                                   std::to_string(map.size()) + " nodes of the planning map of " + request.scan());
+    if (request.node_scores_size() > 0 && method.hypotheses != HypothesisMode::kAllNodes)
+      throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT,
+                              "PathsRequest: node scores plan all_nodes hypotheses; this paths worker plans top_k");
     const HypothesisSet set =
         request.node_scores_size() > 0
             ? plan_stage(map, request.start(), request.heading(), to_vector(request.node_scores()), method)

@@ -76,6 +76,20 @@ TEST_F(AllNodesHandlers, NodeScoresPlanTheSameHypothesesAsEveryScoredNode) {
   EXPECT_EQ(a.SerializeAsString(), b.SerializeAsString());
 }
 
+TEST_F(AllNodesHandlers, NodeScoresToATopKWorkerAreRefused) {
+  v1::PathsRequest request = paths_request();
+  *request.mutable_node_scores() = retrieve(true, 3).node_scores();
+  MethodOptions top_k = config_.method;
+  top_k.hypotheses = HypothesisMode::kTopK;
+  try {
+    (void)paths_handler(*world_, top_k)(request.SerializeAsString());
+    FAIL() << "node scores were planned as top_k";
+  } catch (const net::ServiceError& e) {
+    EXPECT_EQ(e.code(), v1::STATUS_CODE_INVALID_ARGUMENT);
+    EXPECT_NE(std::string(e.what()).find("top_k"), std::string::npos) << e.what();
+  }
+}
+
 TEST_F(AllNodesHandlers, NodeScoresThatDoNotFitTheMapAreRefused) {
   v1::PathsRequest request = paths_request();
   request.add_node_scores(0.5);
