@@ -1,12 +1,11 @@
 #include "common/env/nav_graph.hpp"
 
 #include <algorithm>
-#include <fstream>
-#include <iterator>
 #include <limits>
 #include <queue>
 
 #include "common/core/error.hpp"
+#include "common/core/file_bytes.hpp"
 #include "common/env/connectivity_json.hpp"
 
 namespace travel {
@@ -29,25 +28,13 @@ NavGraph::NavGraph(std::string scan, std::vector<ViewpointId> ids, std::vector<E
   }
 }
 
-namespace {
-
-NavGraph from_connectivity_text(std::string_view text, const std::string& source, const std::string& scan) {
-  ConnectivityGraph graph = parse_connectivity_json(text, source);
-  return NavGraph(scan, std::move(graph.ids), std::move(graph.positions), graph.edges);
-}
-
-}  // namespace
-
 NavGraph NavGraph::from_connectivity(const std::filesystem::path& file, const std::string& scan) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error("could not open " + file.string() + ": is the path valid?");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw Error("could not read " + file.string());
-  return from_connectivity_text(text, file.string(), scan);
+  return parse_connectivity(read_file_bytes(file), file.string(), scan);
 }
 
 NavGraph NavGraph::parse_connectivity(std::string_view json_text, const std::string& source, const std::string& scan) {
-  return from_connectivity_text(json_text, source, scan);
+  ConnectivityGraph graph = parse_connectivity_json(json_text, source);
+  return NavGraph(scan, std::move(graph.ids), std::move(graph.positions), graph.edges);
 }
 
 NavGraph NavGraph::from_trajectories(const NavGraph& full, const std::vector<Path>& trajectories) {

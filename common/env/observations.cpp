@@ -1,10 +1,9 @@
 #include "common/env/observations.hpp"
 
-#include <fstream>
-#include <iterator>
 #include <sstream>
 
 #include "common/core/error.hpp"
+#include "common/core/file_bytes.hpp"
 #include "common/core/json_file.hpp"
 #include "common/core/stable_hash.hpp"
 
@@ -14,11 +13,7 @@ namespace {
 
 std::optional<std::string> read_if_present(const std::filesystem::path& file) {
   if (!std::filesystem::exists(file)) return std::nullopt;
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw Error("could not open " + file.string() + ": is the path valid?");
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw Error("could not read " + file.string());
-  return bytes;
+  return read_file_bytes(file);
 }
 
 

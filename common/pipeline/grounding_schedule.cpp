@@ -132,7 +132,7 @@ std::vector<ViewpointId> GroundingSchedule::next_round() {
   const double bar =
       best_finished_.size() >= bar_rank_ ? best_finished_.front() : -std::numeric_limits<double>::infinity();
 
-  std::vector<ViewpointId> round;
+  std::vector<size_t> round;  // node indices
   const size_t round_nodes = static_cast<size_t>(std::max(1, options_.lazy_round_nodes));
   while (!open_.empty()) {
     const auto [key, h] = open_.front();
@@ -153,12 +153,17 @@ std::vector<ViewpointId> GroundingSchedule::next_round() {
     for (auto c = path_columns_.begin(h); c != path_columns_.end(h); ++c)
       if (!answered_[*c] && !in_round_[*c]) {
         in_round_[*c] = 1;
-        round.push_back(nodes_[*c]);
+        round.push_back(*c);
       }
     if (round.size() >= round_nodes) break;
   }
-  for (const auto& vp : round) in_round_[column_.at(vp)] = 0;
-  return round;
+  std::vector<ViewpointId> ids;
+  ids.reserve(round.size());
+  for (size_t c : round) {
+    in_round_[c] = 0;
+    ids.push_back(nodes_[c]);
+  }
+  return ids;
 }
 
 void GroundingSchedule::record(const std::vector<ViewpointId>& nodes, const GroundingMatrix& columns) {
