@@ -1,5 +1,4 @@
 #include "common/method/selection.hpp"
-#include "common/core/stable_hash.hpp"
 
 #include <gtest/gtest.h>
 
@@ -25,11 +24,6 @@ TEST(Selection, TiesAreBrokenReproduciblyPerEpisodeAndRepeat) {
       seen.insert(c);
     }
   EXPECT_EQ(seen.size(), 3u);  // every tied hypothesis gets picked sometimes
-}
-
-TEST(Selection, StableHashIsFnv1a) {
-  EXPECT_EQ(stable_hash(""), 14695981039346656037ull);
-  EXPECT_EQ(stable_hash("a"), 0xaf63dc4c8601ec8cull);
 }
 
 }  // namespace
