@@ -14,12 +14,11 @@ find_package(Threads REQUIRED)
 find_package(Protobuf REQUIRED)
 find_package(cppzmq REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
-# OpenCV: only the modules used, from their Debian -dev packages (no OpenCVConfig.cmake there).
+# OpenCV: only the modules used, from their Debian -dev packages (no OpenCVConfig.cmake there);
+# imgcodecs only through common/images' module and in tests that write images themselves.
 find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
-set(OpenCV_LIBS)
 foreach(module core imgproc imgcodecs)
   find_library(OPENCV_${module}_LIBRARY NAMES opencv_${module} REQUIRED)
-  list(APPEND OpenCV_LIBS ${OPENCV_${module}_LIBRARY})
 endforeach()
 find_package(CURL REQUIRED)
 find_package(spdlog REQUIRED)

@@ -6,7 +6,7 @@ pkg_check_modules(CPP_HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 # Unit tests: every tests/unit/*.cpp is one binary's worth of cases.
 file(GLOB TRAVEL_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(travel_unit_tests ${TRAVEL_UNIT_TESTS})
-target_link_libraries(travel_unit_tests PRIVATE travel_common GTest::gtest_main PkgConfig::CPP_HTTPLIB)
+target_link_libraries(travel_unit_tests PRIVATE travel_common GTest::gtest_main PkgConfig::CPP_HTTPLIB ${OPENCV_imgcodecs_LIBRARY})
 target_compile_definitions(travel_unit_tests PRIVATE
   TRAVEL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   TRAVEL_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
@@ -16,7 +16,8 @@ gtest_discover_tests(travel_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS un
 file(GLOB TRAVEL_INTEGRATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*.cpp)
 if(TRAVEL_INTEGRATION_TESTS)
   add_executable(travel_integration_tests ${TRAVEL_INTEGRATION_TESTS})
-  target_link_libraries(travel_integration_tests PRIVATE travel_common GTest::gtest_main PkgConfig::CPP_HTTPLIB)
+  target_link_libraries(travel_integration_tests PRIVATE travel_common GTest::gtest_main PkgConfig::CPP_HTTPLIB
+                        ${OPENCV_imgcodecs_LIBRARY})
   target_compile_definitions(travel_integration_tests PRIVATE
     TRAVEL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     TRAVEL_BIN_DIR="${CMAKE_BINARY_DIR}/bin")

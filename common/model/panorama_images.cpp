@@ -1,14 +1,7 @@
 #include "common/model/panorama_images.hpp"
 
-// OpenCV 4.6's headers mix enum types, which C++20 deprecates; the warnings are theirs.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wdeprecated-enum-enum-conversion"
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
-#pragma GCC diagnostic pop
-
 #include "common/core/error.hpp"
+#include "common/images/image_files.hpp"
 
 namespace travel::model {
 
@@ -39,8 +32,12 @@ std::vector<std::string> PanoramaImages::jpegs(const std::string& scan, const Vi
   for (const auto& file : files(scan, viewpoint)) {
     if (!std::filesystem::is_regular_file(file))
       throw Error("panorama image " + file.string() + " of viewpoint " + viewpoint + " does not exist (check image_root and image_layout)");
-    cv::Mat image = cv::imread(file.string(), cv::IMREAD_COLOR);
-    if (image.empty()) throw Error("panorama image " + file.string() + " could not be decoded");
+    cv::Mat image;
+    try {
+      image = images::read_image(file);
+    } catch (const Error& e) {
+      throw Error(std::string("panorama ") + e.what());
+    }
     const int longer = std::max(image.cols, image.rows);
     if (longer > options_.max_side) {
       const double scale = static_cast<double>(options_.max_side) / longer;
@@ -48,10 +45,11 @@ std::vector<std::string> PanoramaImages::jpegs(const std::string& scan, const Vi
       cv::resize(image, resized, cv::Size(), scale, scale, cv::INTER_AREA);
       image = resized;
     }
-    std::vector<uchar> bytes;
-    if (!cv::imencode(".jpg", image, bytes, {cv::IMWRITE_JPEG_QUALITY, options_.jpeg_quality}))
-      throw Error("panorama image " + file.string() + " could not be encoded as JPEG");
-    out.emplace_back(bytes.begin(), bytes.end());
+    try {
+      out.push_back(images::encode_jpeg(image, options_.jpeg_quality));
+    } catch (const Error& e) {
+      throw Error("panorama image " + file.string() + ": " + e.what());
+    }
   }
   return out;
 }

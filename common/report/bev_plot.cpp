@@ -2,7 +2,7 @@
 
 #include <algorithm>
 #include <map>
-#include "common/report/opencv.hpp"
+#include "common/images/opencv_headers.hpp"
 
 namespace travel::report {
 

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "common/core/error.hpp"
+#include "common/images/image_files.hpp"
 
 namespace travel::report {
 
@@ -199,14 +200,6 @@ void MapCanvas::add_legend(Swatch swatch, const cv::Scalar& colour, const std::s
   legend_y_ += kLegendLine;
 }
 
-void MapCanvas::write_png(const std::string& file) const {
-  bool written = false;
-  try {
-    written = cv::imwrite(file, image_);
-  } catch (const cv::Exception& e) {
-    throw Error("could not write " + file + ": " + e.what());
-  }
-  if (!written) throw Error("could not write " + file + ": is the directory writable?");
-}
+void MapCanvas::write_png(const std::string& file) const { images::write_png(file, image_); }
 
 }  // namespace travel::report

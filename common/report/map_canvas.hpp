@@ -2,7 +2,7 @@
 // A bird's-eye view of a scan's navigation graph: one panel per floor shown, side by side at
 // one scale (x right, y up, metres), a title above and a legend on the right. Plots draw paths
 // and markers on it by viewpoint id; ids not on the graph or on a floor not shown are skipped.
-#include "common/report/opencv.hpp"
+#include "common/images/opencv_headers.hpp"
 #include <set>
 #include <string>
 #include <vector>

@@ -1,6 +1,6 @@
 #include "common/report/retrieval_plot.hpp"
 
-#include "common/report/opencv.hpp"
+#include "common/images/opencv_headers.hpp"
 
 namespace travel::report {
 

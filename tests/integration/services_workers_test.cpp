@@ -65,6 +65,29 @@ TEST_F(ServicesWorkers, TwoGroundingWorkersShareTheLoad) {
   EXPECT_GT(*second, 0);
 }
 
+// OpenCV's imgcodecs (~140 shared libraries) is loaded on first use of an image file only
+// (common/images/image_files.hpp); a text-only pipeline never maps it in any process.
+TEST_F(ServicesWorkers, TextOnlyServicesNeverLoadTheImageCodecs) {
+  auto services = launch_services(dir_, write_services_config(dir_, {.data_root = world_}));
+  auto submit = start_submit(services);
+  const auto result = finish_travel(submit, dir_.file("submit.stderr"));
+  ASSERT_EQ(result.status, 0) << result.stderr;
+  int checked = 0;
+  for (const std::string process : {"broker", "coordinator", "landmarks-0", "retrieval-0", "paths-0", "grounding-0",
+                                    "grounding-1", "alignment-0", "evaluator"}) {
+    const auto pid = services.pid_of(process);
+    ASSERT_TRUE(pid) << process << " not in " << read_text_file(services.launcher_log);
+    const std::string maps = read_text_file("/proc/" + std::to_string(*pid) + "/maps");
+    ASSERT_FALSE(maps.empty()) << process;
+    EXPECT_EQ(maps.find("libopencv_imgcodecs"), std::string::npos) << process;
+    EXPECT_EQ(maps.find("travel-image-codec"), std::string::npos) << process;
+    EXPECT_NE(maps.find("libzmq"), std::string::npos) << process;  // the maps are the service's own
+    ++checked;
+  }
+  EXPECT_EQ(checked, 9);
+  ASSERT_EQ(services.stop(), 0) << read_text_file(services.launcher_log);
+}
+
 TEST_F(ServicesWorkers, StalledWorkersRequestsAreRetriedElsewhere) {
   // The broker keeps a silent worker for 2 s; a request it holds times out after 1.5 s.
   ServicesSetup c{.data_root = world_, .heartbeat_ms = 500, .liveness = 4, .request_timeout_ms = 1500};
