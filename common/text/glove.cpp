@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 #include <utility>
 
 #include "common/core/error.hpp"
@@ -36,6 +37,8 @@ std::string how_to_create() {
 [[noreturn]] void fail(const std::filesystem::path& path, const std::string& what) {
   throw Error("word vectors " + path.string() + ": " + what + "; " + how_to_create());
 }
+
+size_t word_hash(std::string_view word) { return std::hash<std::string_view>{}(word); }
 
 void normalise(const float* in, float* out, int dim) {
   double sq = 0.0;
@@ -100,10 +103,21 @@ WordVectors WordVectors::open(const std::filesystem::path& path) {
   const uint32_t* offsets = vectors.offsets_;
   if (offsets[0] != 0 || offsets[header.count] != header.vocabulary_bytes)
     fail(path, "vocabulary offsets do not span the vocabulary block");
-  vectors.index_.reserve(header.count);
+  size_t slots = 16;
+  while (slots < 2 * header.count) slots *= 2;
+  vectors.slots_.assign(slots, 0);
+  vectors.slot_mask_ = slots - 1;
   for (uint32_t r = 0; r < header.count; ++r) {
     if (offsets[r + 1] < offsets[r]) fail(path, "vocabulary offsets decrease at row " + std::to_string(r));
-    vectors.index_.emplace(vectors.word(r), r);
+    const std::string_view w = vectors.word(r);
+    for (size_t i = word_hash(w) & vectors.slot_mask_;; i = (i + 1) & vectors.slot_mask_) {
+      uint32_t& slot = vectors.slots_[i];
+      if (slot == 0) {
+        slot = r + 1;
+        break;
+      }
+      if (vectors.word(slot - 1) == w) break;  // a repeated word keeps its first row
+    }
   }
   return vectors;
 }
@@ -120,8 +134,9 @@ WordVectors& WordVectors::operator=(WordVectors&& other) noexcept {
     rows_ = std::exchange(other.rows_, nullptr);
     offsets_ = std::exchange(other.offsets_, nullptr);
     words_ = std::exchange(other.words_, nullptr);
-    index_ = std::move(other.index_);  // the views point into the mapping, which moves with them
-    other.index_.clear();
+    slots_ = std::move(other.slots_);
+    slot_mask_ = std::exchange(other.slot_mask_, 0);
+    other.slots_.clear();
   }
   return *this;
 }
@@ -133,9 +148,13 @@ void WordVectors::unmap() {
   mapping_ = nullptr;
 }
 
-const float* WordVectors::find(std::string_view word) const {
-  const auto it = index_.find(word);
-  return it == index_.end() ? nullptr : row(it->second);
+const float* WordVectors::find(std::string_view w) const {
+  if (slots_.empty()) return nullptr;
+  for (size_t i = word_hash(w) & slot_mask_;; i = (i + 1) & slot_mask_) {
+    const uint32_t slot = slots_[i];
+    if (slot == 0) return nullptr;
+    if (word(slot - 1) == w) return row(slot - 1);
+  }
 }
 
 std::string_view WordVectors::word(size_t r) const {

@@ -1,6 +1,7 @@
 #pragma once
 // GloVe word vectors in a compact binary file that is memory-mapped read-only, so every worker
-// process on a host shares the same pages and opening it costs one pass over the vocabulary.
+// process on a host shares the same pages and opening it costs one pass over the vocabulary
+// (hashing each word into a flat open-addressing table of row numbers).
 //
 // File layout (little-endian, "TRVLGLV1" format):
 //   offset 0   char[8]   magic "TRVLGLV1"
@@ -60,7 +61,8 @@ class WordVectors {
   const float* rows_ = nullptr;
   const uint32_t* offsets_ = nullptr;
   const char* words_ = nullptr;
-  std::unordered_map<std::string_view, uint32_t> index_;
+  std::vector<uint32_t> slots_;  // power-of-two table, linear probing: row + 1, 0 = empty
+  size_t slot_mask_ = 0;
 };
 
 // Writes a TRVLGLV1 file from whole rows in memory (tests, small vocabularies); rows are

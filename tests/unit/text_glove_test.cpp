@@ -53,6 +53,31 @@ TEST(WordVectors, MovedFromKeepsWorkingInTheTarget) {
   std::filesystem::remove(path);
 }
 
+// Many words, so the open-addressing table probes past collisions and wraps around.
+TEST(WordVectors, EveryWordFindsItsOwnRowAndNoOther) {
+  const auto path = temp_file("many.bin");
+  std::vector<std::string> words{"", "a"};
+  std::vector<std::vector<float>> rows{{1, 0}, {0, 1}};
+  for (int i = 0; i < 5000; ++i) {
+    words.push_back("w" + std::to_string(i));
+    rows.push_back({static_cast<float>(i + 1), 1.0f});
+  }
+  write_word_vectors(path, words, rows);
+  const auto vectors = WordVectors::open(path);
+  for (size_t r = 0; r < words.size(); ++r) ASSERT_EQ(vectors.find(words[r]), vectors.row(r)) << words[r];
+  for (const char* absent : {"w5000", "w-1", "A", "w12 ", "ww1"}) EXPECT_EQ(vectors.find(absent), nullptr) << absent;
+  std::filesystem::remove(path);
+}
+
+// The real vocabulary (~400k words) where setup.sh put it: each word maps back to its row.
+TEST(WordVectors, RealVocabularyFindsEveryWord) {
+  if (!std::filesystem::exists(default_word_vectors_path())) GTEST_SKIP() << "no " << default_word_vectors_path();
+  const auto vectors = WordVectors::open(default_word_vectors_path());
+  ASSERT_GT(vectors.size(), 100000u);
+  for (size_t r = 0; r < vectors.size(); ++r) ASSERT_EQ(vectors.find(vectors.word(r)), vectors.row(r)) << r;
+  EXPECT_EQ(vectors.find("zzzznotaword"), nullptr);
+}
+
 TEST(WordVectors, RepeatedWordIsRejectedByTheWriter) {
   const auto path = temp_file("dup.bin");
   EXPECT_THROW(write_word_vectors(path, {"a", "a"}, {{1}, {2}}), Error);
