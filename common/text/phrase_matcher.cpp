@@ -94,6 +94,13 @@ std::optional<double> similarity_without_dot(const std::string& a_lemmas, bool a
 }  // namespace
 
 // Every distinct term of a scene once, and per viewpoint its sources as lists of term ids.
+// The terms the asked nodes' sources use, each once, and per asked node its sources (null
+// where the node has none).
+struct PhraseMatcher::NodeTerms {
+  std::vector<const std::vector<std::vector<int>>*> sources;
+  std::vector<int> needed;
+};
+
 struct PhraseMatcher::SceneTerms {
   struct Term {
     std::string lemmas;
@@ -105,6 +112,7 @@ struct PhraseMatcher::SceneTerms {
   // blocks[(b * dim + d) * kLanes + k] is dimension d of term b * kLanes + k (0 without a vector).
   std::vector<float> blocks;
   std::unordered_map<ViewpointId, std::vector<std::vector<int>>> sources;
+  NodeTerms whole;  // node_terms of every node, in `ids` order (what retrieval asks for)
 };
 
 
@@ -217,6 +225,7 @@ std::shared_ptr<const PhraseMatcher::SceneTerms> PhraseMatcher::build_terms(cons
     float* block = terms->blocks.data() + t / kLanes * kLanes * dim;
     for (size_t d = 0; d < v.vector.size(); ++d) block[d * kLanes + t % kLanes] = v.vector[d];
   }
+  terms->whole = node_terms(*terms, terms->ids);
   return terms;
 }
 
@@ -259,12 +268,14 @@ void PhraseMatcher::score_terms(const SceneTerms& terms, const PhraseVector& que
   }
 }
 
-// The terms the asked nodes' sources use, each once, and per asked node its sources (null
-// where the node has none).
-struct PhraseMatcher::NodeTerms {
-  std::vector<const std::vector<std::vector<int>>*> sources;
-  std::vector<int> needed;
-};
+// The whole graph's (kept with the terms) when `nodes` is it, else looked up.
+const PhraseMatcher::NodeTerms& PhraseMatcher::asked_terms(const Scene& scene, const SceneTerms& terms,
+                                                           const std::vector<ViewpointId>& nodes,
+                                                           NodeTerms& looked_up) const {
+  if (&nodes == &scene.full_graph().ids() || nodes == terms.ids) return terms.whole;
+  looked_up = node_terms(terms, nodes);
+  return looked_up;
+}
 
 PhraseMatcher::NodeTerms PhraseMatcher::node_terms(const SceneTerms& terms, const std::vector<ViewpointId>& nodes) const {
   NodeTerms asked;
@@ -309,7 +320,8 @@ std::vector<PhraseMatcher::NodeMatch> PhraseMatcher::match(const Scene& scene, c
                                                            const std::vector<ViewpointId>& nodes) const {
   const auto terms = terms_for(scene);
   const PhraseVector query = embed(landmark);
-  const NodeTerms asked = node_terms(*terms, nodes);
+  NodeTerms looked_up;
+  const NodeTerms& asked = asked_terms(scene, *terms, nodes, looked_up);
   std::vector<double> term_similarity(terms->terms.size(), 0.0);
   score_terms(*terms, query, asked.needed, term_similarity);
   return node_matches(asked, term_similarity.data());
@@ -367,7 +379,8 @@ std::vector<std::vector<PhraseMatcher::NodeMatch>> PhraseMatcher::match(const Sc
   std::vector<PhraseVector> queries;
   queries.reserve(landmarks.size());
   for (const auto& landmark : landmarks) queries.push_back(embed(landmark));
-  const NodeTerms asked = node_terms(*terms, nodes);
+  NodeTerms looked_up;
+  const NodeTerms& asked = asked_terms(scene, *terms, nodes, looked_up);
   const size_t count = terms->terms.size();
   std::vector<double> term_similarity(queries.size() * count, 0.0);
   score_terms(*terms, queries, asked.needed, term_similarity);

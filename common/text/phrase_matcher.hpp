@@ -85,6 +85,8 @@ class PhraseMatcher {
                    std::vector<double>& out) const;
   struct NodeTerms;
   NodeTerms node_terms(const SceneTerms& terms, const std::vector<ViewpointId>& nodes) const;
+  const NodeTerms& asked_terms(const Scene& scene, const SceneTerms& terms, const std::vector<ViewpointId>& nodes,
+                               NodeTerms& looked_up) const;
   std::vector<NodeMatch> node_matches(const NodeTerms& asked, const double* term_similarity) const;
 
   std::shared_ptr<const text::WordVectors> vectors_;

@@ -1,5 +1,6 @@
-// PhraseMatcher's two ways of matching: all of a request's landmarks at once (grounding) gives
-// exactly, to the bit, what each landmark alone gives.
+// PhraseMatcher's ways of matching give exactly, to the bit, the same: all of a request's
+// landmarks at once (grounding) as each landmark alone, and the whole graph (retrieval, from the
+// terms' precomputed whole-graph lists) as each node on its own.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -66,6 +67,49 @@ TEST(PhraseMatcher, LandmarksTogetherMatchAsEachAloneOnARealScan) {
   for (size_t from = 0; from + 3 <= ids.size(); from += 7)
     expect_same_as_one_by_one(matcher, *scene, {landmarks[from % 7], landmarks[(from + 3) % 7]},
                               {ids[from], ids[from + 1], ids[from + 2]});
+}
+
+void expect_whole_graph_same_as_node_by_node(const PhraseMatcher& matcher, const Scene& scene,
+                                             const std::vector<std::string>& landmarks) {
+  const auto& ids = scene.full_graph().ids();
+  const std::vector<ViewpointId> copy = ids;  // not the graph's own vector: compared, not recognised
+  for (const auto& landmark : landmarks) {
+    const auto whole = matcher.match(scene, landmark, ids);
+    const auto copied = matcher.match(scene, landmark, copy);
+    ASSERT_EQ(whole.size(), ids.size());
+    ASSERT_EQ(copied.size(), ids.size());
+    for (size_t n = 0; n < ids.size(); ++n) {
+      const auto alone = matcher.match(scene, landmark, {ids[n]});
+      EXPECT_EQ(whole[n].similarity, alone[0].similarity) << landmark << " at " << ids[n];
+      EXPECT_EQ(whole[n].support, alone[0].support) << landmark << " at " << ids[n];
+      EXPECT_EQ(copied[n].similarity, alone[0].similarity) << landmark << " at " << ids[n];
+      EXPECT_EQ(copied[n].support, alone[0].support) << landmark << " at " << ids[n];
+    }
+    const auto together = matcher.match(scene, std::vector<std::string>{landmark, "door"}, ids);
+    for (size_t n = 0; n < ids.size(); ++n) EXPECT_EQ(together[0][n].similarity, whole[n].similarity);
+  }
+}
+
+TEST(PhraseMatcher, WholeGraphMatchesAsEachNodeAloneOnATinyScene) {
+  testing::TempDir dir;
+  const fs::path vectors = dir.file("vectors.bin");
+  testing::write_tiny_word_vectors(vectors);
+  EmbeddedTextOptions options;
+  options.word_vectors = vectors;
+  const PhraseMatcher matcher(options);
+  const auto scene = testing::tiny_text_scene("a kitchen with a stove", /*stop_word_caption=*/true);
+  expect_whole_graph_same_as_node_by_node(matcher, *scene, {"kitchen", "sofa", "the", "", "long hall"});
+}
+
+TEST(PhraseMatcher, WholeGraphMatchesAsEachNodeAloneOnARealScan) {
+  const fs::path data = testing::shared_data_root();
+  if (data.empty()) GTEST_SKIP() << "no shared R2R data (set TRAVEL_DATA_ROOT or put it at ../shared/data)";
+  EmbeddedTextOptions options;
+  options.word_vectors = text::default_word_vectors_path();
+  if (!fs::exists(options.word_vectors)) GTEST_SKIP() << "no GloVe vectors at " << options.word_vectors << " (run setup.sh)";
+  const World world(DataRoot(data), MapKind::kConnectivity);
+  const PhraseMatcher matcher(options);
+  expect_whole_graph_same_as_node_by_node(matcher, *world.scene("8WUmhLawc2A"), {"kitchen", "glass door", "bed"});
 }
 
 }  // namespace
