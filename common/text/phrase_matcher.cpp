@@ -110,7 +110,7 @@ struct PhraseMatcher::SceneTerms {
   std::vector<Term> terms;
   // The terms' unit vectors, kLanes terms to a block, each block dimension-major:
   // blocks[(b * dim + d) * kLanes + k] is dimension d of term b * kLanes + k (0 without a vector).
-  std::vector<float> blocks;
+  std::unique_ptr<float[]> blocks;  // every float written by build_terms (no zeroing pass first)
   std::unordered_map<ViewpointId, std::vector<std::vector<int>>> sources;
   NodeTerms whole;  // node_terms of every node, in `ids` order (what retrieval asks for)
 };
@@ -218,12 +218,16 @@ std::shared_ptr<const PhraseMatcher::SceneTerms> PhraseMatcher::build_terms(cons
   for (auto& [viewpoint, sources] : index->sources) terms->sources[viewpoint] = std::move(sources);
   const size_t dim = static_cast<size_t>(vectors_->dim());
   terms->terms.reserve(index->terms.size());
-  terms->blocks.assign((index->terms.size() + kLanes - 1) / kLanes * kLanes * dim, 0.0f);
-  for (size_t t = 0; t < index->terms.size(); ++t) {
-    PhraseVector v = embed_lemmas(index->terms[t]);
-    terms->terms.push_back({std::move(v.lemmas), !v.vector.empty()});
-    float* block = terms->blocks.data() + t / kLanes * kLanes * dim;
-    for (size_t d = 0; d < v.vector.size(); ++d) block[d * kLanes + t % kLanes] = v.vector[d];
+  const size_t padded = (index->terms.size() + kLanes - 1) / kLanes * kLanes;
+  terms->blocks.reset(new float[padded * dim]);
+  for (size_t t = 0; t < padded; ++t) {
+    PhraseVector v;
+    if (t < index->terms.size()) {
+      v = embed_lemmas(index->terms[t]);
+      terms->terms.push_back({std::move(v.lemmas), !v.vector.empty()});
+    }
+    float* block = terms->blocks.get() + t / kLanes * kLanes * dim;
+    for (size_t d = 0; d < dim; ++d) block[d * kLanes + t % kLanes] = v.vector.empty() ? 0.0f : v.vector[d];
   }
   terms->whole = node_terms(*terms, terms->ids);
   return terms;
@@ -262,7 +266,7 @@ void PhraseMatcher::score_terms(const SceneTerms& terms, const PhraseVector& que
     const size_t block = static_cast<size_t>(t) / kLanes;
     if (slot[block] < 0) {
       slot[block] = static_cast<int>(dots.size());
-      dot_block(query.vector.data(), terms.blocks.data() + block * kLanes * dim, dim, dots.emplace_back().data());
+      dot_block(query.vector.data(), terms.blocks.get() + block * kLanes * dim, dim, dots.emplace_back().data());
     }
     out[t] = std::clamp(dots[static_cast<size_t>(slot[block])][static_cast<size_t>(t) % kLanes], 0.0, 1.0);
   }
@@ -358,7 +362,7 @@ void PhraseMatcher::score_terms(const SceneTerms& terms, const std::vector<Phras
     std::array<const float*, kTermsAtOnce> columns;
     for (size_t k = 0; k < kTermsAtOnce; ++k) {
       const auto t = static_cast<size_t>(dot_ids[i + std::min(k, group - 1)]);  // a short group repeats its last
-      columns[k] = terms.blocks.data() + t / kLanes * kLanes * dim + t % kLanes;
+      columns[k] = terms.blocks.get() + t / kLanes * kLanes * dim + t % kLanes;
     }
     for (size_t c = 0; c < chunks; ++c) {
       std::array<double, kTermsAtOnce * kQueryLanes> dots;
