@@ -54,10 +54,38 @@ void to_proto(const std::vector<Hypothesis>& hypotheses, google::protobuf::Repea
   }
 }
 
+void to_proto(std::vector<Hypothesis>&& hypotheses, google::protobuf::RepeatedPtrField<v1::Hypothesis>* out) {
+  out->Reserve(out->size() + static_cast<int>(hypotheses.size()));
+  for (auto& h : hypotheses) {
+    auto* m = out->Add();
+    m->set_goal(std::move(h.goal));
+    m->set_goal_score(h.goal_score);
+    m->mutable_path()->Reserve(static_cast<int>(h.path.size()));
+    for (auto& vp : h.path) m->add_path(std::move(vp));
+    m->set_first_turn_deg(h.first_turn_deg);
+    m->set_rise(h.rise);
+  }
+}
+
 std::vector<Hypothesis> from_proto(const google::protobuf::RepeatedPtrField<v1::Hypothesis>& hypotheses) {
   std::vector<Hypothesis> out;
   for (const auto& h : hypotheses)
     out.push_back({h.goal(), h.goal_score(), to_vector(h.path()), h.first_turn_deg(), h.rise()});
+  return out;
+}
+
+std::vector<Hypothesis> from_proto(google::protobuf::RepeatedPtrField<v1::Hypothesis>&& hypotheses) {
+  std::vector<Hypothesis> out;
+  out.reserve(static_cast<size_t>(hypotheses.size()));
+  for (auto& h : hypotheses) {
+    Hypothesis& x = out.emplace_back();
+    x.goal = std::move(*h.mutable_goal());
+    x.goal_score = h.goal_score();
+    x.path.reserve(static_cast<size_t>(h.path_size()));
+    for (auto& vp : *h.mutable_path()) x.path.push_back(std::move(vp));
+    x.first_turn_deg = h.first_turn_deg();
+    x.rise = h.rise();
+  }
   return out;
 }
 

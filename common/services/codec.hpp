@@ -16,7 +16,11 @@ void to_proto(const std::vector<ScoredNode>& nodes, google::protobuf::RepeatedPt
 std::vector<ScoredNode> from_proto(const google::protobuf::RepeatedPtrField<v1::ScoredNode>& nodes);
 
 void to_proto(const std::vector<Hypothesis>& hypotheses, google::protobuf::RepeatedPtrField<v1::Hypothesis>* out);
+// The same, moving the ids into the message.
+void to_proto(std::vector<Hypothesis>&& hypotheses, google::protobuf::RepeatedPtrField<v1::Hypothesis>* out);
 std::vector<Hypothesis> from_proto(const google::protobuf::RepeatedPtrField<v1::Hypothesis>& hypotheses);
+// The same, moving the ids out of the message (left with empty strings): no copy of each.
+std::vector<Hypothesis> from_proto(google::protobuf::RepeatedPtrField<v1::Hypothesis>&& hypotheses);
 void to_proto(const std::vector<PathFeatures>& paths, google::protobuf::RepeatedPtrField<v1::PathFeatures>* out);
 std::vector<PathFeatures> from_proto(const google::protobuf::RepeatedPtrField<v1::PathFeatures>& paths);
 

@@ -419,9 +419,9 @@ class Coordinator::Impl {
     send(Stage::kPaths, id, kPathsService, request.SerializeAsString());
   }
 
-  void on_paths(uint64_t id, const v1::PathsReply& reply) {
+  void on_paths(uint64_t id, v1::PathsReply&& reply) {
     Flight& f = flights_.at(id);
-    f.result.hypotheses = from_proto(reply.hypotheses());
+    f.result.hypotheses = from_proto(std::move(*reply.mutable_hypotheses()));
     f.result.note = reply.problem();
     if (reply.kept_short()) f.result.note = kKeptShortNote;
     if (options_.method.ranking == Ranking::kRating) return request_rating(id);

@@ -81,12 +81,12 @@ net::RequestHandler paths_handler(const World& world, MethodOptions method) {
     if (request.node_scores_size() > 0 && method.hypotheses != HypothesisMode::kAllNodes)
       throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT,
                               "PathsRequest: node scores plan all_nodes hypotheses; this paths worker plans top_k");
-    const HypothesisSet set =
+    HypothesisSet set =
         request.node_scores_size() > 0
             ? plan_stage(map, request.start(), request.heading(), to_vector(request.node_scores()), method)
             : plan_stage(map, request.start(), request.heading(), from_proto(request.goals()),
                          static_cast<size_t>(std::max(0, request.landmark_count())), method);
-    to_proto(set.hypotheses, reply.mutable_hypotheses());
+    to_proto(std::move(set.hypotheses), reply.mutable_hypotheses());
     reply.set_problem(set.problem);
     reply.set_kept_short(set.kept_short);
   });

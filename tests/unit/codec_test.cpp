@@ -1,5 +1,5 @@
-// The service codec's matrices (one packed field of cells, checked on decode) and the path
-// features an alignment request carries instead of whole hypotheses.
+// The service codec's matrices (one packed field of cells, checked on decode), the path
+// features an alignment request carries instead of whole hypotheses, and hypotheses themselves.
 #include <cmath>
 #include <limits>
 
@@ -76,6 +76,29 @@ TEST(CodecPathFeatures, AlignmentRequestCarriesWhatTheRankingReadsOfEachHypothes
   EXPECT_EQ(back[0].first_turn_deg, -35.5);
   EXPECT_EQ(back[1].hops, 0);
   EXPECT_EQ(back[1].rise, -2.5);
+}
+
+TEST(CodecHypotheses, MovingInAndOutOfAMessageGivesWhatCopyingGives) {
+  const std::vector<Hypothesis> hypotheses{
+      {"goal-a-0123456789abcdef0123456789", 0.75, {"start-0123456789abcdef0123456789", "goal-a-0123456789abcdef0123456789"}, -30.0, 0.5},
+      {"s", 0.0, {"s"}, 0.0, 0.0},
+      {"", -1.0, {}, 180.0, -2.25}};
+  v1::PathsReply reply, moved_in;
+  to_proto(hypotheses, reply.mutable_hypotheses());
+  to_proto(std::vector<Hypothesis>(hypotheses), moved_in.mutable_hypotheses());
+  EXPECT_EQ(moved_in.SerializeAsString(), reply.SerializeAsString());
+  const std::vector<Hypothesis> copied = from_proto(reply.hypotheses());
+  const std::vector<Hypothesis> moved = from_proto(std::move(*reply.mutable_hypotheses()));
+  ASSERT_EQ(copied.size(), hypotheses.size());
+  ASSERT_EQ(moved.size(), hypotheses.size());
+  for (size_t h = 0; h < hypotheses.size(); ++h)
+    for (const auto* decoded : {&copied[h], &moved[h]}) {
+      EXPECT_EQ(decoded->goal, hypotheses[h].goal);
+      EXPECT_EQ(decoded->goal_score, hypotheses[h].goal_score);
+      EXPECT_EQ(decoded->path, hypotheses[h].path);
+      EXPECT_EQ(decoded->first_turn_deg, hypotheses[h].first_turn_deg);
+      EXPECT_EQ(decoded->rise, hypotheses[h].rise);
+    }
 }
 
 }  // namespace
