@@ -40,10 +40,14 @@ GroundingSchedule::GroundingSchedule(const std::vector<Hypothesis>& hypotheses, 
   path_columns_.starts.reserve(hypotheses.size() + 1);
   path_columns_.items.reserve(cells);
   column_.reserve(cells);
+  nodes_.reserve(cells);  // never reallocated: column_'s keys view its strings
   for (const auto& h : hypotheses) {
     for (const auto& vp : h.path) {
-      auto [it, inserted] = column_.emplace(vp, nodes_.size());
-      if (inserted) nodes_.push_back(vp);
+      auto it = column_.find(vp);
+      if (it == column_.end()) {
+        nodes_.push_back(vp);
+        it = column_.emplace(nodes_.back(), nodes_.size() - 1).first;
+      }
       path_columns_.items.push_back(it->second);
     }
     path_columns_.starts.push_back(path_columns_.items.size());

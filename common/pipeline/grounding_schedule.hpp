@@ -20,6 +20,7 @@
 // weight (the bound would not hold) and for the rating ranking (nothing is grounded).
 #include <cstddef>
 #include <string>
+#include <string_view>
 #include <unordered_map>
 #include <vector>
 
@@ -32,6 +33,11 @@ class GroundingSchedule {
  public:
   GroundingSchedule(const std::vector<Hypothesis>& hypotheses, size_t landmarks, const std::string& instruction,
                     const MethodOptions& options);
+  // Not copyable: column_'s keys view nodes_'s strings (a move keeps them where they are).
+  GroundingSchedule(const GroundingSchedule&) = delete;
+  GroundingSchedule& operator=(const GroundingSchedule&) = delete;
+  GroundingSchedule(GroundingSchedule&&) = default;
+  GroundingSchedule& operator=(GroundingSchedule&&) = default;
 
   bool lazy() const { return lazy_; }
   // What the ranking reads of each hypothesis besides its matrix.
@@ -76,7 +82,7 @@ class GroundingSchedule {
   };
 
   std::vector<ViewpointId> nodes_;                    // distinct, first-seen order
-  std::unordered_map<ViewpointId, size_t> column_;    // node -> index into nodes_
+  std::unordered_map<std::string_view, size_t> column_;  // node (viewing nodes_) -> index into nodes_
   Lists path_columns_;                                // per hypothesis, its path as node indices
   std::vector<double> answers_;                       // node c's cells at [c * landmarks_, ...)
   std::vector<char> answered_;                        // per node
