@@ -136,6 +136,7 @@ std::string Evaluator::handle_locked(std::string_view body, std::string* unsynce
         return error_reply(v1::STATUS_CODE_INVALID_ARGUMENT, "run " + options.run_id() + ": " + e.what())
             .SerializeAsString();
       }
+      run.keeping = !run.results->resumed();  // what came before this process is only in the journal
       if (run.results->resumed())
         spdlog::info("run {}: resumed from {} ({} results)", options.run_id(), run.results->file().string(),
                      run.results->size());
@@ -146,7 +147,7 @@ std::string Evaluator::handle_locked(std::string_view body, std::string* unsynce
       auto it = runs_.find(message.run_id());
       if (it == runs_.end())
         return error_reply(v1::STATUS_CODE_NOT_FOUND, "run " + message.run_id() + " is not open").SerializeAsString();
-      const EpisodeResult result = evaluate(from_proto(message.result()));
+      EpisodeResult result = evaluate(from_proto(message.result()));
       try {
         if (unsynced) {
           it->second.results->write(message.result());
@@ -159,6 +160,7 @@ std::string Evaluator::handle_locked(std::string_view body, std::string* unsynce
       }
       auto reply = ok_reply();
       reply.set_episode_error(result.error);
+      keep(it->second, message.result().sequence(), std::move(result));
       return reply.SerializeAsString();
     }
     case v1::EvaluatorMessage::kCloseRun: {
@@ -201,8 +203,25 @@ void Evaluator::forget_closed(const std::string& run_id) {
   closed_order_.erase(std::remove(closed_order_.begin(), closed_order_.end(), run_id), closed_order_.end());
 }
 
-// episodes.jsonl is streamed from the journal, one result in memory at a time, into a temporary
-// file that replaces the old one only when complete; then summary.json and summary.md.
+void Evaluator::keep(Run& run, uint64_t sequence, EpisodeResult&& result) const {
+  if (!run.keeping) return;
+  KeptResult kept{result_to_json(result).dump(), summary_part(std::move(result))};
+  const size_t bytes = kept.line.size() + sizeof(KeptResult);
+  if (const auto earlier = run.kept.find(sequence); earlier != run.kept.end())  // the last record of a sequence wins
+    run.kept_bytes -= earlier->second.line.size() + sizeof(KeptResult);
+  if (run.kept_bytes + bytes > kept_budget_) {
+    run.keeping = false;
+    run.kept.clear();
+    run.kept_bytes = 0;
+    return;
+  }
+  run.kept[sequence] = std::move(kept);
+  run.kept_bytes += bytes;
+}
+
+// episodes.jsonl goes into a temporary file that replaces the old one only when complete, from
+// the lines kept or else streamed from the journal (one result in memory at a time); then
+// summary.json and summary.md.
 Summary Evaluator::write_run_report(const std::string& run_id, const Run& run) const {
   const std::filesystem::path out_dir = run.out_dir;
   std::error_code ec;
@@ -214,11 +233,18 @@ Summary Evaluator::write_run_report(const std::string& run_id, const Run& run) c
   {
     std::ofstream out(partial, std::ios::binary | std::ios::trunc);
     if (!out) throw Error("could not write " + partial.string() + ": is the output directory writable?");
-    run.results->for_each([&](v1::EpisodeResult&& message) {
-      EpisodeResult result = evaluate(from_proto(message));
-      out << result_to_json(result).dump() << '\n';
-      summarized.push_back(summary_part(std::move(result)));
-    });
+    if (run.keeping && run.kept.size() == run.results->size()) {
+      for (const auto& [sequence, kept] : run.kept) {
+        out << kept.line << '\n';
+        summarized.push_back(kept.summary);
+      }
+    } else {
+      run.results->for_each([&](v1::EpisodeResult&& message) {
+        EpisodeResult result = evaluate(from_proto(message));
+        out << result_to_json(result).dump() << '\n';
+        summarized.push_back(summary_part(std::move(result)));
+      });
+    }
     out.flush();
     if (!out) throw Error("could not write " + partial.string() + ": disk full?");
   }

@@ -2,9 +2,11 @@
 // The evaluator service: collects a run's episode results (in any order, each at most once
 // by its sequence number), computes their metrics on the full navigation graph and, when the
 // run closes, writes the same episodes.jsonl, summary.json and summary.md as `travel run`.
-// Each result goes to the run's journal on disk (result_spool.hpp) before it is acknowledged,
-// not into memory: a killed evaluator loses nothing, and a run of any size costs it only an
-// index of its sequence numbers until the close.
+// Each result goes to the run's journal on disk (result_spool.hpp) before it is acknowledged:
+// a killed evaluator loses nothing. Its report line is also made on arrival and kept in memory
+// while the run's lines fit `kept_budget_bytes`, so the close only writes them out; a run that
+// outgrows the budget, or was resumed from its journal, is written from the journal at the
+// close instead, so a run of any size costs the evaluator only an index of its sequence numbers.
 #include <deque>
 #include <map>
 #include <memory>
@@ -29,8 +31,10 @@ class Evaluator {
  public:
   // `report_fields` go into every run's summary.json, as `travel run` writes them in-process
   // (map, seed, top_k, hypotheses, ranking); the run's split comes from its RunOptions.
-  Evaluator(const World& world, MethodOptions method, nlohmann::json report_fields = nlohmann::json::object())
-      : world_(world), method_(method), report_fields_(std::move(report_fields)) {}
+  static constexpr size_t kDefaultKeptBudgetBytes = size_t{64} << 20;
+  Evaluator(const World& world, MethodOptions method, nlohmann::json report_fields = nlohmann::json::object(),
+            size_t kept_budget_bytes = kDefaultKeptBudgetBytes)
+      : world_(world), method_(method), report_fields_(std::move(report_fields)), kept_budget_(kept_budget_bytes) {}
 
   // The fields above for a service config.
   static nlohmann::json report_fields(const Config& config);
@@ -42,11 +46,21 @@ class Evaluator {
   std::vector<net::HandlerOutcome> handle_batch(const std::vector<std::string_view>& bodies);
 
  private:
+  // A result as the report has it: its episodes.jsonl line and what the summary reads.
+  struct KeptResult {
+    std::string line;
+    EpisodeResult summary;
+  };
   struct Run {
     std::string out_dir;
     std::string split;
     std::unique_ptr<ResultSpool> results;
+    // Every result's, by sequence, while `keeping`; cleared for good once over the budget.
+    std::map<uint64_t, KeptResult> kept;
+    size_t kept_bytes = 0;
+    bool keeping = true;
   };
+  void keep(Run& run, uint64_t sequence, EpisodeResult&& result) const;
 
   // A result's record is written but not synced when `unsynced` is given: the run id goes there.
   std::string handle_locked(std::string_view body, std::string* unsynced);
@@ -54,12 +68,14 @@ class Evaluator {
   EpisodeResult evaluate(EpisodeResult result) const;
   // Why a result's choices cannot be evaluated (a count or index out of range), or empty.
   std::string inconsistency(const EpisodeResult& result) const;
-  // Writes the run's episodes.jsonl, summary.json and summary.md from its journal.
+  // Writes the run's episodes.jsonl, summary.json and summary.md from what it kept, or from
+  // its journal.
   Summary write_run_report(const std::string& run_id, const Run& run) const;
 
   const World& world_;
   MethodOptions method_;
   nlohmann::json report_fields_;
+  size_t kept_budget_;
   std::mutex mutex_;
   std::map<std::string, Run> runs_;
   void forget_closed(const std::string& run_id);

@@ -1,0 +1,91 @@
+// The evaluator's report is the same whether it is written from the lines kept in memory as
+// results arrive or read back from the run's journal at the close (a budget too small to keep
+// them, or one that runs out midway): real results of the demo world, out of order, one
+// sequence sent twice (its last record wins).
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "common/config/config.hpp"
+#include "common/data/episode.hpp"
+#include "common/pipeline/in_process_pipeline.hpp"
+#include "common/services/codec.hpp"
+#include "common/services/evaluator.hpp"
+#include "common/stages/backend_factory.hpp"
+#include "tests/support/temp_dir.hpp"
+#include "travel/v1/run.pb.h"
+
+namespace travel {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string text_of(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+v1::EvaluatorReply send(services::Evaluator& evaluator, const v1::EvaluatorMessage& message) {
+  v1::EvaluatorReply reply;
+  EXPECT_TRUE(reply.ParseFromString(evaluator.handle(message.SerializeAsString())));
+  EXPECT_EQ(reply.status().code(), v1::STATUS_CODE_OK) << reply.status().message();
+  return reply;
+}
+
+TEST(EvaluatorReport, KeptLinesAndTheJournalWriteTheSameReport) {
+  const fs::path demo = fs::path(TRAVEL_SOURCE_DIR) / "data" / "demo";
+  if (!fs::exists(demo)) GTEST_SKIP() << "no demo world at " << demo << " (python3 tools/demo_world/make_demo_world.py data/demo)";
+  Config config = load_config(fs::path(TRAVEL_SOURCE_DIR) / "configs" / "local.yaml");
+  config.data_root = demo;
+  const World world(DataRoot(demo), MapKind::kConnectivity);
+  const BackendSet backends = make_backends(config, {.landmarks = true, .retrieval = true, .grounding = true, .rating = false});
+  MethodOptions method = config.method;
+  prepare_method(method, world.data_root());
+  const InProcessPipeline pipeline(world, backends.view(), method);
+  const auto episodes = load_r2r_episodes(DataRoot(demo).split("val_seen"));
+  ASSERT_GE(episodes.size(), 4u);
+  std::vector<v1::EpisodeResult> results;
+  for (size_t s = 0; s < episodes.size(); ++s) results.push_back(services::to_proto(pipeline.run(episodes[s]), s));
+  v1::EpisodeResult superseded = results[1];
+  superseded.set_error("a first attempt that failed");
+
+  testing::TempDir dir;
+  std::vector<std::pair<std::string, std::string>> reports;  // episodes.jsonl, summary.json
+  const size_t whole = size_t{64} << 20;
+  for (const size_t budget : {whole, size_t{0}, size_t{6000}}) {
+    services::Evaluator evaluator(world, method, nlohmann::json::object(), budget);
+    const fs::path out = dir.path() / ("budget-" + std::to_string(budget));
+    v1::EvaluatorMessage open;
+    open.mutable_open_run()->set_run_id("r");
+    open.mutable_open_run()->set_out_dir(out.string());
+    send(evaluator, open);
+    std::vector<v1::EpisodeResult> order{superseded};
+    for (auto it = results.rbegin(); it != results.rend(); ++it) order.push_back(*it);
+    for (const auto& result : order) {
+      v1::EvaluatorMessage m;
+      m.set_run_id("r");
+      *m.mutable_result() = result;
+      send(evaluator, m);
+    }
+    v1::EvaluatorMessage close;
+    close.mutable_close_run()->set_run_id("r");
+    close.mutable_close_run()->set_episodes(results.size());
+    send(evaluator, close);
+    reports.emplace_back(text_of(out / "episodes.jsonl"), text_of(out / "summary.json"));
+  }
+  ASSERT_FALSE(reports[0].first.empty());
+  EXPECT_EQ(reports[0].first.find("a first attempt that failed"), std::string::npos);
+  for (size_t r = 1; r < reports.size(); ++r) {
+    EXPECT_EQ(reports[r].first, reports[0].first) << "budget case " << r;
+    EXPECT_EQ(reports[r].second, reports[0].second) << "budget case " << r;
+  }
+}
+
+}  // namespace
+}  // namespace travel
