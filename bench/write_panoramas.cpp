@@ -5,8 +5,11 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-enum-enum-conversion"  // OpenCV 4.6's headers
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
+#pragma GCC diagnostic pop
 
 #include <nlohmann/json.hpp>
 

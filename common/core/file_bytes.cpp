@@ -29,26 +29,34 @@ class Descriptor {
 
 }  // namespace
 
-// One read of the size fstat gives (a file that grows meanwhile is read to its end).
 std::string read_file_bytes(const std::filesystem::path& path) {
+  std::string bytes;
+  read_file_bytes(path, bytes);
+  return bytes;
+}
+
+// One read of the size fstat gives (a file that grows meanwhile is read to its end).
+void read_file_bytes(const std::filesystem::path& path, std::string& bytes) {
   const Descriptor fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
   if (fd.get() < 0)
     throw Error("could not open " + path.string() + ": " + std::strerror(errno) + " (is the path valid?)");
   struct stat info {};
   if (::fstat(fd.get(), &info) != 0) throw Error("could not read " + path.string() + ": " + std::strerror(errno));
   if (!S_ISREG(info.st_mode)) throw Error("could not read " + path.string() + ": not a regular file");
-  std::string bytes(static_cast<size_t>(info.st_size), '\0');
+  bytes.resize(static_cast<size_t>(info.st_size));
   size_t filled = 0;
+  char more[4096];  // past the size fstat gave, for a file that grows while it is read
   for (;;) {
-    if (filled == bytes.size()) bytes.resize(bytes.size() + 4096 + bytes.size() / 2);
-    const ssize_t got = ::read(fd.get(), bytes.data() + filled, bytes.size() - filled);
+    const bool in_place = filled < bytes.size();
+    const ssize_t got = in_place ? ::read(fd.get(), bytes.data() + filled, bytes.size() - filled)
+                                 : ::read(fd.get(), more, sizeof more);
     if (got < 0 && errno == EINTR) continue;
     if (got < 0) throw Error("could not read " + path.string() + ": " + std::strerror(errno));
     if (got == 0) break;
+    if (!in_place) bytes.append(more, static_cast<size_t>(got));
     filled += static_cast<size_t>(got);
   }
   bytes.resize(filled);
-  return bytes;
 }
 
 }  // namespace travel

@@ -29,7 +29,9 @@ NavGraph::NavGraph(std::string scan, std::vector<ViewpointId> ids, std::vector<E
 }
 
 NavGraph NavGraph::from_connectivity(const std::filesystem::path& file, const std::string& scan) {
-  return parse_connectivity(read_file_bytes(file), file.string(), scan);
+  thread_local std::string bytes;  // a world loads many scans: one buffer, no fresh pages each
+  read_file_bytes(file, bytes);
+  return parse_connectivity(bytes, file.string(), scan);
 }
 
 NavGraph NavGraph::parse_connectivity(std::string_view json_text, const std::string& source, const std::string& scan) {

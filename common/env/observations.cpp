@@ -16,6 +16,17 @@ std::optional<std::string> read_if_present(const std::filesystem::path& file) {
   return read_file_bytes(file);
 }
 
+bool read_into_if_present(const std::filesystem::path& file, std::string& bytes) {
+  if (!std::filesystem::exists(file)) return false;
+  read_file_bytes(file, bytes);
+  return true;
+}
+
+std::string digest_of_bytes(const std::string* captions, const std::string* objects) {
+  return content_hash({"observation files 1", captions ? "captions" : "-", captions ? *captions : "",
+                       objects ? "objects" : "-", objects ? *objects : ""});
+}
+
 
 // "down: a hallway" -> ("down", "a hallway")
 bool split_field(const std::string& line, std::string& key, std::string& value) {
@@ -96,8 +107,15 @@ ObservationFiles ObservationFiles::read(const std::filesystem::path& captions_fi
 }
 
 std::string ObservationFiles::digest() const {
-  return content_hash({"observation files 1", captions ? "captions" : "-", captions ? *captions : "",
-                       objects ? "objects" : "-", objects ? *objects : ""});
+  return digest_of_bytes(captions ? &*captions : nullptr, objects ? &*objects : nullptr);
+}
+
+std::string ObservationFiles::digest_of(const std::filesystem::path& captions_file,
+                                        const std::filesystem::path& objects_file) {
+  thread_local std::string captions, objects;
+  const bool has_captions = read_into_if_present(captions_file, captions);
+  const bool has_objects = read_into_if_present(objects_file, objects);
+  return digest_of_bytes(has_captions ? &captions : nullptr, has_objects ? &objects : nullptr);
 }
 
 ObservationStore ObservationFiles::parse() const {

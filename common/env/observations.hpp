@@ -49,6 +49,8 @@ struct ObservationFiles {
   static ObservationFiles read(const std::filesystem::path& captions_file, const std::filesystem::path& objects_file);
   // A content hash of both files' bytes (and which are absent).
   std::string digest() const;
+  // read(captions_file, objects_file).digest(), through buffers the thread keeps for the next scan.
+  static std::string digest_of(const std::filesystem::path& captions_file, const std::filesystem::path& objects_file);
   ObservationStore parse() const;
 };
 

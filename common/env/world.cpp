@@ -64,7 +64,7 @@ std::shared_ptr<const Scene> World::load(const std::string& scan) const {
   // Read now to tell what they hold, parsed only when first used; a file that changed in
   // between is refused rather than mixed up with what the digest named.
   const auto captions = root_.captions(scan), objects = root_.objects(scan);
-  std::string digest = ObservationFiles::read(captions, objects).digest();
+  std::string digest = ObservationFiles::digest_of(captions, objects);
   auto load = [captions, objects, digest, scan] {
     const ObservationFiles files = ObservationFiles::read(captions, objects);
     if (files.digest() != digest)

@@ -9,8 +9,11 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <opencv2/imgcodecs.hpp>
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-enum-enum-conversion"  // OpenCV 4.6's headers
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#pragma GCC diagnostic pop
 
 #include <nlohmann/json.hpp>
 

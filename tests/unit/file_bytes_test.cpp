@@ -20,6 +20,20 @@ TEST(FileBytes, ReadsEveryByte) {
   EXPECT_EQ(read_file_bytes(dir.path() / "empty"), "");
 }
 
+TEST(FileBytes, AReusedBufferHoldsExactlyEachFile) {
+  testing::TempDir dir;
+  std::ofstream(dir.path() / "long", std::ios::binary) << std::string(100000, 'a');
+  std::ofstream(dir.path() / "short", std::ios::binary) << "bc";
+  std::ofstream(dir.path() / "empty", std::ios::binary).flush();
+  std::string buffer = "left over";
+  for (const char* name : {"long", "short", "empty", "long", "short"}) {
+    read_file_bytes(dir.path() / name, buffer);
+    EXPECT_EQ(buffer, read_file_bytes(dir.path() / name)) << name;
+  }
+  EXPECT_EQ(buffer, "bc");
+  EXPECT_THROW(read_file_bytes(dir.path() / "absent", buffer), Error);
+}
+
 TEST(FileBytes, MissingFileIsNamed) {
   testing::TempDir dir;
   try {
