@@ -78,6 +78,9 @@ WordVectors WordVectors::open(const std::filesystem::path& path) {
   if (mapping == MAP_FAILED) fail(path, std::string("cannot mmap (") + std::strerror(errno) + ")");
 
   WordVectors vectors;
+  vectors.identity_ = std::filesystem::absolute(path).string() + " " + std::to_string(st.st_size) + " " +
+                      std::to_string(st.st_mtim.tv_sec) + "." + std::to_string(st.st_mtim.tv_nsec) + " " +
+                      std::to_string(st.st_dev) + ":" + std::to_string(st.st_ino);
   vectors.mapping_ = mapping;
   vectors.mapping_bytes_ = bytes;
 
@@ -134,6 +137,7 @@ WordVectors& WordVectors::operator=(WordVectors&& other) noexcept {
     rows_ = std::exchange(other.rows_, nullptr);
     offsets_ = std::exchange(other.offsets_, nullptr);
     words_ = std::exchange(other.words_, nullptr);
+    identity_ = std::move(other.identity_);
     slots_ = std::move(other.slots_);
     slot_mask_ = std::exchange(other.slot_mask_, 0);
     other.slots_.clear();

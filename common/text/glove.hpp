@@ -46,6 +46,9 @@ class WordVectors {
   int dim() const { return dim_; }
   size_t size() const { return count_; }
   std::string_view word(size_t row) const;
+  // Which file this is, for keys of what is derived from it (PhraseMatcher's term blocks): its
+  // path, size, modification time and inode, as opened.
+  const std::string& identity() const { return identity_; }
   const float* row(size_t r) const { return rows_ + r * static_cast<size_t>(dim_); }
   // Cosine of two vectors of length dim(); rows are unit length, so for them it is the dot product.
   double cosine(const float* a, const float* b) const;
@@ -61,6 +64,7 @@ class WordVectors {
   const float* rows_ = nullptr;
   const uint32_t* offsets_ = nullptr;
   const char* words_ = nullptr;
+  std::string identity_;
   std::vector<uint32_t> slots_;  // power-of-two table, linear probing: row + 1, 0 = empty
   size_t slot_mask_ = 0;
 };

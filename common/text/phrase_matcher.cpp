@@ -8,6 +8,7 @@
 
 #include "common/core/error.hpp"
 #include "common/text/lemmatizer.hpp"
+#include "common/text/term_blocks.hpp"
 #include "common/text/term_index.hpp"
 #include "common/text/tokenizer.hpp"
 
@@ -110,7 +111,7 @@ struct PhraseMatcher::SceneTerms {
   std::vector<Term> terms;
   // The terms' unit vectors, kLanes terms to a block, each block dimension-major:
   // blocks[(b * dim + d) * kLanes + k] is dimension d of term b * kLanes + k (0 without a vector).
-  std::unique_ptr<float[]> blocks;  // every float written by build_terms (no zeroing pass first)
+  TermBlocks blocks{TermBlocks::Shape{}};  // and each term's has_vector, built or mapped (term_blocks.hpp)
   std::unordered_map<ViewpointId, std::vector<std::vector<int>>> sources;
   NodeTerms whole;  // node_terms of every node, in `ids` order (what retrieval asks for)
 };
@@ -217,17 +218,33 @@ std::shared_ptr<const PhraseMatcher::SceneTerms> PhraseMatcher::build_terms(cons
   terms->ids = scene.full_graph().ids();
   for (auto& [viewpoint, sources] : index->sources) terms->sources[viewpoint] = std::move(sources);
   const size_t dim = static_cast<size_t>(vectors_->dim());
-  terms->terms.reserve(index->terms.size());
-  const size_t padded = (index->terms.size() + kLanes - 1) / kLanes * kLanes;
-  terms->blocks.reset(new float[padded * dim]);
-  for (size_t t = 0; t < padded; ++t) {
-    PhraseVector v;
-    if (t < index->terms.size()) {
-      v = embed_lemmas(index->terms[t]);
-      terms->terms.push_back({std::move(v.lemmas), !v.vector.empty()});
+  const size_t count = index->terms.size(), padded = (count + kLanes - 1) / kLanes * kLanes;
+  const TermBlocks::Shape shape{count, padded * dim, static_cast<uint32_t>(kLanes), static_cast<uint32_t>(dim)};
+  std::filesystem::path blocks_file;
+  std::optional<TermBlocks> mapped;
+  if (!key.empty()) {
+    blocks_file = TermBlocks::file(options_.term_index_dir, scene.scan(),
+                                   TermBlocks::key(vectors_->identity(), shape, index->terms));
+    mapped = TermBlocks::map(blocks_file, shape);
+  }
+  terms->terms.reserve(count);
+  if (mapped) {
+    terms->blocks = std::move(*mapped);
+    for (size_t t = 0; t < count; ++t)
+      terms->terms.push_back({join(index->terms[t], 0, index->terms[t].size()), terms->blocks.has_vector()[t] != 0});
+  } else {
+    terms->blocks = TermBlocks(shape);
+    for (size_t t = 0; t < padded; ++t) {
+      PhraseVector v;
+      if (t < count) {
+        v = embed_lemmas(index->terms[t]);
+        terms->blocks.has_vector()[t] = v.vector.empty() ? 0 : 1;
+        terms->terms.push_back({std::move(v.lemmas), !v.vector.empty()});
+      }
+      float* block = terms->blocks.floats() + t / kLanes * kLanes * dim;
+      for (size_t d = 0; d < dim; ++d) block[d * kLanes + t % kLanes] = v.vector.empty() ? 0.0f : v.vector[d];
     }
-    float* block = terms->blocks.get() + t / kLanes * kLanes * dim;
-    for (size_t d = 0; d < dim; ++d) block[d * kLanes + t % kLanes] = v.vector.empty() ? 0.0f : v.vector[d];
+    if (!blocks_file.empty()) terms->blocks.write(blocks_file);
   }
   terms->whole = node_terms(*terms, terms->ids);
   return terms;
@@ -266,7 +283,7 @@ void PhraseMatcher::score_terms(const SceneTerms& terms, const PhraseVector& que
     const size_t block = static_cast<size_t>(t) / kLanes;
     if (slot[block] < 0) {
       slot[block] = static_cast<int>(dots.size());
-      dot_block(query.vector.data(), terms.blocks.get() + block * kLanes * dim, dim, dots.emplace_back().data());
+      dot_block(query.vector.data(), terms.blocks.floats() + block * kLanes * dim, dim, dots.emplace_back().data());
     }
     out[t] = std::clamp(dots[static_cast<size_t>(slot[block])][static_cast<size_t>(t) % kLanes], 0.0, 1.0);
   }
@@ -362,7 +379,7 @@ void PhraseMatcher::score_terms(const SceneTerms& terms, const std::vector<Phras
     std::array<const float*, kTermsAtOnce> columns;
     for (size_t k = 0; k < kTermsAtOnce; ++k) {
       const auto t = static_cast<size_t>(dot_ids[i + std::min(k, group - 1)]);  // a short group repeats its last
-      columns[k] = terms.blocks.get() + t / kLanes * kLanes * dim + t % kLanes;
+      columns[k] = terms.blocks.floats() + t / kLanes * kLanes * dim + t % kLanes;
     }
     for (size_t c = 0; c < chunks; ++c) {
       std::array<double, kTermsAtOnce * kQueryLanes> dots;

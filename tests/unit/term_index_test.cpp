@@ -1,6 +1,7 @@
-// The on-disk term index (common/text/term_index.hpp): what is written reads back the same,
-// a stale or damaged file is never used, and matching with the cache gives the same bits as
-// without it.
+// The on-disk term index (common/text/term_index.hpp) and the term blocks beside it
+// (common/text/term_blocks.hpp): what is written reads back the same, a stale or damaged file
+// is never used, and matching with the cache gives the same bits as without it.
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -42,10 +43,12 @@ class TermIndexCache : public ::testing::Test {
     return PhraseMatcher(options);
   }
 
-  static std::vector<fs::path> files_in(const fs::path& dir) {
+  // The files of one kind (".terms" or ".blocks") in `dir`.
+  static std::vector<fs::path> files_in(const fs::path& dir, const std::string& extension = ".terms") {
     std::vector<fs::path> out;
     if (fs::exists(dir))
-      for (const auto& entry : fs::directory_iterator(dir)) out.push_back(entry.path());
+      for (const auto& entry : fs::directory_iterator(dir))
+        if (entry.path().extension() == extension) out.push_back(entry.path());
     return out;
   }
 
@@ -193,7 +196,56 @@ TEST_F(TermIndexCache, AMalformedObservationFileIsNamedWhenTheObservationsAreFir
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find(root.objects("demo_house").string()), std::string::npos) << e.what();
   }
-  EXPECT_TRUE(files_in(dir_.path()).empty());
+  EXPECT_TRUE(fs::is_empty(dir_.path()));
+}
+
+// The blocks file is what a later matcher scores with (changing its floats changes its
+// answers), a file of the wrong size is replaced, and other word vectors have other blocks.
+TEST_F(TermIndexCache, TermBlocksAreMappedFromTheCacheAndADamagedFileIsReplaced) {
+  const auto s = scene();
+  const std::vector<ViewpointId> all = {"a", "b", "c", "d"};
+  const auto uncached = matcher({});
+  const std::vector<std::string> landmarks{"bedroom", "long hallway", "kitchen cabinet", "stove", "piano"};
+  for (const auto& landmark : landmarks) expect_same(matcher(dir_.path()).match(*s, landmark, all), uncached.match(*s, landmark, all));
+  const auto blocks = files_in(dir_.path(), ".blocks");
+  ASSERT_EQ(blocks.size(), 1u);
+  for (const auto& landmark : landmarks) expect_same(matcher(dir_.path()).match(*s, landmark, all), uncached.match(*s, landmark, all));
+
+  std::string bytes;
+  {
+    std::ifstream in(blocks.front(), std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  ASSERT_GT(bytes.size(), 64u);
+  std::string scaled = bytes;  // every vector float halved: the same file shape, other answers
+  uint64_t terms = 0;
+  std::memcpy(&terms, bytes.data() + 8, sizeof terms);  // the header's term count
+  for (size_t at = (32 + terms + 63) / 64 * 64; at + 4 <= bytes.size(); at += 4) {
+    float f;
+    std::memcpy(&f, scaled.data() + at, 4);
+    f *= 0.5f;
+    std::memcpy(scaled.data() + at, &f, 4);
+  }
+  std::ofstream(blocks.front(), std::ios::binary | std::ios::trunc) << scaled;
+  bool differs = false;
+  for (const auto& landmark : landmarks) {
+    const auto got = matcher(dir_.path()).match(*s, landmark, all), want = uncached.match(*s, landmark, all);
+    for (size_t n = 0; n < all.size(); ++n) differs = differs || got[n].similarity != want[n].similarity;
+  }
+  EXPECT_TRUE(differs) << "the matcher did not score with the cached blocks";
+
+  std::ofstream(blocks.front(), std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() - 4);
+  for (const auto& landmark : landmarks) expect_same(matcher(dir_.path()).match(*s, landmark, all), uncached.match(*s, landmark, all));
+  EXPECT_EQ(fs::file_size(blocks.front()), bytes.size());  // rewritten whole
+
+  const fs::path other_vectors = dir_.path() / "other-vectors.bin";
+  fs::copy_file(vectors_path_, other_vectors);
+  EmbeddedTextOptions options;
+  options.word_vectors = other_vectors;
+  options.term_index_dir = dir_.path();
+  expect_same(PhraseMatcher(options).match(*s, "stove", all), uncached.match(*s, "stove", all));
+  EXPECT_EQ(files_in(dir_.path(), ".blocks").size(), 2u);
+  EXPECT_EQ(files_in(dir_.path()).size(), 1u);  // the same term index
 }
 
 TEST_F(TermIndexCache, RealScanMatchesTheSameWithAndWithoutTheCache) {
