@@ -6,11 +6,9 @@
 #include <unistd.h>
 
 #include <cstring>
-#include <fstream>
 #include <new>
 
-#include <spdlog/spdlog.h>
-
+#include "common/core/cache_file.hpp"
 #include "common/core/stable_hash.hpp"
 
 namespace travel {
@@ -67,24 +65,7 @@ std::optional<TermBlocks> TermBlocks::map(const std::filesystem::path& file, con
 }
 
 void TermBlocks::write(const std::filesystem::path& file) const {
-  std::error_code ec;
-  std::filesystem::create_directories(file.parent_path(), ec);
-  const auto temporary = file.string() + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out.write(base_, static_cast<std::streamsize>(bytes(shape_)));
-    out.flush();
-    if (!out) {
-      spdlog::warn("could not write the term blocks cache {}: skipped", temporary);
-      std::filesystem::remove(temporary, ec);
-      return;
-    }
-  }
-  std::filesystem::rename(temporary, file, ec);
-  if (ec) {
-    spdlog::warn("could not store the term blocks cache {}: {}", file.string(), ec.message());
-    std::filesystem::remove(temporary, ec);
-  }
+  store_cache_file(file, std::string_view(base_, bytes(shape_)), "term blocks");
 }
 
 std::string TermBlocks::key(const std::string& vectors_identity, const Shape& shape,

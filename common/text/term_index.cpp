@@ -1,14 +1,13 @@
 #include "common/text/term_index.hpp"
 
-#include <unistd.h>
 
 #include <charconv>
 #include <fstream>
 #include <sstream>
 #include <string_view>
 
-#include <spdlog/spdlog.h>
 
+#include "common/core/cache_file.hpp"
 #include "common/core/stable_hash.hpp"
 
 namespace travel {
@@ -103,39 +102,23 @@ std::optional<TermIndex> read_term_index(const std::filesystem::path& dir, const
 
 void write_term_index(const std::filesystem::path& dir, const std::string& scan, const std::string& key,
                       const TermIndex& index) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  const auto file = file_of(dir, scan, key);
-  const auto temporary = file.string() + ".tmp" + std::to_string(::getpid());
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out << kMagic << ' ' << kFormat << ' ' << key << '\n' << "terms " << index.terms.size() << '\n';
-    for (const auto& term : index.terms) {
-      for (size_t i = 0; i < term.size(); ++i) out << (i ? " " : "") << term[i];
-      out << '\n';
-    }
-    out << "sources " << index.sources.size() << '\n';
-    for (const auto& [viewpoint, sources] : index.sources) {
-      out << viewpoint << '\t' << sources.size() << '\t';
-      for (size_t s = 0; s < sources.size(); ++s) {
-        if (s) out << ';';
-        for (size_t i = 0; i < sources[s].size(); ++i) out << (i ? "," : "") << sources[s][i];
-      }
-      out << '\n';
-    }
-    out << "end\n";
-    out.flush();
-    if (!out) {
-      spdlog::warn("could not write the term index cache {}: skipped", temporary);
-      std::filesystem::remove(temporary, ec);
-      return;
-    }
+  std::ostringstream out;
+  out << kMagic << ' ' << kFormat << ' ' << key << '\n' << "terms " << index.terms.size() << '\n';
+  for (const auto& term : index.terms) {
+    for (size_t i = 0; i < term.size(); ++i) out << (i ? " " : "") << term[i];
+    out << '\n';
   }
-  std::filesystem::rename(temporary, file, ec);
-  if (ec) {
-    spdlog::warn("could not store the term index cache {}: {}", file.string(), ec.message());
-    std::filesystem::remove(temporary, ec);
+  out << "sources " << index.sources.size() << '\n';
+  for (const auto& [viewpoint, sources] : index.sources) {
+    out << viewpoint << '\t' << sources.size() << '\t';
+    for (size_t s = 0; s < sources.size(); ++s) {
+      if (s) out << ';';
+      for (size_t i = 0; i < sources[s].size(); ++i) out << (i ? "," : "") << sources[s][i];
+    }
+    out << '\n';
   }
+  out << "end\n";
+  store_cache_file(file_of(dir, scan, key), out.str(), "term index");
 }
 
 }  // namespace travel

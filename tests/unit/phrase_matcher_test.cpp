@@ -32,13 +32,18 @@ void expect_same_as_one_by_one(const PhraseMatcher& matcher, const Scene& scene,
   }
 }
 
-TEST(PhraseMatcher, LandmarksTogetherMatchAsEachAloneOnATinyScene) {
-  testing::TempDir dir;
+// A matcher on the tiny word vectors, written into `dir`.
+PhraseMatcher tiny_matcher(const testing::TempDir& dir) {
   const fs::path vectors = dir.file("vectors.bin");
   testing::write_tiny_word_vectors(vectors);
   EmbeddedTextOptions options;
   options.word_vectors = vectors;
-  const PhraseMatcher matcher(options);
+  return PhraseMatcher(options);
+}
+
+TEST(PhraseMatcher, LandmarksTogetherMatchAsEachAloneOnATinyScene) {
+  testing::TempDir dir;
+  const PhraseMatcher matcher = tiny_matcher(dir);
   const auto scene = testing::tiny_text_scene("a kitchen with a stove", /*stop_word_caption=*/true);
   // Exact lemmas, near words, a word without a vector, stop words only, nothing at all: more
   // landmarks than one chunk of four, asked about nodes with and without observations, twice.
@@ -92,11 +97,7 @@ void expect_whole_graph_same_as_node_by_node(const PhraseMatcher& matcher, const
 
 TEST(PhraseMatcher, WholeGraphMatchesAsEachNodeAloneOnATinyScene) {
   testing::TempDir dir;
-  const fs::path vectors = dir.file("vectors.bin");
-  testing::write_tiny_word_vectors(vectors);
-  EmbeddedTextOptions options;
-  options.word_vectors = vectors;
-  const PhraseMatcher matcher(options);
+  const PhraseMatcher matcher = tiny_matcher(dir);
   const auto scene = testing::tiny_text_scene("a kitchen with a stove", /*stop_word_caption=*/true);
   expect_whole_graph_same_as_node_by_node(matcher, *scene, {"kitchen", "sofa", "the", "", "long hall"});
 }

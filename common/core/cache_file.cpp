@@ -1,0 +1,32 @@
+#include "common/core/cache_file.hpp"
+
+#include <unistd.h>
+
+#include <fstream>
+
+#include <spdlog/spdlog.h>
+
+namespace travel {
+
+void store_cache_file(const std::filesystem::path& file, std::string_view bytes, const std::string& what) {
+  std::error_code ec;
+  std::filesystem::create_directories(file.parent_path(), ec);
+  const auto temporary = file.string() + ".tmp" + std::to_string(::getpid());
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.flush();
+    if (!out) {
+      spdlog::warn("could not write the {} cache {}: skipped", what, temporary);
+      std::filesystem::remove(temporary, ec);
+      return;
+    }
+  }
+  std::filesystem::rename(temporary, file, ec);
+  if (ec) {
+    spdlog::warn("could not store the {} cache {}: {}", what, file.string(), ec.message());
+    std::filesystem::remove(temporary, ec);
+  }
+}
+
+}  // namespace travel
