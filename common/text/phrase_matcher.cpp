@@ -94,7 +94,6 @@ std::optional<double> similarity_without_dot(const std::string& a_lemmas, bool a
 
 }  // namespace
 
-// Every distinct term of a scene once, and per viewpoint its sources as lists of term ids.
 // The terms the asked nodes' sources use, each once, and per asked node its sources (null
 // where the node has none).
 struct PhraseMatcher::NodeTerms {
@@ -102,6 +101,7 @@ struct PhraseMatcher::NodeTerms {
   std::vector<int> needed;
 };
 
+// Every distinct term of a scene once, and per viewpoint its sources as lists of term ids.
 struct PhraseMatcher::SceneTerms {
   struct Term {
     std::string lemmas;

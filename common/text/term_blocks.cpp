@@ -33,8 +33,8 @@ Header header_of(const TermBlocks::Shape& shape) {
 
 }  // namespace
 
-TermBlocks::TermBlocks(const Shape& shape, std::shared_ptr<char> memory, bool mapped)
-    : shape_(shape), memory_(std::move(memory)), base_(memory_.get()), mapped_(mapped) {}
+TermBlocks::TermBlocks(const Shape& shape, std::shared_ptr<char> memory)
+    : shape_(shape), memory_(std::move(memory)), base_(memory_.get()) {}
 
 TermBlocks::TermBlocks(const Shape& shape) : shape_(shape) {
   constexpr std::align_val_t kLine{64};  // the floats on a cache line here too, as when mapped
@@ -61,7 +61,7 @@ std::optional<TermBlocks> TermBlocks::map(const std::filesystem::path& file, con
   std::shared_ptr<char> memory(static_cast<char*>(mapping), [want](char* p) { ::munmap(p, want); });
   const Header h = header_of(shape);
   if (std::memcmp(memory.get(), &h, sizeof h) != 0) return std::nullopt;
-  return TermBlocks(shape, std::move(memory), true);
+  return TermBlocks(shape, std::move(memory));
 }
 
 void TermBlocks::write(const std::filesystem::path& file) const {

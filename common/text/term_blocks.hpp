@@ -38,7 +38,6 @@ class TermBlocks {
   const float* floats() const { return reinterpret_cast<const float*>(base_ + floats_offset(shape_)); }
   char* has_vector() { return base_ + kHeaderBytes; }
   const char* has_vector() const { return base_ + kHeaderBytes; }
-  bool mapped() const { return mapped_; }
 
   static std::string key(const std::string& vectors_identity, const Shape& shape,
                          const std::vector<std::vector<std::string>>& term_lemmas);
@@ -46,14 +45,13 @@ class TermBlocks {
 
  private:
   static constexpr size_t kHeaderBytes = 32;
-  TermBlocks(const Shape& shape, std::shared_ptr<char> memory, bool mapped);
+  TermBlocks(const Shape& shape, std::shared_ptr<char> memory);
   static size_t floats_offset(const Shape& s) { return (kHeaderBytes + s.terms + 63) / 64 * 64; }
   static size_t bytes(const Shape& s) { return floats_offset(s) + s.floats * sizeof(float); }
 
   Shape shape_;
   std::shared_ptr<char> memory_;  // heap or mapping, released with the last copy
   char* base_ = nullptr;
-  bool mapped_ = false;
 };
 
 }  // namespace travel
