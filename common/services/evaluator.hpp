@@ -31,7 +31,7 @@ class Evaluator {
  public:
   // `report_fields` go into every run's summary.json, as `travel run` writes them in-process
   // (map, seed, top_k, hypotheses, ranking); the run's split comes from its RunOptions.
-  static constexpr size_t kDefaultKeptBudgetBytes = size_t{64} << 20;
+  static constexpr size_t kDefaultKeptBudgetBytes = size_t{16} << 20;  // ~4,500 episodes of val seen
   Evaluator(const World& world, MethodOptions method, nlohmann::json report_fields = nlohmann::json::object(),
             size_t kept_budget_bytes = kDefaultKeptBudgetBytes)
       : world_(world), method_(method), report_fields_(std::move(report_fields)), kept_budget_(kept_budget_bytes) {}

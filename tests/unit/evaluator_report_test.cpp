@@ -57,7 +57,7 @@ TEST(EvaluatorReport, KeptLinesAndTheJournalWriteTheSameReport) {
 
   testing::TempDir dir;
   std::vector<std::pair<std::string, std::string>> reports;  // episodes.jsonl, summary.json
-  const size_t whole = size_t{64} << 20;
+  const size_t whole = services::Evaluator::kDefaultKeptBudgetBytes;
   for (const size_t budget : {whole, size_t{0}, size_t{6000}}) {
     services::Evaluator evaluator(world, method, nlohmann::json::object(), budget);
     const fs::path out = dir.path() / ("budget-" + std::to_string(budget));
