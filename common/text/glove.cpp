@@ -1,10 +1,5 @@
 #include "common/text/glove.hpp"
 
-#include <fcntl.h>
-#include <sys/mman.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
@@ -13,6 +8,7 @@
 #include <utility>
 
 #include "common/core/error.hpp"
+#include "common/core/mapped_file.hpp"
 
 namespace travel::text {
 
@@ -61,31 +57,18 @@ std::filesystem::path default_word_vectors_path() {
 }
 
 WordVectors WordVectors::open(const std::filesystem::path& path) {
-  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) fail(path, std::string("cannot open (") + std::strerror(errno) + ")");
-  struct stat st {};
-  if (::fstat(fd, &st) != 0) {
-    ::close(fd);
-    fail(path, "cannot stat");
-  }
-  const auto bytes = static_cast<size_t>(st.st_size);
-  if (bytes < kHeaderBytes) {
-    ::close(fd);
-    fail(path, "too short for a TRVLGLV1 header (" + std::to_string(bytes) + " bytes)");
-  }
-  void* mapping = ::mmap(nullptr, bytes, PROT_READ, MAP_SHARED, fd, 0);
-  ::close(fd);
-  if (mapping == MAP_FAILED) fail(path, std::string("cannot mmap (") + std::strerror(errno) + ")");
+  std::string why;
+  std::optional<MappedFile> mapped = MappedFile::open(path, why);
+  if (!mapped) fail(path, why);
+  const size_t bytes = mapped->size();
+  if (bytes < kHeaderBytes) fail(path, "too short for a TRVLGLV1 header (" + std::to_string(bytes) + " bytes)");
 
   WordVectors vectors;
-  vectors.identity_ = std::filesystem::absolute(path).string() + " " + std::to_string(st.st_size) + " " +
-                      std::to_string(st.st_mtim.tv_sec) + "." + std::to_string(st.st_mtim.tv_nsec) + " " +
-                      std::to_string(st.st_dev) + ":" + std::to_string(st.st_ino);
-  vectors.mapping_ = mapping;
-  vectors.mapping_bytes_ = bytes;
+  vectors.file_ = std::move(*mapped);
+  const char* base = vectors.file_.data();
 
   Header header;
-  std::memcpy(&header, mapping, sizeof header);
+  std::memcpy(&header, base, sizeof header);
   if (std::memcmp(header.magic, kWordVectorsMagic, sizeof header.magic) != 0)
     fail(path, "not a TRVLGLV1 file (bad magic)");
   if (header.dim == 0 || header.dim > 4096) fail(path, "implausible dimension " + std::to_string(header.dim));
@@ -96,7 +79,6 @@ WordVectors WordVectors::open(const std::filesystem::path& path) {
     fail(path, "size " + std::to_string(bytes) + " bytes does not match its header (expected " +
                    std::to_string(expected) + "): truncated or corrupt");
 
-  const char* base = static_cast<const char*>(mapping);
   vectors.count_ = header.count;
   vectors.dim_ = static_cast<int>(header.dim);
   vectors.rows_ = reinterpret_cast<const float*>(base + kHeaderBytes);
@@ -123,33 +105,6 @@ WordVectors WordVectors::open(const std::filesystem::path& path) {
     }
   }
   return vectors;
-}
-
-WordVectors::WordVectors(WordVectors&& other) noexcept { *this = std::move(other); }
-
-WordVectors& WordVectors::operator=(WordVectors&& other) noexcept {
-  if (this != &other) {
-    unmap();
-    mapping_ = std::exchange(other.mapping_, nullptr);
-    mapping_bytes_ = std::exchange(other.mapping_bytes_, 0);
-    count_ = std::exchange(other.count_, 0);
-    dim_ = std::exchange(other.dim_, 0);
-    rows_ = std::exchange(other.rows_, nullptr);
-    offsets_ = std::exchange(other.offsets_, nullptr);
-    words_ = std::exchange(other.words_, nullptr);
-    identity_ = std::move(other.identity_);
-    slots_ = std::move(other.slots_);
-    slot_mask_ = std::exchange(other.slot_mask_, 0);
-    other.slots_.clear();
-  }
-  return *this;
-}
-
-WordVectors::~WordVectors() { unmap(); }
-
-void WordVectors::unmap() {
-  if (mapping_) ::munmap(mapping_, mapping_bytes_);
-  mapping_ = nullptr;
 }
 
 const float* WordVectors::find(std::string_view w) const {

@@ -21,6 +21,8 @@
 #include <unordered_map>
 #include <vector>
 
+#include "common/core/mapped_file.hpp"
+
 namespace travel::text {
 
 inline constexpr char kWordVectorsMagic[8] = {'T', 'R', 'V', 'L', 'G', 'L', 'V', '1'};
@@ -35,11 +37,10 @@ class WordVectors {
   // file and saying how to create it.
   static WordVectors open(const std::filesystem::path& path);
 
-  WordVectors(WordVectors&& other) noexcept;
-  WordVectors& operator=(WordVectors&& other) noexcept;
+  WordVectors(WordVectors&& other) noexcept = default;
+  WordVectors& operator=(WordVectors&& other) noexcept = default;
   WordVectors(const WordVectors&) = delete;
   WordVectors& operator=(const WordVectors&) = delete;
-  ~WordVectors();
 
   // The unit-length row of `word` (exact, case-sensitive), nullptr if it is not in the vocabulary.
   const float* find(std::string_view word) const;
@@ -48,23 +49,20 @@ class WordVectors {
   std::string_view word(size_t row) const;
   // Which file this is, for keys of what is derived from it (PhraseMatcher's term blocks): its
   // path, size, modification time and inode, as opened.
-  const std::string& identity() const { return identity_; }
+  const std::string& identity() const { return file_.identity(); }
   const float* row(size_t r) const { return rows_ + r * static_cast<size_t>(dim_); }
   // Cosine of two vectors of length dim(); rows are unit length, so for them it is the dot product.
   double cosine(const float* a, const float* b) const;
 
  private:
   WordVectors() = default;
-  void unmap();
 
-  void* mapping_ = nullptr;
-  size_t mapping_bytes_ = 0;
+  MappedFile file_;  // rows_, offsets_ and words_ point into it
   size_t count_ = 0;
   int dim_ = 0;
   const float* rows_ = nullptr;
   const uint32_t* offsets_ = nullptr;
   const char* words_ = nullptr;
-  std::string identity_;
   std::vector<uint32_t> slots_;  // power-of-two table, linear probing: row + 1, 0 = empty
   size_t slot_mask_ = 0;
 };

@@ -238,10 +238,10 @@ std::shared_ptr<const PhraseMatcher::SceneTerms> PhraseMatcher::build_terms(cons
       PhraseVector v;
       if (t < count) {
         v = embed_lemmas(index->terms[t]);
-        terms->blocks.has_vector()[t] = v.vector.empty() ? 0 : 1;
+        terms->blocks.has_vector_to_fill()[t] = v.vector.empty() ? 0 : 1;
         terms->terms.push_back({std::move(v.lemmas), !v.vector.empty()});
       }
-      float* block = terms->blocks.floats() + t / kLanes * kLanes * dim;
+      float* block = terms->blocks.floats_to_fill() + t / kLanes * kLanes * dim;
       for (size_t d = 0; d < dim; ++d) block[d * kLanes + t % kLanes] = v.vector.empty() ? 0.0f : v.vector[d];
     }
     if (!blocks_file.empty()) terms->blocks.write(blocks_file);

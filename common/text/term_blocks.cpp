@@ -1,10 +1,5 @@
 #include "common/text/term_blocks.hpp"
 
-#include <fcntl.h>
-#include <sys/mman.h>
-#include <sys/stat.h>
-#include <unistd.h>
-
 #include <cstring>
 #include <new>
 
@@ -33,35 +28,25 @@ Header header_of(const TermBlocks::Shape& shape) {
 
 }  // namespace
 
-TermBlocks::TermBlocks(const Shape& shape, std::shared_ptr<char> memory)
-    : shape_(shape), memory_(std::move(memory)), base_(memory_.get()) {}
+TermBlocks::TermBlocks(const Shape& shape, MappedFile file)
+    : shape_(shape), file_(std::move(file)), base_(file_.data()) {}
 
 TermBlocks::TermBlocks(const Shape& shape) : shape_(shape) {
   constexpr std::align_val_t kLine{64};  // the floats on a cache line here too, as when mapped
-  memory_ = std::shared_ptr<char>(static_cast<char*>(::operator new[](bytes(shape), kLine)),
-                                  [](char* p) { ::operator delete[](p, kLine); });
-  base_ = memory_.get();
+  heap_ = std::shared_ptr<char>(static_cast<char*>(::operator new[](bytes(shape), kLine)),
+                                [](char* p) { ::operator delete[](p, kLine); });
+  base_ = heap_.get();
   const Header h = header_of(shape);
-  std::memcpy(base_, &h, sizeof h);
-  std::memset(base_ + kHeaderBytes + shape.terms, 0, floats_offset(shape) - kHeaderBytes - shape.terms);
+  std::memcpy(heap_.get(), &h, sizeof h);
+  std::memset(heap_.get() + kHeaderBytes + shape.terms, 0, floats_offset(shape) - kHeaderBytes - shape.terms);
 }
 
 std::optional<TermBlocks> TermBlocks::map(const std::filesystem::path& file, const Shape& shape) {
-  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
-  if (fd < 0) return std::nullopt;
-  struct stat st {};
-  const size_t want = bytes(shape);
-  if (::fstat(fd, &st) != 0 || static_cast<size_t>(st.st_size) != want) {
-    ::close(fd);
-    return std::nullopt;
-  }
-  void* mapping = ::mmap(nullptr, want, PROT_READ, MAP_PRIVATE, fd, 0);
-  ::close(fd);
-  if (mapping == MAP_FAILED) return std::nullopt;
-  std::shared_ptr<char> memory(static_cast<char*>(mapping), [want](char* p) { ::munmap(p, want); });
+  std::string why;  // a missing or unreadable file is simply built again
+  std::optional<MappedFile> mapped = MappedFile::open(file, why);
   const Header h = header_of(shape);
-  if (std::memcmp(memory.get(), &h, sizeof h) != 0) return std::nullopt;
-  return TermBlocks(shape, std::move(memory));
+  if (!mapped || mapped->size() != bytes(shape) || std::memcmp(mapped->data(), &h, sizeof h) != 0) return std::nullopt;
+  return TermBlocks(shape, std::move(*mapped));
 }
 
 void TermBlocks::write(const std::filesystem::path& file) const {

@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include "common/core/mapped_file.hpp"
+
 namespace travel {
 
 class TermBlocks {
@@ -27,17 +29,18 @@ class TermBlocks {
     uint64_t terms = 0, floats = 0;
     uint32_t lanes = 0, dim = 0;
   };
-  // In memory, for the caller to fill (floats() and has_vector() uninitialised).
+  // In memory, for the caller to fill (floats_to_fill() and has_vector_to_fill(), uninitialised).
   explicit TermBlocks(const Shape& shape);
   // The file mapped read-only, or nullopt when it is missing or does not have `shape`.
   static std::optional<TermBlocks> map(const std::filesystem::path& file, const Shape& shape);
   // Stores these blocks; failures (a read-only cache, a full disk) are logged and otherwise ignored.
   void write(const std::filesystem::path& file) const;
 
-  float* floats() { return reinterpret_cast<float*>(base_ + floats_offset(shape_)); }
   const float* floats() const { return reinterpret_cast<const float*>(base_ + floats_offset(shape_)); }
-  char* has_vector() { return base_ + kHeaderBytes; }
   const char* has_vector() const { return base_ + kHeaderBytes; }
+  // For the caller filling blocks made in memory (null for a mapped file, which is read-only).
+  float* floats_to_fill() { return heap_ ? reinterpret_cast<float*>(heap_.get() + floats_offset(shape_)) : nullptr; }
+  char* has_vector_to_fill() { return heap_ ? heap_.get() + kHeaderBytes : nullptr; }
 
   static std::string key(const std::string& vectors_identity, const Shape& shape,
                          const std::vector<std::vector<std::string>>& term_lemmas);
@@ -45,13 +48,14 @@ class TermBlocks {
 
  private:
   static constexpr size_t kHeaderBytes = 32;
-  TermBlocks(const Shape& shape, std::shared_ptr<char> memory);
+  TermBlocks(const Shape& shape, MappedFile file);
   static size_t floats_offset(const Shape& s) { return (kHeaderBytes + s.terms + 63) / 64 * 64; }
   static size_t bytes(const Shape& s) { return floats_offset(s) + s.floats * sizeof(float); }
 
   Shape shape_;
-  std::shared_ptr<char> memory_;  // heap or mapping, released with the last copy
-  char* base_ = nullptr;
+  std::shared_ptr<char> heap_;  // built here, or
+  MappedFile file_;             // mapped
+  const char* base_ = nullptr;  // whichever holds them
 };
 
 }  // namespace travel
