@@ -11,15 +11,16 @@ namespace travel {
 
 namespace {
 
-std::optional<std::string> read_if_present(const std::filesystem::path& file) {
-  if (!std::filesystem::exists(file)) return std::nullopt;
-  return read_file_bytes(file);
-}
-
 bool read_into_if_present(const std::filesystem::path& file, std::string& bytes) {
   if (!std::filesystem::exists(file)) return false;
   read_file_bytes(file, bytes);
   return true;
+}
+
+std::optional<std::string> read_if_present(const std::filesystem::path& file) {
+  std::string bytes;
+  if (!read_into_if_present(file, bytes)) return std::nullopt;
+  return bytes;
 }
 
 std::string digest_of_bytes(const std::string* captions, const std::string* objects) {

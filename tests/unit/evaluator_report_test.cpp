@@ -10,12 +10,11 @@
 
 #include <gtest/gtest.h>
 
-#include "common/config/config.hpp"
 #include "common/data/episode.hpp"
 #include "common/pipeline/in_process_pipeline.hpp"
 #include "common/services/codec.hpp"
 #include "common/services/evaluator.hpp"
-#include "common/stages/backend_factory.hpp"
+#include "tests/support/demo_stages.hpp"
 #include "tests/support/temp_dir.hpp"
 #include "travel/v1/run.pb.h"
 
@@ -39,14 +38,12 @@ v1::EvaluatorReply send(services::Evaluator& evaluator, const v1::EvaluatorMessa
 }
 
 TEST(EvaluatorReport, KeptLinesAndTheJournalWriteTheSameReport) {
-  const fs::path demo = fs::path(TRAVEL_SOURCE_DIR) / "data" / "demo";
+  const fs::path demo = testing::demo_root();
   if (!fs::exists(demo)) GTEST_SKIP() << "no demo world at " << demo << " (python3 tools/demo_world/make_demo_world.py data/demo)";
-  Config config = load_config(fs::path(TRAVEL_SOURCE_DIR) / "configs" / "local.yaml");
-  config.data_root = demo;
-  const World world(DataRoot(demo), MapKind::kConnectivity);
-  const BackendSet backends = make_backends(config, {.landmarks = true, .retrieval = true, .grounding = true, .rating = false});
-  MethodOptions method = config.method;
-  prepare_method(method, world.data_root());
+  const testing::DemoStages stages;
+  const World& world = stages.world;
+  const BackendSet& backends = stages.backends;
+  const MethodOptions& method = stages.method;
   const InProcessPipeline pipeline(world, backends.view(), method);
   const auto episodes = load_r2r_episodes(DataRoot(demo).split("val_seen"));
   ASSERT_GE(episodes.size(), 4u);

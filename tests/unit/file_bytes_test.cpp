@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "common/core/error.hpp"
+#include "tests/support/error_of.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace travel {
@@ -36,22 +37,14 @@ TEST(FileBytes, AReusedBufferHoldsExactlyEachFile) {
 
 TEST(FileBytes, MissingFileIsNamed) {
   testing::TempDir dir;
-  try {
-    read_file_bytes(dir.path() / "absent.json");
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("absent.json"), std::string::npos) << e.what();
-  }
+  const std::string message = testing::error_of([&] { read_file_bytes(dir.path() / "absent.json"); });
+  EXPECT_NE(message.find("absent.json"), std::string::npos) << message;
 }
 
 TEST(FileBytes, DirectoryIsRefusedNamingIt) {
   testing::TempDir dir;
-  try {
-    read_file_bytes(dir.path());
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find(dir.path().string() + ": not a regular file"), std::string::npos) << e.what();
-  }
+  const std::string message = testing::error_of([&] { read_file_bytes(dir.path()); });
+  EXPECT_NE(message.find(dir.path().string() + ": not a regular file"), std::string::npos) << message;
 }
 
 }  // namespace

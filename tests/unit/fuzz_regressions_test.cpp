@@ -27,6 +27,7 @@
 #include "common/stages/llm_landmark_extractor.hpp"
 #include "common/stages/vlm_grounder.hpp"
 #include "common/stages/vlm_path_rater.hpp"
+#include "tests/support/demo_stages.hpp"
 #include "travel/v1/run.pb.h"
 
 namespace travel {
@@ -128,14 +129,12 @@ TEST(FuzzRegressions, ModelReplies) {
 // The stage handlers and the evaluator on the demo world, as fuzz_service_requests drives them:
 // the first byte picks landmarks, retrieval, paths, grounding, alignment or the evaluator.
 TEST(FuzzRegressions, ServiceRequests) {
-  const fs::path demo = fs::path(TRAVEL_SOURCE_DIR) / "data" / "demo";
+  const fs::path demo = testing::demo_root();
   if (!fs::exists(demo)) GTEST_SKIP() << "no demo world at " << demo << " (python3 tools/demo_world/make_demo_world.py data/demo)";
-  Config config = load_config(fs::path(TRAVEL_SOURCE_DIR) / "configs" / "local.yaml");
-  config.data_root = demo;
-  const World world(DataRoot(demo), MapKind::kConnectivity);
-  const BackendSet backends = make_backends(config, {.landmarks = true, .retrieval = true, .grounding = true, .rating = false});
-  MethodOptions method = config.method;
-  prepare_method(method, world.data_root());
+  const testing::DemoStages stages;
+  const World& world = stages.world;
+  const BackendSet& backends = stages.backends;
+  const MethodOptions& method = stages.method;
   const std::vector<net::RequestHandler> handlers = {
       services::landmarks_handler(*backends.landmarks), services::retrieval_handler(world, *backends.retriever),
       services::paths_handler(world, method), services::grounding_handler(world, *backends.grounder),

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "common/core/error.hpp"
+#include "tests/support/error_of.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace travel::images {
@@ -15,15 +16,6 @@ cv::Mat gradient() {
   for (int y = 0; y < image.rows; ++y)
     for (int x = 0; x < image.cols; ++x) image.at<cv::Vec3b>(y, x) = {uchar(x * 6), uchar(y * 10), uchar(128)};
   return image;
-}
-
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
 }
 
 TEST(ImageFiles, PngRoundTripIsExact) {
@@ -51,17 +43,17 @@ TEST(ImageFiles, JpegDecodesToTheImageWithinItsLoss) {
 
 TEST(ImageFiles, BadFilesAreNamed) {
   testing::TempDir dir;
-  EXPECT_NE(message_of([&] { read_image(dir.path() / "absent.jpg"); }).find("absent.jpg does not exist"), std::string::npos);
+  EXPECT_NE(testing::error_of([&] { read_image(dir.path() / "absent.jpg"); }).find("absent.jpg does not exist"), std::string::npos);
   std::ofstream(dir.path() / "junk.jpg") << "not an image";
-  EXPECT_NE(message_of([&] { read_image(dir.path() / "junk.jpg"); }).find("junk.jpg could not be decoded"), std::string::npos);
+  EXPECT_NE(testing::error_of([&] { read_image(dir.path() / "junk.jpg"); }).find("junk.jpg could not be decoded"), std::string::npos);
   const auto unwritable = dir.path() / "no-such-dir" / "x.png";
-  EXPECT_NE(message_of([&] { write_png(unwritable, gradient()); }).find(unwritable.string()), std::string::npos);
+  EXPECT_NE(testing::error_of([&] { write_png(unwritable, gradient()); }).find(unwritable.string()), std::string::npos);
 }
 
 TEST(ImageFiles, MissingModuleListsWhatWasTried) {
   testing::TempDir dir;
   std::ofstream(dir.path() / "fake.so") << "not a shared object";
-  const std::string text = message_of([&] { check_image_codec({dir.path() / "absent.so", dir.path() / "fake.so"}); });
+  const std::string text = testing::error_of([&] { check_image_codec({dir.path() / "absent.so", dir.path() / "fake.so"}); });
   EXPECT_NE(text.find("travel-image-codec.so"), std::string::npos) << text;
   EXPECT_NE(text.find((dir.path() / "absent.so").string()), std::string::npos) << text;
   EXPECT_NE(text.find((dir.path() / "fake.so").string()), std::string::npos) << text;

@@ -9,21 +9,14 @@
 #include "common/env/observations.hpp"
 #include "common/env/world.hpp"
 #include "common/pipeline/stages.hpp"
+#include "tests/support/error_of.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace travel {
 namespace {
 
+using testing::error_of;
 using testing::TempDir;
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
 
 // Three viewpoints in a row, the third excluded; "b" sees "c" but "c" is not included.
 const char* kConnectivity = R"([

@@ -32,6 +32,14 @@ void expect_same_as_one_by_one(const PhraseMatcher& matcher, const Scene& scene,
   }
 }
 
+// Why the real-scan tests cannot run here (no shared data, no GloVe vectors), or "".
+std::string real_scan_missing() {
+  if (testing::shared_data_root().empty()) return "no shared R2R data (set TRAVEL_DATA_ROOT or put it at ../shared/data)";
+  if (!fs::exists(text::default_word_vectors_path()))
+    return "no GloVe vectors at " + text::default_word_vectors_path().string() + " (run setup.sh)";
+  return "";
+}
+
 // A matcher on the tiny word vectors, written into `dir`.
 PhraseMatcher tiny_matcher(const testing::TempDir& dir) {
   const fs::path vectors = dir.file("vectors.bin");
@@ -57,12 +65,10 @@ TEST(PhraseMatcher, LandmarksTogetherMatchAsEachAloneOnATinyScene) {
 }
 
 TEST(PhraseMatcher, LandmarksTogetherMatchAsEachAloneOnARealScan) {
-  const fs::path data = testing::shared_data_root();
-  if (data.empty()) GTEST_SKIP() << "no shared R2R data (set TRAVEL_DATA_ROOT or put it at ../shared/data)";
+  if (const std::string missing = real_scan_missing(); !missing.empty()) GTEST_SKIP() << missing;
+  const World world(DataRoot(testing::shared_data_root()), MapKind::kConnectivity);
   EmbeddedTextOptions options;
   options.word_vectors = text::default_word_vectors_path();
-  if (!fs::exists(options.word_vectors)) GTEST_SKIP() << "no GloVe vectors at " << options.word_vectors << " (run setup.sh)";
-  const World world(DataRoot(data), MapKind::kConnectivity);
   const auto scene = world.scene("8WUmhLawc2A");
   const PhraseMatcher matcher(options);
   const auto& ids = scene->full_graph().ids();
@@ -103,12 +109,10 @@ TEST(PhraseMatcher, WholeGraphMatchesAsEachNodeAloneOnATinyScene) {
 }
 
 TEST(PhraseMatcher, WholeGraphMatchesAsEachNodeAloneOnARealScan) {
-  const fs::path data = testing::shared_data_root();
-  if (data.empty()) GTEST_SKIP() << "no shared R2R data (set TRAVEL_DATA_ROOT or put it at ../shared/data)";
+  if (const std::string missing = real_scan_missing(); !missing.empty()) GTEST_SKIP() << missing;
+  const World world(DataRoot(testing::shared_data_root()), MapKind::kConnectivity);
   EmbeddedTextOptions options;
   options.word_vectors = text::default_word_vectors_path();
-  if (!fs::exists(options.word_vectors)) GTEST_SKIP() << "no GloVe vectors at " << options.word_vectors << " (run setup.sh)";
-  const World world(DataRoot(data), MapKind::kConnectivity);
   const PhraseMatcher matcher(options);
   expect_whole_graph_same_as_node_by_node(matcher, *world.scene("8WUmhLawc2A"), {"kitchen", "glass door", "bed"});
 }

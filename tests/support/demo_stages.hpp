@@ -1,0 +1,42 @@
+#pragma once
+// The bundled demo world (data/demo) with local.yaml's embedded backends and its method
+// prepared: what the stage handlers and the evaluator run on, for tests that drive them
+// without processes. Check demo_root() exists first (skip otherwise).
+#include <filesystem>
+
+#include "common/config/config.hpp"
+#include "common/env/world.hpp"
+#include "common/pipeline/stages.hpp"
+#include "common/stages/backend_factory.hpp"
+
+#ifndef TRAVEL_SOURCE_DIR
+#error "TRAVEL_SOURCE_DIR must name the source tree"
+#endif
+
+namespace travel::testing {
+
+inline std::filesystem::path demo_root() { return std::filesystem::path(TRAVEL_SOURCE_DIR) / "data" / "demo"; }
+
+struct DemoStages {
+  DemoStages()
+      : config(demo_config()),
+        world(DataRoot(demo_root()), MapKind::kConnectivity),
+        backends(make_backends(config, {.landmarks = true, .retrieval = true, .grounding = true, .rating = false})),
+        method(config.method) {
+    prepare_method(method, world.data_root());
+  }
+
+  Config config;
+  World world;
+  BackendSet backends;
+  MethodOptions method;
+
+ private:
+  static Config demo_config() {
+    Config c = load_config(std::filesystem::path(TRAVEL_SOURCE_DIR) / "configs" / "local.yaml");
+    c.data_root = demo_root();
+    return c;
+  }
+};
+
+}  // namespace travel::testing
