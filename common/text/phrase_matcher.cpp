@@ -5,6 +5,8 @@
 #include <cmath>
 #include <cstring>
 #include <optional>
+#include <string_view>
+#include <unordered_map>
 
 #include "common/core/error.hpp"
 #include "common/text/lemmatizer.hpp"
@@ -103,12 +105,36 @@ struct PhraseMatcher::NodeTerms {
 
 // Every distinct term of a scene once, and per viewpoint its sources as lists of term ids.
 struct PhraseMatcher::SceneTerms {
+  // Terms with the same lemmas share a lemma class, so scoring compares ints, not strings.
+  static constexpr int kNoLemmas = -1;       // the class of empty lemmas
+  static constexpr int kUnknownLemmas = -2;  // the class of lemmas no term has
   struct Term {
     std::string lemmas;
     bool has_vector = false;
+    int lemma_class = kNoLemmas;
   };
   std::vector<ViewpointId> ids;  // the full graph's, to tell a stale cache entry
   std::vector<Term> terms;
+  std::unordered_map<std::string_view, int> lemma_classes;  // viewing terms' lemmas
+  // Sets every term's lemma_class; once, after `terms` is complete.
+  void classify_lemmas() {
+    for (auto& term : terms) {
+      if (term.lemmas.empty()) continue;
+      term.lemma_class = lemma_classes.emplace(term.lemmas, static_cast<int>(lemma_classes.size())).first->second;
+    }
+  }
+  int lemma_class(const std::string& lemmas) const {
+    if (lemmas.empty()) return kNoLemmas;
+    const auto it = lemma_classes.find(lemmas);
+    return it == lemma_classes.end() ? kUnknownLemmas : it->second;
+  }
+  // similarity_without_dot(query, term) for a query of class `query_class`.
+  static std::optional<double> known_similarity(int query_class, bool query_has_vector, const Term& term) {
+    if (query_class == kNoLemmas || term.lemma_class == kNoLemmas) return 0.0;
+    if (query_class == term.lemma_class) return 1.0;
+    if (!query_has_vector || !term.has_vector) return 0.0;
+    return std::nullopt;
+  }
   // The terms' unit vectors, kLanes terms to a block, each block dimension-major:
   // blocks[(b * dim + d) * kLanes + k] is dimension d of term b * kLanes + k (0 without a vector).
   TermBlocks blocks{TermBlocks::Shape{}};  // and each term's has_vector, built or mapped (term_blocks.hpp)
@@ -246,6 +272,7 @@ std::shared_ptr<const PhraseMatcher::SceneTerms> PhraseMatcher::build_terms(cons
     }
     if (!blocks_file.empty()) terms->blocks.write(blocks_file);
   }
+  terms->classify_lemmas();
   terms->whole = node_terms(*terms, terms->ids);
   return terms;
 }
@@ -270,9 +297,9 @@ void PhraseMatcher::score_terms(const SceneTerms& terms, const PhraseVector& que
                                 std::vector<double>& out) const {
   const size_t dim = static_cast<size_t>(vectors_->dim());
   std::vector<int> dot_ids;
+  const int query_class = terms.lemma_class(query.lemmas);
   for (int t : ids) {
-    const auto& term = terms.terms[t];
-    if (const auto known = similarity_without_dot(query.lemmas, query.vector.size() == dim, term.lemmas, term.has_vector))
+    if (const auto known = SceneTerms::known_similarity(query_class, query.vector.size() == dim, terms.terms[t]))
       out[t] = *known;
     else
       dot_ids.push_back(t);
@@ -362,13 +389,18 @@ void PhraseMatcher::score_terms(const SceneTerms& terms, const std::vector<Phras
       for (size_t d = 0; d < dim; ++d)
         chunk_queries[(q / kQueryLanes * dim + d) * kQueryLanes + q % kQueryLanes] = queries[q].vector[d];
   constexpr double kNeedsDot = -1.0;  // similarities are in [0, 1]
+  std::vector<int> query_classes;
+  std::vector<char> query_has_vector;
+  for (const auto& query : queries) {
+    query_classes.push_back(terms.lemma_class(query.lemmas));
+    query_has_vector.push_back(query.vector.size() == dim);
+  }
   std::vector<int> dot_ids;
   for (int t : ids) {
     const auto& term = terms.terms[t];
     bool dot = false;
     for (size_t q = 0; q < queries.size(); ++q) {
-      const auto known = similarity_without_dot(queries[q].lemmas, queries[q].vector.size() == dim, term.lemmas,
-                                                term.has_vector);
+      const auto known = SceneTerms::known_similarity(query_classes[q], query_has_vector[q] != 0, term);
       out[q * count + t] = known ? *known : kNeedsDot;
       dot = dot || !known;
     }
