@@ -1,13 +1,13 @@
 #include "common/text/term_index.hpp"
 
-
+#include <algorithm>
 #include <charconv>
-#include <fstream>
 #include <sstream>
 #include <string_view>
 
-
 #include "common/core/cache_file.hpp"
+#include "common/core/error.hpp"
+#include "common/core/file_bytes.hpp"
 #include "common/core/stable_hash.hpp"
 
 namespace travel {
@@ -22,21 +22,50 @@ std::filesystem::path file_of(const std::filesystem::path& dir, const std::strin
   return dir / (scan + "-" + key + ".terms");
 }
 
-std::vector<std::string_view> split(std::string_view text, char separator) {
-  std::vector<std::string_view> out;
-  if (text.empty()) return out;
-  size_t start = 0;
-  while (true) {
-    const size_t end = text.find(separator, start);
-    out.push_back(text.substr(start, end == std::string_view::npos ? std::string_view::npos : end - start));
-    if (end == std::string_view::npos) return out;
-    start = end + 1;
-  }
+// The next line of `rest` (without its '\n') into `line`; false at the end.
+bool next_line(std::string_view& rest, std::string_view& line) {
+  if (rest.empty()) return false;
+  const size_t end = rest.find('\n');
+  line = rest.substr(0, end);
+  rest.remove_prefix(end == std::string_view::npos ? rest.size() : end + 1);
+  return true;
 }
 
-bool parse_int(std::string_view text, int& out) {
-  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), out);
-  return error == std::errc{} && end == text.data() + text.size();
+// The text after `prefix` as a non-negative int.
+bool parse_count(std::string_view line, std::string_view prefix, int& out) {
+  if (!line.starts_with(prefix)) return false;
+  line.remove_prefix(prefix.size());
+  const auto [end, error] = std::from_chars(line.data(), line.data() + line.size(), out);
+  return error == std::errc{} && end == line.data() + line.size() && out >= 0;
+}
+
+// "<id,id,...>;<id,...>;..." as `count` sources of term ids below `terms` (a source may have
+// none); false when the text is not exactly that.
+bool parse_sources(std::string_view text, int count, int terms, std::vector<std::vector<int>>& sources) {
+  if (count == 0) return text.empty();
+  sources.reserve(static_cast<size_t>(count));
+  const char* at = text.data();
+  const char* const end = at + text.size();
+  for (int s = 0; s < count; ++s) {
+    if (s > 0) {
+      if (at == end || *at != ';') return false;
+      ++at;
+    }
+    auto& ids = sources.emplace_back();
+    if (at == end || *at == ';') continue;
+    const char* const source_end = std::find(at, end, ';');
+    ids.reserve(static_cast<size_t>(std::count(at, source_end, ',')) + 1);
+    while (true) {
+      int t = 0;
+      const auto [next, error] = std::from_chars(at, end, t);
+      if (error != std::errc{} || t < 0 || t >= terms) return false;
+      ids.push_back(t);
+      at = next;
+      if (at == end || *at != ',') break;
+      ++at;
+    }
+  }
+  return at == end;
 }
 
 }  // namespace
@@ -53,50 +82,44 @@ std::string term_index_key(const Scene& scene, bool use_captions, bool use_objec
 // "<viewpoint>\t<source count>\t<id,id,...>;<id,...>;...", "end".
 std::optional<TermIndex> read_term_index(const std::filesystem::path& dir, const std::string& scan,
                                          const std::string& key) {
-  std::ifstream in(file_of(dir, scan, key), std::ios::binary);
-  if (!in) return std::nullopt;
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  const std::string text = buffer.str();
-  const auto lines = split(text, '\n');
-  size_t at = 0;
-  auto next = [&](std::string_view& line) {
-    if (at >= lines.size()) return false;
-    line = lines[at++];
-    return true;
-  };
-  std::string_view line;
+  std::string text;
+  try {
+    std::error_code absent;
+    if (!std::filesystem::exists(file_of(dir, scan, key), absent)) return std::nullopt;
+    read_file_bytes(file_of(dir, scan, key), text);
+  } catch (const Error&) {
+    return std::nullopt;
+  }
+  std::string_view rest = text, line;
   const std::string header = std::string(kMagic) + " " + std::to_string(kFormat) + " " + key;
-  if (!next(line) || line != header) return std::nullopt;
+  if (!next_line(rest, line) || line != header) return std::nullopt;
   int count = 0;
-  if (!next(line) || !line.starts_with("terms ") || !parse_int(line.substr(6), count) || count < 0) return std::nullopt;
+  if (!next_line(rest, line) || !parse_count(line, "terms ", count)) return std::nullopt;
   TermIndex index;
   index.terms.resize(static_cast<size_t>(count));
   for (auto& term : index.terms) {
-    if (!next(line)) return std::nullopt;
-    for (auto word : split(line, ' ')) term.emplace_back(word);
-  }
-  if (!next(line) || !line.starts_with("sources ") || !parse_int(line.substr(8), count) || count < 0) return std::nullopt;
-  index.sources.reserve(static_cast<size_t>(count));
-  for (int v = 0; v < count; ++v) {
-    if (!next(line)) return std::nullopt;
-    const auto fields = split(line, '\t');
-    int source_count = 0;
-    if (fields.size() != 3 || !parse_int(fields[1], source_count) || source_count < 0) return std::nullopt;
-    auto parts = split(fields[2], ';');
-    if (source_count == 1 && parts.empty()) parts.emplace_back();  // one source without terms
-    if (static_cast<int>(parts.size()) != source_count) return std::nullopt;
-    auto& [viewpoint, sources] = index.sources.emplace_back(std::string(fields[0]), std::vector<std::vector<int>>{});
-    for (auto source : parts) {
-      auto& ids = sources.emplace_back();
-      for (auto id : split(source, ',')) {
-        int t = 0;
-        if (!parse_int(id, t) || t < 0 || t >= static_cast<int>(index.terms.size())) return std::nullopt;
-        ids.push_back(t);
-      }
+    if (!next_line(rest, line)) return std::nullopt;
+    while (!line.empty()) {
+      const size_t space = line.find(' ');
+      term.emplace_back(line.substr(0, space));
+      line.remove_prefix(space == std::string_view::npos ? line.size() : space + 1);
     }
   }
-  if (!next(line) || line != "end") return std::nullopt;
+  if (!next_line(rest, line) || !parse_count(line, "sources ", count)) return std::nullopt;
+  const int terms = static_cast<int>(index.terms.size());
+  index.sources.reserve(static_cast<size_t>(count));
+  for (int v = 0; v < count; ++v) {
+    if (!next_line(rest, line)) return std::nullopt;
+    const size_t tab = line.find('\t'), second_tab = line.find('\t', tab == std::string_view::npos ? tab : tab + 1);
+    int source_count = 0;
+    if (second_tab == std::string_view::npos ||
+        !parse_count(line.substr(tab + 1, second_tab - tab - 1), "", source_count))
+      return std::nullopt;
+    auto& [viewpoint, sources] =
+        index.sources.emplace_back(std::string(line.substr(0, tab)), std::vector<std::vector<int>>{});
+    if (!parse_sources(line.substr(second_tab + 1), source_count, terms, sources)) return std::nullopt;
+  }
+  if (!next_line(rest, line) || line != "end") return std::nullopt;
   return index;
 }
 
