@@ -1,6 +1,7 @@
 #include "common/method/length_prior.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 
 #include "common/method/instruction_cues.hpp"
@@ -30,6 +31,43 @@ double LengthPrior::probability(int words, int hops) const {
   const auto& row = counts_[b];
   if (totals_[b] == 0.0 || static_cast<size_t>(hops) >= row.size() || row[hops] == 0.0) return kFloor;
   return row[hops] / totals_[b];
+}
+
+// "length-prior <kWordsPerBin> <kBins>", then per bin a line of its counts by hops.
+std::string LengthPrior::serialize() const {
+  std::string out = "length-prior " + std::to_string(kWordsPerBin) + " " + std::to_string(kBins) + "\n";
+  for (const auto& row : counts_) {
+    for (size_t hops = 0; hops < row.size(); ++hops) out += (hops ? " " : "") + std::to_string(static_cast<long long>(row[hops]));
+    out += "\n";
+  }
+  return out;
+}
+
+std::optional<LengthPrior> LengthPrior::parse(std::string_view text) {
+  const std::string header = "length-prior " + std::to_string(kWordsPerBin) + " " + std::to_string(kBins) + "\n";
+  if (!text.starts_with(header)) return std::nullopt;
+  text.remove_prefix(header.size());
+  LengthPrior prior;
+  prior.counts_.assign(kBins, {});
+  prior.totals_.assign(kBins, 0.0);
+  for (int b = 0; b < kBins; ++b) {
+    const size_t end = text.find('\n');
+    if (end == std::string_view::npos) return std::nullopt;
+    const char* at = text.data();
+    const char* const line_end = at + end;
+    while (at < line_end) {
+      long long count = 0;
+      const auto [next, error] = std::from_chars(at, line_end, count);
+      if (error != std::errc{} || count < 0) return std::nullopt;
+      prior.counts_[b].push_back(static_cast<double>(count));
+      prior.totals_[b] += static_cast<double>(count);
+      at = next;
+      if (at < line_end && *at++ != ' ') return std::nullopt;
+    }
+    text.remove_prefix(end + 1);
+  }
+  if (!text.empty()) return std::nullopt;
+  return prior;
 }
 
 double LengthPrior::log_probability(int words, int hops) const { return std::log(probability(words, hops)); }

@@ -1,6 +1,9 @@
 #pragma once
 // How many steps a path takes, given how many words describe it: P(hops | word-count bin),
 // counted on training episodes (R2R train: 4-6 hops mostly, more for longer instructions).
+#include <optional>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "common/data/episode.hpp"
@@ -19,6 +22,11 @@ class LengthPrior {
   double probability(int words, int hops) const;
   double log_probability(int words, int hops) const;
   bool empty() const { return counts_.empty(); }
+
+  // A text form that parse() reads back exactly (counts are whole numbers); parse() gives
+  // nullopt for text that is not one, or of other bin constants.
+  std::string serialize() const;
+  static std::optional<LengthPrior> parse(std::string_view text);
 
  private:
   static int bin(int words);

@@ -6,9 +6,11 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "common/config/config.hpp"
 #include "common/core/error.hpp"
 #include "common/data/episode.hpp"
 #include "common/method/instruction_cues.hpp"
+#include "common/method/length_prior_cache.hpp"
 #include "common/method/pano2land.hpp"
 #include "common/method/selection.hpp"
 
@@ -71,7 +73,8 @@ std::string to_string(HypothesisMode mode) { return mode == HypothesisMode::kAll
 
 void prepare_method(MethodOptions& options, const DataRoot& root, const std::string& split) {
   if (options.ranking != Ranking::kCombined || options.length_prior) return;
-  options.length_prior = std::make_shared<const LengthPrior>(LengthPrior::fit(load_r2r_episodes(root.split(split))));
+  options.length_prior =
+      std::make_shared<const LengthPrior>(fitted_length_prior(root.split(split), default_cache_dir() / "length-prior"));
 }
 
 int retrieval_k(const MethodOptions& options) {
