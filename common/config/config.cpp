@@ -69,12 +69,6 @@ std::filesystem::path resolve_project_file(const std::filesystem::path& relative
   return std::filesystem::exists(in_source) ? in_source : relative;
 }
 
-std::filesystem::path default_cache_dir() {
-  if (const char* dir = std::getenv("TRAVEL_CACHE_DIR"); dir && *dir) return dir;
-  const char* home = std::getenv("HOME");
-  return std::filesystem::path(home ? home : ".") / ".cache" / "travel-cpp";
-}
-
 Config parse_config(const std::string& yaml_text, const std::filesystem::path& source) {
   Config c;
   c.source = source;

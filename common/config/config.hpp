@@ -8,6 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "common/core/cache_file.hpp"  // default_cache_dir
 #include "common/pipeline/stages.hpp"
 
 namespace travel {
@@ -60,8 +61,5 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
 // `configs/local.yaml` from the current directory, else from the source tree this binary was
 // built from, so defaults work wherever the user stands.
 std::filesystem::path resolve_project_file(const std::filesystem::path& relative);
-
-// Where setup.sh keeps the converted GloVe vectors: $TRAVEL_CACHE_DIR or ~/.cache/travel-cpp.
-std::filesystem::path default_cache_dir();
 
 }  // namespace travel

@@ -2,11 +2,18 @@
 
 #include <unistd.h>
 
+#include <cstdlib>
 #include <fstream>
 
 #include <spdlog/spdlog.h>
 
 namespace travel {
+
+std::filesystem::path default_cache_dir() {
+  if (const char* dir = std::getenv("TRAVEL_CACHE_DIR"); dir && *dir) return dir;
+  const char* home = std::getenv("HOME");
+  return std::filesystem::path(home ? home : ".") / ".cache" / "travel-cpp";
+}
 
 void store_cache_file(const std::filesystem::path& file, std::string_view bytes, const std::string& what) {
   std::error_code ec;

@@ -1,14 +1,18 @@
 #pragma once
-// Storing a file of a host's caches (the term index, the term blocks): written under a
-// temporary name and renamed, so a reader never sees half a file and a mapping never sees its
-// file change. Failures (a read-only cache, a full disk) are logged naming `what` and otherwise
-// ignored: a cache that cannot be written is rebuilt next time.
+// A host's caches: where they live and how a file of one is stored.
 #include <filesystem>
 #include <string>
 #include <string_view>
 
 namespace travel {
 
+// $TRAVEL_CACHE_DIR or ~/.cache/travel-cpp: the GloVe vectors setup.sh converts, model replies,
+// term indexes and blocks, graphs, length priors.
+std::filesystem::path default_cache_dir();
+
+// Written under a temporary name and renamed, so a reader never sees half a file and a mapping
+// never sees its file change. Failures (a read-only cache, a full disk) are logged naming
+// `what` and otherwise ignored: a cache that cannot be written is rebuilt next time.
 void store_cache_file(const std::filesystem::path& file, std::string_view bytes, const std::string& what);
 
 }  // namespace travel

@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cctype>
 
+#include "common/core/cache_file.hpp"
 #include "common/core/error.hpp"
 #include "common/data/episode.hpp"
+#include "common/env/connectivity_cache.hpp"
 
 namespace travel {
 
@@ -57,7 +59,7 @@ std::shared_ptr<const Scene> World::scene(const std::string& scan) const {
 }
 
 std::shared_ptr<const Scene> World::load(const std::string& scan) const {
-  NavGraph full = NavGraph::from_connectivity(root_.connectivity(scan), scan);
+  NavGraph full = cached_nav_graph(root_.connectivity(scan), scan, default_cache_dir() / "graphs");
   std::unique_ptr<NavGraph> planning;
   if (map_kind_ == MapKind::kTrainTrajectories) planning = train_map(full);
   if (!with_observations_) return std::make_shared<const Scene>(std::move(full), std::move(planning), ObservationStore{});

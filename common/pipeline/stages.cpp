@@ -6,7 +6,7 @@
 #include <unordered_map>
 #include <unordered_set>
 
-#include "common/config/config.hpp"
+#include "common/core/cache_file.hpp"
 #include "common/core/error.hpp"
 #include "common/data/episode.hpp"
 #include "common/method/instruction_cues.hpp"
