@@ -96,7 +96,7 @@ NavGraph cached_nav_graph(const std::filesystem::path& file, const std::string& 
                           const std::filesystem::path& cache_dir) {
   thread_local std::string bytes, cached_bytes;  // a world loads many scans: one buffer each
   read_file_bytes(file, bytes);
-  const auto cached = cache_dir / (content_hash({kMagic, bytes}) + ".graph");
+  const auto cached = cache_dir / (fast_content_hash({kMagic, bytes}) + ".graph");
   std::optional<ConnectivityGraph> graph;
   std::error_code absent;
   if (std::filesystem::is_regular_file(cached, absent)) {

@@ -24,8 +24,8 @@ std::optional<std::string> read_if_present(const std::filesystem::path& file) {
 }
 
 std::string digest_of_bytes(const std::string* captions, const std::string* objects) {
-  return content_hash({"observation files 1", captions ? "captions" : "-", captions ? *captions : "",
-                       objects ? "objects" : "-", objects ? *objects : ""});
+  return fast_content_hash({"observation files 2", captions ? "captions" : "-", captions ? *captions : "",
+                            objects ? "objects" : "-", objects ? *objects : ""});
 }
 
 

@@ -17,7 +17,7 @@ constexpr std::string_view kFormat = "length-prior 1";
 
 LengthPrior fitted_length_prior(const std::filesystem::path& training_file, const std::filesystem::path& cache_dir) {
   const std::string bytes = read_file_bytes(training_file);
-  const auto cached = cache_dir / (content_hash({kFormat, bytes}) + ".prior");
+  const auto cached = cache_dir / (fast_content_hash({kFormat, bytes}) + ".prior");
   std::error_code absent;
   if (std::filesystem::is_regular_file(cached, absent)) {
     try {

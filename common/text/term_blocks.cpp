@@ -57,12 +57,15 @@ std::string TermBlocks::key(const std::string& vectors_identity, const Shape& sh
                             const std::vector<std::vector<std::string>>& term_lemmas) {
   const std::string numbers = std::to_string(shape.terms) + " " + std::to_string(shape.floats) + " " +
                               std::to_string(shape.lanes) + " " + std::to_string(shape.dim);
-  std::vector<std::string_view> parts{"term blocks 1", vectors_identity, numbers};
+  FastContentHasher hasher;
+  for (const std::string_view part : {std::string_view("term blocks 2"), std::string_view(vectors_identity),
+                                      std::string_view(numbers)})
+    hasher.add(part);
   for (const auto& lemmas : term_lemmas) {
-    parts.push_back("|");
-    parts.insert(parts.end(), lemmas.begin(), lemmas.end());
+    hasher.add("|");
+    for (const auto& lemma : lemmas) hasher.add(lemma);
   }
-  return content_hash(parts);
+  return hasher.hex();
 }
 
 std::filesystem::path TermBlocks::file(const std::filesystem::path& dir, const std::string& scan, const std::string& key) {

@@ -28,5 +28,28 @@ TEST(StableHash, ContentHashSeparatesParts) {
   EXPECT_NE(content_hash({big}), content_hash({other}));
 }
 
+// Keys of the graph, observation and length-prior caches. Expected values computed
+// independently (Python: the parts as "<uint64 little-endian length><bytes>", zero-padded to
+// 32-byte blocks, four xxHash64-style lanes, MurmurHash3 finalisers).
+TEST(StableHash, FastContentHashIsPinned) {
+  EXPECT_EQ(fast_content_hash({}), "2684ee2f46d8b5ecb0ff53ebfbfa1153");
+  EXPECT_EQ(fast_content_hash({"observation files 2", "captions", "{\"x\": 1}"}), "1adf961d723941a9511c2834b6406327");
+  std::string hundred(100, '\0');
+  for (int i = 0; i < 100; ++i) hundred[i] = static_cast<char>(i);
+  EXPECT_EQ(fast_content_hash({hundred}), "fbaa35f2dba142c3435bf08662825184");
+}
+
+TEST(StableHash, FastContentHashSeparatesParts) {
+  EXPECT_NE(fast_content_hash({"ab", "c"}), fast_content_hash({"a", "bc"}));
+  EXPECT_NE(fast_content_hash({"abc"}), fast_content_hash({"abc", ""}));
+  EXPECT_NE(fast_content_hash({""}), fast_content_hash({std::string_view("\0", 1)}));
+  const std::string big(1 << 20, 'x');
+  for (size_t at : {size_t{0}, size_t{31}, big.size() / 2, big.size() - 1}) {
+    std::string other = big;
+    other[at] = 'y';
+    EXPECT_NE(fast_content_hash({big}), fast_content_hash({other})) << "byte " << at;
+  }
+}
+
 }  // namespace
 }  // namespace travel
