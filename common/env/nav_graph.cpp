@@ -12,7 +12,11 @@ namespace travel {
 
 NavGraph::NavGraph(std::string scan, std::vector<ViewpointId> ids, std::vector<Eigen::Vector3d> positions,
                    const std::vector<std::pair<int, int>>& edges)
-    : scan_(std::move(scan)), ids_(std::move(ids)), positions_(std::move(positions)), adjacency_(ids_.size()) {
+    : scan_(std::move(scan)),
+      ids_(std::move(ids)),
+      positions_(std::move(positions)),
+      adjacency_(ids_.size()),
+      distances_(std::make_unique<DistanceTable>(ids_.size())) {
   if (positions_.size() != ids_.size()) throw Error("NavGraph " + scan_ + ": ids and positions differ in size");
   for (int i = 0; i < size(); ++i) {
     if (!index_.emplace(ids_[i], i).second) throw Error("NavGraph " + scan_ + ": duplicate viewpoint " + ids_[i]);
@@ -82,33 +86,30 @@ double NavGraph::distance(const ViewpointId& a, const ViewpointId& b) const {
   return distance(require_index(a), require_index(b));
 }
 
-const std::vector<double>& NavGraph::distances() const {
-  std::call_once(distances_->once, [this] {
-    const size_t n = ids_.size();
+const std::vector<double>& NavGraph::distances_from(int start) const {
+  const auto s = static_cast<size_t>(start);
+  std::call_once(distances_->once[s], [this, s] {
     const double inf = std::numeric_limits<double>::infinity();
-    auto& table = distances_->values;
-    table.assign(n * n, inf);
+    auto& row = distances_->rows[s];
+    row.assign(ids_.size(), inf);
     using Item = std::pair<double, int>;
-    for (size_t s = 0; s < n; ++s) {
-      double* row = &table[s * n];
-      std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
-      row[s] = 0.0;
-      queue.emplace(0.0, static_cast<int>(s));
-      while (!queue.empty()) {
-        auto [d, u] = queue.top();
-        queue.pop();
-        if (d > row[u]) continue;
-        for (int v : adjacency_[u]) {
-          const double nd = d + (positions_[u] - positions_[v]).norm();
-          if (nd < row[v]) {
-            row[v] = nd;
-            queue.emplace(nd, v);
-          }
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+    row[s] = 0.0;
+    queue.emplace(0.0, static_cast<int>(s));
+    while (!queue.empty()) {
+      auto [d, u] = queue.top();
+      queue.pop();
+      if (d > row[u]) continue;
+      for (int v : adjacency_[u]) {
+        const double nd = d + (positions_[u] - positions_[v]).norm();
+        if (nd < row[v]) {
+          row[v] = nd;
+          queue.emplace(nd, v);
         }
       }
     }
   });
-  return distances_->values;
+  return distances_->rows[s];
 }
 
 NavGraph::BfsTree NavGraph::bfs(int start) const {

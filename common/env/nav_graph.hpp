@@ -50,8 +50,9 @@ class NavGraph {
   int edge_count() const;
 
   // Geodesic distance in metres (shortest path over Euclidean edge lengths); +inf if unreachable.
-  // All pairs are computed at the first call (only the metrics need them; planning uses bfs).
-  double distance(int a, int b) const { return distances()[static_cast<size_t>(a) * ids_.size() + b]; }
+  // Each start's distances to every node are computed at its first call (only the metrics need
+  // them, from the nodes of predicted and reference paths; planning uses bfs).
+  double distance(int a, int b) const { return distances_from(a)[static_cast<size_t>(b)]; }
   double distance(const ViewpointId& a, const ViewpointId& b) const;
 
   // Breadth-first search with unit edge weights from `start`: parent[i] is the predecessor of i
@@ -68,17 +69,18 @@ class NavGraph {
 
  private:
   struct DistanceTable {
-    std::once_flag once;
-    std::vector<double> values;  // row-major, size() x size()
+    explicit DistanceTable(size_t nodes) : once(new std::once_flag[nodes]), rows(nodes) {}
+    std::unique_ptr<std::once_flag[]> once;  // per start
+    std::vector<std::vector<double>> rows;   // per start, filled at its first use
   };
-  const std::vector<double>& distances() const;
+  const std::vector<double>& distances_from(int start) const;
 
   std::string scan_;
   std::vector<ViewpointId> ids_;
   std::vector<Eigen::Vector3d> positions_;
   std::vector<std::vector<int>> adjacency_;
   std::unordered_map<ViewpointId, int> index_;
-  std::unique_ptr<DistanceTable> distances_ = std::make_unique<DistanceTable>();
+  std::unique_ptr<DistanceTable> distances_;
 };
 
 }  // namespace travel
