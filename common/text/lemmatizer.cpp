@@ -6,10 +6,13 @@
 
 #include <cstdio>
 #include <cstdlib>
+#include <mutex>
 #include <unordered_set>
 #include <vector>
 
+#include "common/core/cache_file.hpp"
 #include "common/core/error.hpp"
+#include "common/text/lemma_answers.hpp"
 
 namespace travel::text {
 
@@ -63,24 +66,73 @@ void keep_dictionary_files_in_memory(FILE** streams) {
   }
 }
 
+std::mutex& wordnet_mutex() {
+  static std::mutex mutex;
+  return mutex;
+}
+
+// Opens the dictionary once per process; the directory it was opened from.
+const std::filesystem::path& open_wordnet() {
+  static std::once_flag opened;
+  static std::filesystem::path dir;
+  std::call_once(opened, [] {
+    if (wninit() != 0) {
+      const char* env = std::getenv("WNSEARCHDIR");
+      throw Error(std::string("cannot open the WordNet 3.0 dictionary at ") + (env ? env : DEFAULTPATH) +
+                  "; install the Debian package wordnet-base or set WNSEARCHDIR to its dict directory");
+    }
+    keep_dictionary_files_in_memory(indexfps);
+    keep_dictionary_files_in_memory(datafps);
+    const char* env = std::getenv("WNSEARCHDIR");
+    dir = env && *env ? env : DEFAULTPATH;
+  });
+  return dir;
+}
+
 }  // namespace
 
 Lemmatizer& Lemmatizer::instance() {
-  static Lemmatizer lemmatizer;
+  static Lemmatizer lemmatizer(default_cache_dir() / "lemmas");
   return lemmatizer;
 }
 
-Lemmatizer::Lemmatizer() {
-  std::lock_guard lock(mutex_);
-  if (wninit() != 0) {
-    const char* dir = std::getenv("WNSEARCHDIR");
-    throw Error(std::string("cannot open the WordNet 3.0 dictionary at ") + (dir ? dir : DEFAULTPATH) +
-                "; install the Debian package wordnet-base or set WNSEARCHDIR to its dict directory");
+Lemmatizer::Lemmatizer(const std::filesystem::path& answers_dir) {
+  std::lock_guard lock(wordnet_mutex());
+  const auto& dictionary = open_wordnet();
+  if (answers_dir.empty()) return;
+  answers_key_ = lemma_answers_key(dictionary);
+  answers_file_ = lemma_answers_file(answers_dir, answers_key_);
+  LemmaAnswers stored;
+  if (read_lemma_answers(answers_file_, answers_key_, stored)) {
+    senses_ = std::move(stored.senses);
+    noun_lemmas_ = std::move(stored.noun_lemmas);
   }
-  keep_dictionary_files_in_memory(indexfps);
-  keep_dictionary_files_in_memory(datafps);
 }
 
+Lemmatizer::~Lemmatizer() {
+  try {
+    save_answers();
+  } catch (...) {
+    // a cache that cannot be saved is only asked again next time
+  }
+}
+
+void Lemmatizer::save_answers() {
+  std::lock_guard lock(wordnet_mutex());
+  save_answers_locked();
+}
+
+void Lemmatizer::save_answers_locked() {
+  if (answers_file_.empty() || unsaved_ == 0) return;
+  LemmaAnswers all{senses_, noun_lemmas_};
+  read_lemma_answers(answers_file_, answers_key_, all);  // what others stored meanwhile
+  write_lemma_answers(answers_file_, answers_key_, all);
+  unsaved_ = 0;
+}
+
+void Lemmatizer::answered() {
+  if (++unsaved_ >= kSaveEvery) save_answers_locked();
+}
 
 WordSenses Lemmatizer::look_up(const std::string& word) {
   WordSenses s;
@@ -112,26 +164,30 @@ WordSenses Lemmatizer::look_up(const std::string& word) {
 }
 
 WordSenses Lemmatizer::senses(std::string_view word) {
-  std::lock_guard lock(mutex_);
+  std::lock_guard lock(wordnet_mutex());
   auto it = senses_.find(std::string(word));
   if (it == senses_.end()) {
     std::string key(word);
     it = senses_.emplace(key, look_up(key)).first;
+    answered();
   }
   return it->second;
 }
 
 std::string Lemmatizer::noun_lemma(std::string_view word) {
-  std::lock_guard lock(mutex_);
+  std::lock_guard lock(wordnet_mutex());
   std::string key(word);
   auto it = noun_lemmas_.find(key);
-  if (it == noun_lemmas_.end()) it = noun_lemmas_.emplace(key, cheap_noun_lemma(key)).first;
+  if (it == noun_lemmas_.end()) {
+    it = noun_lemmas_.emplace(key, cheap_noun_lemma(key)).first;
+    answered();
+  }
   return it->second;
 }
 
 bool Lemmatizer::is_compound_noun(std::string_view first, std::string_view second) {
   std::string key = std::string(first) + "_" + std::string(second);
-  std::lock_guard lock(mutex_);
+  std::lock_guard lock(wordnet_mutex());
   auto it = compounds_.find(key);
   if (it == compounds_.end()) {
     auto buffer = c_string(key);

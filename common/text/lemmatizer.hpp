@@ -2,8 +2,9 @@
 // Part of speech and base forms of English words from WordNet 3.0 (libwordnet, the Debian
 // wordnet-dev package; the dictionary from wordnet-base, /usr/share/wordnet or $WNSEARCHDIR).
 // The WordNet C library keeps its state in static buffers, so every call into it goes through
-// one process-wide mutex; answers are cached, making repeated look-ups cheap and thread-safe.
-#include <mutex>
+// one process-wide mutex; answers are cached, making repeated look-ups cheap and thread-safe,
+// and kept on disk for the next process (lemma_answers.hpp).
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -23,9 +24,15 @@ struct WordSenses {
 
 class Lemmatizer {
  public:
-  // The process-wide instance; the first call opens the WordNet dictionary and throws
-  // travel::Error if it cannot be found.
+  // The process-wide instance, its answers kept in default_cache_dir() / "lemmas"; the first
+  // call opens the WordNet dictionary and throws travel::Error if it cannot be found.
   static Lemmatizer& instance();
+  // One whose answers are read from and saved to `answers_dir` (lemma_answers.hpp; empty: kept
+  // in memory only). Every instance shares the one WordNet of the process.
+  explicit Lemmatizer(const std::filesystem::path& answers_dir);
+  ~Lemmatizer();  // saves the answers found since the last save
+  Lemmatizer(const Lemmatizer&) = delete;
+  Lemmatizer& operator=(const Lemmatizer&) = delete;
 
   // Senses of a lower-case word; inflected forms count ("hallways" is a noun).
   WordSenses senses(std::string_view word);
@@ -35,11 +42,19 @@ class Lemmatizer {
   // Whether WordNet lists "first second" as one noun ("dining", "room" -> dining_room).
   bool is_compound_noun(std::string_view first, std::string_view second);
 
- private:
-  Lemmatizer();
-  WordSenses look_up(const std::string& word);  // requires mutex_
+  // Stores the answers found since the last save, with those other processes stored meanwhile;
+  // also done every kSaveEvery new answers and at destruction.
+  void save_answers();
+  static constexpr size_t kSaveEvery = 1000;
 
-  std::mutex mutex_;
+ private:
+  WordSenses look_up(const std::string& word);  // requires wordnet_mutex()
+  void save_answers_locked();
+  void answered();  // a new answer: counts it, saves when kSaveEvery are unsaved
+
+  std::filesystem::path answers_file_;  // empty: not kept
+  std::string answers_key_;
+  size_t unsaved_ = 0;
   std::unordered_map<std::string, WordSenses> senses_;
   std::unordered_map<std::string, std::string> noun_lemmas_;
   std::unordered_map<std::string, bool> compounds_;
