@@ -8,7 +8,6 @@
 
 #include <yaml-cpp/yaml.h>
 
-#include "common/core/cache_file.hpp"  // default_cache_dir
 #include "common/pipeline/stages.hpp"
 
 namespace travel {

@@ -1,5 +1,6 @@
 #include "common/stages/backend_factory.hpp"
 
+#include "common/core/cache_file.hpp"
 #include "common/core/error.hpp"
 #include "common/stages/embedded_grounder.hpp"
 #include "common/stages/embedded_retriever.hpp"

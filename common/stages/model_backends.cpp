@@ -1,6 +1,7 @@
 #include "common/stages/model_backends.hpp"
 
 #include "common/config/config.hpp"
+#include "common/core/cache_file.hpp"
 #include "common/model/option_reader.hpp"
 #include "common/model/panorama_images.hpp"
 #include "common/stages/embedding_retriever.hpp"

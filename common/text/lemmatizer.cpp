@@ -76,15 +76,14 @@ const std::filesystem::path& open_wordnet() {
   static std::once_flag opened;
   static std::filesystem::path dir;
   std::call_once(opened, [] {
-    if (wninit() != 0) {
-      const char* env = std::getenv("WNSEARCHDIR");
-      throw Error(std::string("cannot open the WordNet 3.0 dictionary at ") + (env ? env : DEFAULTPATH) +
+    const char* env = std::getenv("WNSEARCHDIR");
+    const std::string searched = env ? env : DEFAULTPATH;
+    if (wninit() != 0)
+      throw Error("cannot open the WordNet 3.0 dictionary at " + searched +
                   "; install the Debian package wordnet-base or set WNSEARCHDIR to its dict directory");
-    }
     keep_dictionary_files_in_memory(indexfps);
     keep_dictionary_files_in_memory(datafps);
-    const char* env = std::getenv("WNSEARCHDIR");
-    dir = env && *env ? env : DEFAULTPATH;
+    dir = searched;
   });
   return dir;
 }

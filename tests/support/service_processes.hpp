@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "common/config/config.hpp"
+#include "common/core/cache_file.hpp"
 #include "tests/support/broker_processes.hpp"
 #include "tests/support/child_process.hpp"
 #include "tests/support/temp_dir.hpp"

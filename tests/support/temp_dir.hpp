@@ -8,6 +8,7 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #ifndef TRAVEL_SOURCE_DIR
 #error "TRAVEL_SOURCE_DIR must name the source tree"
@@ -43,6 +44,14 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+// The files directly in `dir` (none when it does not exist), e.g. what a cache stored.
+inline std::vector<std::filesystem::path> files_in(const std::filesystem::path& dir) {
+  std::vector<std::filesystem::path> out;
+  if (std::filesystem::exists(dir))
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) out.push_back(entry.path());
+  return out;
+}
 
 // The shared R2R / Matterport3D data root ($TRAVEL_DATA_ROOT, else ../shared/data beside the
 // source tree), or empty if this machine has none.

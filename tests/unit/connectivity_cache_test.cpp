@@ -26,13 +26,6 @@ void expect_same_graph(const NavGraph& a, const NavGraph& b) {
   }
 }
 
-std::vector<fs::path> files_in(const fs::path& dir) {
-  std::vector<fs::path> out;
-  if (fs::exists(dir))
-    for (const auto& entry : fs::directory_iterator(dir)) out.push_back(entry.path());
-  return out;
-}
-
 TEST(ConnectivityCache, EncodesAndDecodesExactly) {
   const ConnectivityGraph graph = parse_connectivity_json(read_file_bytes(kDemoConnectivity), "demo");
   ASSERT_GT(graph.edges.size(), 0u);
@@ -61,7 +54,7 @@ TEST(ConnectivityCache, TheStoredGraphIsWhatALaterLoadUsesUntilTheFileChanges) {
   fs::copy_file(kDemoConnectivity, file);
   const NavGraph parsed = NavGraph::from_connectivity(file, "demo_house");
   expect_same_graph(cached_nav_graph(file, "demo_house", cache), parsed);
-  const auto stored = files_in(cache);
+  const auto stored = testing::files_in(cache);
   ASSERT_EQ(stored.size(), 1u);
   expect_same_graph(cached_nav_graph(file, "demo_house", cache), parsed);
 
@@ -80,7 +73,7 @@ TEST(ConnectivityCache, TheStoredGraphIsWhatALaterLoadUsesUntilTheFileChanges) {
   // Other bytes (a space more), another key.
   std::ofstream(file, std::ios::app) << ' ';
   expect_same_graph(cached_nav_graph(file, "demo_house", cache), parsed);
-  EXPECT_EQ(files_in(cache).size(), 2u);
+  EXPECT_EQ(testing::files_in(cache).size(), 2u);
 }
 
 TEST(ConnectivityCache, ABadFileIsNamedAndNothingIsStored) {
@@ -91,7 +84,7 @@ TEST(ConnectivityCache, ABadFileIsNamedAndNothingIsStored) {
             std::string::npos);
   EXPECT_NE(testing::error_of([&] { cached_nav_graph(dir.path() / "missing.json", "m", cache); }).find("missing.json"),
             std::string::npos);
-  EXPECT_TRUE(files_in(cache).empty());
+  EXPECT_TRUE(testing::files_in(cache).empty());
 }
 
 }  // namespace

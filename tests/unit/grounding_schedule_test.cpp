@@ -11,6 +11,7 @@
 #include <set>
 
 #include "common/config/config.hpp"
+#include "common/core/cache_file.hpp"
 #include "common/core/error.hpp"
 #include "common/data/episode.hpp"
 #include "common/eval/result_json.hpp"

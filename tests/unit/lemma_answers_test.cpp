@@ -22,13 +22,6 @@ void expect_same(const WordSenses& a, const WordSenses& b, const std::string& wo
   EXPECT_EQ(a.verb_lemma, b.verb_lemma) << word;
 }
 
-std::vector<fs::path> files_in(const fs::path& dir) {
-  std::vector<fs::path> out;
-  if (fs::exists(dir))
-    for (const auto& entry : fs::directory_iterator(dir)) out.push_back(entry.path());
-  return out;
-}
-
 const std::vector<std::string> kWords = {"stairs", "walking", "left", "kitchen", "wooden", "quickly", "xyzzyq"};
 
 TEST(LemmaAnswers, WrittenAnswersReadBackAndOddFieldsAreLeftOut) {
@@ -64,7 +57,7 @@ TEST(LemmaAnswers, ALaterLemmatizerAnswersFromTheFile) {
     for (const auto& w : kWords) expect_same(first.senses(w), wordnet.senses(w), w);
     EXPECT_EQ(first.noun_lemma("shelves"), "shelf");
   }  // saved here
-  const auto files = files_in(dir.path());
+  const auto files = testing::files_in(dir.path());
   ASSERT_EQ(files.size(), 1u);
   {
     Lemmatizer second(dir.path());
@@ -87,8 +80,8 @@ TEST(LemmaAnswers, SavesKeepWhatOtherProcessesStored) {
   b.senses("tables");
   a.save_answers();
   b.save_answers();  // reads a's answers before writing
-  ASSERT_EQ(files_in(dir.path()).size(), 1u);
-  const std::string text = read_file_bytes(files_in(dir.path())[0]);
+  ASSERT_EQ(testing::files_in(dir.path()).size(), 1u);
+  const std::string text = read_file_bytes(testing::files_in(dir.path())[0]);
   EXPECT_NE(text.find("s\tchairs\t"), std::string::npos);
   EXPECT_NE(text.find("s\ttables\t"), std::string::npos);
 }

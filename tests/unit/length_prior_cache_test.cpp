@@ -39,13 +39,6 @@ const std::vector<std::pair<std::string, int>> kPaths = {
     {"Walk to the door.", 2}, {"Walk to the door.", 2}, {"Walk to the door.", 4},
     {"Walk past the long table and the chairs, then wait by the window at the end of the hall.", 6}};
 
-std::vector<fs::path> prior_files(const fs::path& dir) {
-  std::vector<fs::path> out;
-  if (fs::exists(dir))
-    for (const auto& entry : fs::directory_iterator(dir)) out.push_back(entry.path());
-  return out;
-}
-
 TEST(LengthPriorText, ParsesBackExactly) {
   testing::TempDir dir;
   write(dir.path() / "train.json", r2r_json(kPaths));
@@ -68,7 +61,7 @@ TEST(LengthPriorCache, FitsOnceThenReadsTheCacheUntilTheFileChanges) {
   write(train, r2r_json(kPaths));
   const LengthPrior fitted = LengthPrior::fit(load_r2r_episodes(train));
   expect_same_prior(fitted_length_prior(train, cache), fitted);
-  const auto files = prior_files(cache);
+  const auto files = testing::files_in(cache);
   ASSERT_EQ(files.size(), 1u);
 
   // The stored counts are what a later call uses: replaced by another prior's, they come back.
@@ -89,7 +82,7 @@ TEST(LengthPriorCache, FitsOnceThenReadsTheCacheUntilTheFileChanges) {
   changed.push_back({"Walk to the door.", 3});
   write(train, r2r_json(changed));
   expect_same_prior(fitted_length_prior(train, cache), LengthPrior::fit(load_r2r_episodes(train)));
-  EXPECT_EQ(prior_files(cache).size(), 2u);
+  EXPECT_EQ(testing::files_in(cache).size(), 2u);
 }
 
 TEST(LengthPriorCache, ABadTrainingFileIsNamed) {
@@ -99,7 +92,7 @@ TEST(LengthPriorCache, ABadTrainingFileIsNamed) {
             std::string::npos);
   EXPECT_NE(testing::error_of([&] { fitted_length_prior(dir.path() / "missing.json", dir.path() / "cache"); }).find("missing.json"),
             std::string::npos);
-  EXPECT_TRUE(prior_files(dir.path() / "cache").empty());
+  EXPECT_TRUE(testing::files_in(dir.path() / "cache").empty());
 }
 
 }  // namespace
