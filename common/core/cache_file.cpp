@@ -2,6 +2,8 @@
 
 #include <unistd.h>
 
+#include <atomic>
+#include <cstdint>
 #include <cstdlib>
 #include <fstream>
 
@@ -15,10 +17,13 @@ std::filesystem::path default_cache_dir() {
   return std::filesystem::path(home ? home : ".") / ".cache" / "travel-cpp";
 }
 
-void store_cache_file(const std::filesystem::path& file, std::string_view bytes, const std::string& what) {
+bool store_cache_file(const std::filesystem::path& file, std::string_view bytes, const std::string& what) {
   std::error_code ec;
   std::filesystem::create_directories(file.parent_path(), ec);
-  const auto temporary = file.string() + ".tmp" + std::to_string(::getpid());
+  // Unique per call: two threads of a process may store the same file at once (PhraseMatcher
+  // lets threads racing on one scan both build it), and one must not write into the other's.
+  static std::atomic<uint64_t> stores{0};
+  const auto temporary = file.string() + ".tmp" + std::to_string(::getpid()) + "-" + std::to_string(stores++);
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
@@ -26,14 +31,16 @@ void store_cache_file(const std::filesystem::path& file, std::string_view bytes,
     if (!out) {
       spdlog::warn("could not write the {} cache {}: skipped", what, temporary);
       std::filesystem::remove(temporary, ec);
-      return;
+      return false;
     }
   }
   std::filesystem::rename(temporary, file, ec);
   if (ec) {
     spdlog::warn("could not store the {} cache {}: {}", what, file.string(), ec.message());
     std::filesystem::remove(temporary, ec);
+    return false;
   }
+  return true;
 }
 
 }  // namespace travel

@@ -12,7 +12,8 @@ std::filesystem::path default_cache_dir();
 
 // Written under a temporary name and renamed, so a reader never sees half a file and a mapping
 // never sees its file change. Failures (a read-only cache, a full disk) are logged naming
-// `what` and otherwise ignored: a cache that cannot be written is rebuilt next time.
-void store_cache_file(const std::filesystem::path& file, std::string_view bytes, const std::string& what);
+// `what` and otherwise ignored (false returned): a cache that cannot be written is rebuilt
+// next time.
+bool store_cache_file(const std::filesystem::path& file, std::string_view bytes, const std::string& what);
 
 }  // namespace travel
