@@ -9,12 +9,26 @@
 
 #include <spdlog/spdlog.h>
 
+#include "common/core/error.hpp"
+#include "common/core/file_bytes.hpp"
+
 namespace travel {
 
 std::filesystem::path default_cache_dir() {
   if (const char* dir = std::getenv("TRAVEL_CACHE_DIR"); dir && *dir) return dir;
   const char* home = std::getenv("HOME");
   return std::filesystem::path(home ? home : ".") / ".cache" / "travel-cpp";
+}
+
+bool read_cache_file(const std::filesystem::path& file, std::string& bytes) {
+  std::error_code absent;
+  if (!std::filesystem::is_regular_file(file, absent)) return false;
+  try {
+    read_file_bytes(file, bytes);
+    return true;
+  } catch (const Error&) {
+    return false;
+  }
 }
 
 bool store_cache_file(const std::filesystem::path& file, std::string_view bytes, const std::string& what) {

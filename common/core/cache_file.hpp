@@ -10,6 +10,10 @@ namespace travel {
 // term indexes and blocks, graphs, length priors.
 std::filesystem::path default_cache_dir();
 
+// A stored cache file's bytes into `bytes` (reusing its capacity); false when there is none or
+// it cannot be read, which for a cache only means it is built again.
+bool read_cache_file(const std::filesystem::path& file, std::string& bytes);
+
 // Written under a temporary name and renamed, so a reader never sees half a file and a mapping
 // never sees its file change. Failures (a read-only cache, a full disk) are logged naming
 // `what` and otherwise ignored (false returned): a cache that cannot be written is rebuilt

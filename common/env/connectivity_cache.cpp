@@ -2,10 +2,8 @@
 
 #include <cstdint>
 #include <cstring>
-#include <system_error>
 
 #include "common/core/cache_file.hpp"
-#include "common/core/error.hpp"
 #include "common/core/file_bytes.hpp"
 #include "common/core/stable_hash.hpp"
 
@@ -98,15 +96,7 @@ NavGraph cached_nav_graph(const std::filesystem::path& file, const std::string& 
   read_file_bytes(file, bytes);
   const auto cached = cache_dir / (fast_content_hash({kMagic, bytes}) + ".graph");
   std::optional<ConnectivityGraph> graph;
-  std::error_code absent;
-  if (std::filesystem::is_regular_file(cached, absent)) {
-    try {
-      read_file_bytes(cached, cached_bytes);
-      graph = decode_connectivity(cached_bytes);
-    } catch (const Error&) {
-      // unreadable: parsed and stored again below
-    }
-  }
+  if (read_cache_file(cached, cached_bytes)) graph = decode_connectivity(cached_bytes);
   if (!graph) {
     graph = parse_connectivity_json(bytes, file.string());
     store_cache_file(cached, encode_connectivity(*graph), "graph");

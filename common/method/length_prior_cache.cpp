@@ -1,9 +1,6 @@
 #include "common/method/length_prior_cache.hpp"
 
-#include <system_error>
-
 #include "common/core/cache_file.hpp"
-#include "common/core/error.hpp"
 #include "common/core/file_bytes.hpp"
 #include "common/core/stable_hash.hpp"
 #include "common/data/episode.hpp"
@@ -18,14 +15,9 @@ constexpr std::string_view kFormat = "length-prior 1";
 LengthPrior fitted_length_prior(const std::filesystem::path& training_file, const std::filesystem::path& cache_dir) {
   const std::string bytes = read_file_bytes(training_file);
   const auto cached = cache_dir / (fast_content_hash({kFormat, bytes}) + ".prior");
-  std::error_code absent;
-  if (std::filesystem::is_regular_file(cached, absent)) {
-    try {
-      if (auto prior = LengthPrior::parse(read_file_bytes(cached))) return std::move(*prior);
-    } catch (const Error&) {
-      // unreadable: fitted and stored again below
-    }
-  }
+  std::string stored;
+  if (read_cache_file(cached, stored))
+    if (auto prior = LengthPrior::parse(stored)) return std::move(*prior);
   LengthPrior prior = LengthPrior::fit(parse_r2r_episodes(bytes, training_file.string()));
   store_cache_file(cached, prior.serialize(), "length prior");
   return prior;

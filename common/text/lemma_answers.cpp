@@ -3,12 +3,9 @@
 #include <sys/stat.h>
 
 #include <string_view>
-#include <system_error>
 #include <vector>
 
 #include "common/core/cache_file.hpp"
-#include "common/core/error.hpp"
-#include "common/core/file_bytes.hpp"
 #include "common/core/stable_hash.hpp"
 
 namespace travel::text {
@@ -55,13 +52,7 @@ std::filesystem::path lemma_answers_file(const std::filesystem::path& dir, const
 
 bool read_lemma_answers(const std::filesystem::path& file, const std::string& key, LemmaAnswers& into) {
   std::string text;
-  try {
-    std::error_code absent;
-    if (!std::filesystem::is_regular_file(file, absent)) return false;
-    read_file_bytes(file, text);
-  } catch (const Error&) {
-    return false;
-  }
+  if (!read_cache_file(file, text)) return false;
   std::string_view rest = text;
   const std::string header = "travel-lemmas " + key + "\n";
   if (!rest.starts_with(header)) return false;

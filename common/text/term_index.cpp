@@ -6,8 +6,6 @@
 #include <string_view>
 
 #include "common/core/cache_file.hpp"
-#include "common/core/error.hpp"
-#include "common/core/file_bytes.hpp"
 #include "common/core/stable_hash.hpp"
 
 namespace travel {
@@ -83,13 +81,7 @@ std::string term_index_key(const Scene& scene, bool use_captions, bool use_objec
 std::optional<TermIndex> read_term_index(const std::filesystem::path& dir, const std::string& scan,
                                          const std::string& key) {
   std::string text;
-  try {
-    std::error_code absent;
-    if (!std::filesystem::exists(file_of(dir, scan, key), absent)) return std::nullopt;
-    read_file_bytes(file_of(dir, scan, key), text);
-  } catch (const Error&) {
-    return std::nullopt;
-  }
+  if (!read_cache_file(file_of(dir, scan, key), text)) return std::nullopt;
   std::string_view rest = text, line;
   const std::string header = std::string(kMagic) + " " + std::to_string(kFormat) + " " + key;
   if (!next_line(rest, line) || line != header) return std::nullopt;

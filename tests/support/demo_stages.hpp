@@ -1,8 +1,9 @@
 #pragma once
 // The bundled demo world (data/demo) with local.yaml's embedded backends and its method
 // prepared: what the stage handlers and the evaluator run on, for tests that drive them
-// without processes. Check demo_root() exists first (skip otherwise).
+// without processes. Skip with demo_world_missing() first.
 #include <filesystem>
+#include <string>
 
 #include "common/config/config.hpp"
 #include "common/env/world.hpp"
@@ -16,6 +17,11 @@
 namespace travel::testing {
 
 inline std::filesystem::path demo_root() { return std::filesystem::path(TRAVEL_SOURCE_DIR) / "data" / "demo"; }
+// Why a test of the demo world cannot run here ("" when it can), for GTEST_SKIP.
+inline std::string demo_world_missing() {
+  if (std::filesystem::exists(demo_root())) return "";
+  return "no demo world at " + demo_root().string() + " (python3 tools/demo_world/make_demo_world.py data/demo)";
+}
 
 struct DemoStages {
   DemoStages()

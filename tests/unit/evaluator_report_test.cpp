@@ -38,14 +38,11 @@ v1::EvaluatorReply send(services::Evaluator& evaluator, const v1::EvaluatorMessa
 }
 
 TEST(EvaluatorReport, KeptLinesAndTheJournalWriteTheSameReport) {
-  const fs::path demo = testing::demo_root();
-  if (!fs::exists(demo)) GTEST_SKIP() << "no demo world at " << demo << " (python3 tools/demo_world/make_demo_world.py data/demo)";
+  if (const auto why = testing::demo_world_missing(); !why.empty()) GTEST_SKIP() << why;
   const testing::DemoStages stages;
-  const World& world = stages.world;
-  const BackendSet& backends = stages.backends;
-  const MethodOptions& method = stages.method;
+  const auto& [config, world, backends, method] = stages;
   const InProcessPipeline pipeline(world, backends.view(), method);
-  const auto episodes = load_r2r_episodes(DataRoot(demo).split("val_seen"));
+  const auto episodes = load_r2r_episodes(DataRoot(testing::demo_root()).split("val_seen"));
   ASSERT_GE(episodes.size(), 4u);
   std::vector<v1::EpisodeResult> results;
   for (size_t s = 0; s < episodes.size(); ++s) results.push_back(services::to_proto(pipeline.run(episodes[s]), s));

@@ -129,12 +129,9 @@ TEST(FuzzRegressions, ModelReplies) {
 // The stage handlers and the evaluator on the demo world, as fuzz_service_requests drives them:
 // the first byte picks landmarks, retrieval, paths, grounding, alignment or the evaluator.
 TEST(FuzzRegressions, ServiceRequests) {
-  const fs::path demo = testing::demo_root();
-  if (!fs::exists(demo)) GTEST_SKIP() << "no demo world at " << demo << " (python3 tools/demo_world/make_demo_world.py data/demo)";
+  if (const auto why = testing::demo_world_missing(); !why.empty()) GTEST_SKIP() << why;
   const testing::DemoStages stages;
-  const World& world = stages.world;
-  const BackendSet& backends = stages.backends;
-  const MethodOptions& method = stages.method;
+  const auto& [config, world, backends, method] = stages;
   const std::vector<net::RequestHandler> handlers = {
       services::landmarks_handler(*backends.landmarks), services::retrieval_handler(world, *backends.retriever),
       services::paths_handler(world, method), services::grounding_handler(world, *backends.grounder),
