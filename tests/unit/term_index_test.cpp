@@ -206,10 +206,18 @@ TEST_F(TermIndexCache, TermBlocksAreMappedFromTheCacheAndADamagedFileIsReplaced)
   const std::vector<ViewpointId> all = {"a", "b", "c", "d"};
   const auto uncached = matcher({});
   const std::vector<std::string> landmarks{"bedroom", "long hallway", "kitchen cabinet", "stove", "piano"};
-  for (const auto& landmark : landmarks) expect_same(matcher(dir_.path()).match(*s, landmark, all), uncached.match(*s, landmark, all));
+  // One landmark against the nodes reads the blocks; several at once (grounding) read the rows.
+  const auto expect_same_answers = [&] {
+    const auto cached = matcher(dir_.path());
+    for (const auto& landmark : landmarks) expect_same(cached.match(*s, landmark, all), uncached.match(*s, landmark, all));
+    const auto got = cached.match(*s, landmarks, all), want = uncached.match(*s, landmarks, all);
+    ASSERT_EQ(got.size(), want.size());
+    for (size_t l = 0; l < got.size(); ++l) expect_same(got[l], want[l]);
+  };
+  expect_same_answers();
   const auto blocks = files_in(dir_.path(), ".blocks");
   ASSERT_EQ(blocks.size(), 1u);
-  for (const auto& landmark : landmarks) expect_same(matcher(dir_.path()).match(*s, landmark, all), uncached.match(*s, landmark, all));
+  expect_same_answers();
 
   std::string bytes;
   {
@@ -227,15 +235,21 @@ TEST_F(TermIndexCache, TermBlocksAreMappedFromTheCacheAndADamagedFileIsReplaced)
     std::memcpy(scaled.data() + at, &f, 4);
   }
   std::ofstream(blocks.front(), std::ios::binary | std::ios::trunc) << scaled;
-  bool differs = false;
-  for (const auto& landmark : landmarks) {
-    const auto got = matcher(dir_.path()).match(*s, landmark, all), want = uncached.match(*s, landmark, all);
-    for (size_t n = 0; n < all.size(); ++n) differs = differs || got[n].similarity != want[n].similarity;
+  bool one_differs = false, several_differ = false;
+  const auto cached = matcher(dir_.path());
+  const auto several = cached.match(*s, landmarks, all), several_wanted = uncached.match(*s, landmarks, all);
+  for (size_t l = 0; l < landmarks.size(); ++l) {
+    const auto got = cached.match(*s, landmarks[l], all), want = uncached.match(*s, landmarks[l], all);
+    for (size_t n = 0; n < all.size(); ++n) {
+      one_differs = one_differs || got[n].similarity != want[n].similarity;
+      several_differ = several_differ || several[l][n].similarity != several_wanted[l][n].similarity;
+    }
   }
-  EXPECT_TRUE(differs) << "the matcher did not score with the cached blocks";
+  EXPECT_TRUE(one_differs) << "the matcher did not score one landmark with the cached blocks";
+  EXPECT_TRUE(several_differ) << "the matcher did not score several landmarks with the cached rows";
 
   std::ofstream(blocks.front(), std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() - 4);
-  for (const auto& landmark : landmarks) expect_same(matcher(dir_.path()).match(*s, landmark, all), uncached.match(*s, landmark, all));
+  expect_same_answers();
   EXPECT_EQ(fs::file_size(blocks.front()), bytes.size());  // rewritten whole
 
   const fs::path other_vectors = dir_.path() / "other-vectors.bin";
