@@ -34,7 +34,7 @@ const std::vector<std::function<void(std::string_view)>> kMessages = {
     [](auto b) { decode<v1::RetrievalRequest>(b); },
     [](auto b) { decode<v1::RetrievalReply>(b, [](const auto& m) { (void)from_proto(m.goals()); usage(m.usage()); }); },
     [](auto b) { decode<v1::PathsRequest>(b, [](const auto& m) { (void)from_proto(m.goals()); }); },
-    [](auto b) { decode<v1::PathsReply>(b, [](const auto& m) { (void)from_proto(m.hypotheses()); }); },
+    [](auto b) { decode<v1::PathsReply>(b, [](const auto& m) { (void)from_proto(v1::HypothesisTable(m.hypotheses())); }); },
     [](auto b) { decode<v1::GroundingRequest>(b); },
     [](auto b) { decode<v1::GroundingReply>(b, [](const auto& m) { (void)from_proto(m.matrix()); usage(m.usage()); }); },
     [](auto b) {

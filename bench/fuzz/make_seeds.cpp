@@ -93,7 +93,7 @@ int main(int argc, char** argv) {
     paths.set_landmark_count(static_cast<int>(r.landmarks.size()));
     paths.set_heading(episode.heading);
     v1::PathsReply paths_reply;
-    services::to_proto(r.hypotheses, paths_reply.mutable_hypotheses());
+    services::to_proto(HypothesisTable::of(r.hypotheses), paths_reply.mutable_hypotheses());
     v1::GroundingRequest grounding;
     header(grounding, episode.id);
     grounding.set_scan(episode.scan);

@@ -19,11 +19,11 @@ int64_t naive_cells(const std::vector<Hypothesis>& hypotheses, size_t landmarks)
 
 }  // namespace
 
-void EpisodeResult::count_grounding(const std::vector<ViewpointId>& nodes) {
+void EpisodeResult::count_grounding(size_t grounded_nodes, size_t path_nodes) {
   usage.grounding_counted = true;
   if (landmarks.empty()) return;
-  usage.grounding_nodes += static_cast<int64_t>(nodes.size());
-  usage.grounding_cells_naive += naive_cells(hypotheses, landmarks.size());
+  usage.grounding_nodes += static_cast<int64_t>(grounded_nodes);
+  usage.grounding_cells_naive += static_cast<int64_t>(path_nodes * landmarks.size());
 }
 
 int64_t EpisodeResult::grounding_cells_naive() const {

@@ -34,10 +34,11 @@ struct EpisodeResult {
   Path chosen_path(size_t repeat = 0) const;
 
   // The Performance issue's counts, for Approach I. The pipeline calls count_grounding with
-  // the nodes it asks the grounder about, before anything trims the hypotheses; where it did
-  // not (a pipeline that does not count), they are worked out from the result. All 0 when
-  // nothing was grounded (Approach II rates whole paths instead).
-  void count_grounding(const std::vector<ViewpointId>& nodes);
+  // how many nodes it asked the grounder about and how many path nodes all its hypotheses
+  // have (a node shared by hypotheses counted for each), before anything trims the
+  // hypotheses; where it did not (a pipeline that does not count), they are worked out from
+  // the result. All 0 when nothing was grounded (Approach II rates whole paths instead).
+  void count_grounding(size_t grounded_nodes, size_t path_nodes);
   // The grounding cells the paper's procedure asks for: every hypothesis's path nodes x the
   // landmarks (a node shared by hypotheses counted for each).
   int64_t grounding_cells_naive() const;

@@ -25,7 +25,12 @@ bool lower_priority(const std::pair<double, size_t>& a, const std::pair<double, 
 
 GroundingSchedule::GroundingSchedule(const std::vector<Hypothesis>& hypotheses, size_t landmarks,
                                      const std::string& instruction, const MethodOptions& options)
-    : paths_(path_features(hypotheses)),
+    : GroundingSchedule(HypothesisTable::of(hypotheses), landmarks, instruction, options) {}
+
+GroundingSchedule::GroundingSchedule(HypothesisTable hypotheses, size_t landmarks, const std::string& instruction,
+                                     const MethodOptions& options)
+    : table_(std::move(hypotheses)),
+      paths_(table_.path_features()),
       landmarks_(landmarks),
       cues_(options.ranking == Ranking::kCombined ? read_cues(instruction) : InstructionCues{}),
       options_(options),
@@ -35,34 +40,22 @@ GroundingSchedule::GroundingSchedule(const std::vector<Hypothesis>& hypotheses, 
                     : 1) {
   if (lazy_ && options.ranking == Ranking::kCombined && !options.length_prior)
     throw Error("combined ranking without a length prior (prepare_method was not called)");
-  size_t cells = 0;
-  for (const auto& h : hypotheses) cells += h.path.size();
-  path_columns_.starts.reserve(hypotheses.size() + 1);
-  path_columns_.items.reserve(cells);
-  column_.reserve(cells);
-  nodes_.reserve(cells);  // never reallocated: column_'s keys view its strings
-  for (const auto& h : hypotheses) {
-    for (const auto& vp : h.path) {
-      auto it = column_.find(vp);
-      if (it == column_.end()) {
-        nodes_.push_back(vp);
-        it = column_.emplace(nodes_.back(), nodes_.size() - 1).first;
-      }
-      path_columns_.items.push_back(it->second);
-    }
-    path_columns_.starts.push_back(path_columns_.items.size());
-  }
-  answers_.assign(nodes_.size() * landmarks_, 0.0);
-  answered_.assign(nodes_.size(), 0);
+  column_.reserve(table_.nodes.size());
+  for (size_t c = 0; c < table_.nodes.size(); ++c) column_.emplace(table_.nodes[c], c);
+  path_columns_.starts.reserve(table_.size() + 1);
+  path_columns_.items.assign(table_.path_nodes.begin(), table_.path_nodes.end());
+  for (size_t h = 0; h < table_.size(); ++h) path_columns_.starts.push_back(table_.path_end(h));
+  answers_.assign(table_.nodes.size() * landmarks_, 0.0);
+  answered_.assign(table_.nodes.size(), 0);
   // Each node's hypotheses, in order, each once: counted, then placed.
-  std::vector<size_t> count(nodes_.size() + 1, 0), last(nodes_.size(), SIZE_MAX);
+  std::vector<size_t> count(table_.nodes.size() + 1, 0), last(table_.nodes.size(), SIZE_MAX);
   missing_.resize(paths_.size());
   for (size_t h = 0; h < paths_.size(); ++h) {
     missing_[h] = path_columns_.size(h);
     for (auto c = path_columns_.begin(h); c != path_columns_.end(h); ++c)
       if (last[*c] != h) last[*c] = h, ++count[*c + 1];
   }
-  for (size_t c = 0; c < nodes_.size(); ++c) count[c + 1] += count[c];
+  for (size_t c = 0; c < table_.nodes.size(); ++c) count[c + 1] += count[c];
   hypotheses_of_column_.starts = count;
   hypotheses_of_column_.items.resize(count.back());
   std::fill(last.begin(), last.end(), SIZE_MAX);
@@ -71,7 +64,7 @@ GroundingSchedule::GroundingSchedule(const std::vector<Hypothesis>& hypotheses, 
       if (last[*c] != h) last[*c] = h, hypotheses_of_column_.items[count[*c]++] = h;
   bound_.assign(paths_.size(), 0.0);
   bound_stale_.assign(paths_.size(), 1);
-  in_round_.assign(nodes_.size(), 0);
+  in_round_.assign(table_.nodes.size(), 0);
   for (size_t h = 0; h < paths_.size(); ++h) {  // every bound unknown yet: all at the top, by index
     if (finished(h))
       newly_finished_.push_back(h);
@@ -109,13 +102,13 @@ double GroundingSchedule::refresh_bound(size_t h) {
 // bound of all (what sorting every refreshed bound would put first), and only hypotheses that
 // come to the top are re-scored.
 std::vector<ViewpointId> GroundingSchedule::next_round() {
-  if (landmarks_ == 0 || nodes_.empty()) return {};
+  if (landmarks_ == 0 || table_.nodes.empty()) return {};
   if (!lazy_) {
     if (asked_everything_) return {};
     asked_everything_ = true;
     std::vector<ViewpointId> all;
-    for (size_t c = 0; c < nodes_.size(); ++c)
-      if (!answered_[c]) all.push_back(nodes_[c]);
+    for (size_t c = 0; c < table_.nodes.size(); ++c)
+      if (!answered_[c] && hypotheses_of_column_.size(c) > 0) all.push_back(table_.nodes[c]);  // not a goal off every path
     return all;
   }
   for (size_t h : newly_finished_) {  // the bar_rank_ best finished scores, the lowest on top
@@ -165,7 +158,7 @@ std::vector<ViewpointId> GroundingSchedule::next_round() {
   ids.reserve(round.size());
   for (size_t c : round) {
     in_round_[c] = 0;
-    ids.push_back(nodes_[c]);
+    ids.push_back(table_.nodes[c]);
   }
   return ids;
 }

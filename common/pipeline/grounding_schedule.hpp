@@ -24,6 +24,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "common/method/hypothesis_table.hpp"
 #include "common/method/instruction_cues.hpp"
 #include "common/pipeline/stages.hpp"
 
@@ -31,15 +32,19 @@ namespace travel {
 
 class GroundingSchedule {
  public:
+  // `hypotheses` is a table without a problem() (as of() and the codec's from_proto give).
+  GroundingSchedule(HypothesisTable hypotheses, size_t landmarks, const std::string& instruction,
+                    const MethodOptions& options);
   GroundingSchedule(const std::vector<Hypothesis>& hypotheses, size_t landmarks, const std::string& instruction,
                     const MethodOptions& options);
-  // Not copyable: column_'s keys view nodes_'s strings (a move keeps them where they are).
+  // Not copyable: column_'s keys view the table's node strings (a move keeps them where they are).
   GroundingSchedule(const GroundingSchedule&) = delete;
   GroundingSchedule& operator=(const GroundingSchedule&) = delete;
   GroundingSchedule(GroundingSchedule&&) = default;
   GroundingSchedule& operator=(GroundingSchedule&&) = default;
 
   bool lazy() const { return lazy_; }
+  const HypothesisTable& hypotheses() const { return table_; }
   // What the ranking reads of each hypothesis besides its matrix.
   const std::vector<PathFeatures>& paths() const { return paths_; }
   // The nodes to ground next, none of them grounded before; empty when grounding is done.
@@ -66,6 +71,7 @@ class GroundingSchedule {
   double refresh_bound(size_t hypothesis);
   bool finished(size_t hypothesis) const;
 
+  HypothesisTable table_;
   std::vector<PathFeatures> paths_;  // per hypothesis
   size_t landmarks_;
   InstructionCues cues_;
@@ -81,8 +87,7 @@ class GroundingSchedule {
     const size_t* end(size_t i) const { return items.data() + starts[i + 1]; }
   };
 
-  std::vector<ViewpointId> nodes_;                    // distinct, first-seen order
-  std::unordered_map<std::string_view, size_t> column_;  // node (viewing nodes_) -> index into nodes_
+  std::unordered_map<std::string_view, size_t> column_;  // node (viewing table_.nodes) -> its index there
   Lists path_columns_;                                // per hypothesis, its path as node indices
   std::vector<double> answers_;                       // node c's cells at [c * landmarks_, ...)
   std::vector<char> answered_;                        // per node

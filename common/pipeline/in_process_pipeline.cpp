@@ -31,7 +31,7 @@ EpisodeResult InProcessPipeline::run(const Episode& episode) const {
       schedule.emplace(result.hypotheses, result.landmarks.size(), episode.instruction, options_);
       for (auto round = schedule->next_round(); !round.empty(); round = schedule->next_round())
         schedule->record(round, backends_.grounder->ground(*scene, result.landmarks, round));
-      result.count_grounding(schedule->grounded());
+      result.count_grounding(schedule->grounded().size(), schedule->hypotheses().path_nodes.size());
       alignment =
           rank_hypotheses(schedule->paths(), schedule->ranking_matrices(), episode.instruction, options_, episode.id);
     }

@@ -135,8 +135,11 @@ Alignment rank_hypotheses(const std::vector<PathFeatures>& paths, const std::vec
                      options, episode_id);
 }
 
-std::vector<size_t> keep_best_hypotheses(EpisodeResult& result, size_t keep) {
-  const size_t n = result.hypotheses.size();
+namespace {
+
+// Of the n hypotheses result's scores and choices rank: the `keep` best-scoring ones and every
+// chosen one, in their original order (all of them when none is dropped).
+std::vector<size_t> best_indices(const EpisodeResult& result, size_t n, size_t keep) {
   std::vector<size_t> kept_indices;
   if (n <= keep || result.scores.size() != n) {
     kept_indices.resize(n);
@@ -150,30 +153,57 @@ std::vector<size_t> keep_best_hypotheses(EpisodeResult& result, size_t keep) {
   for (size_t i = 0; i < keep; ++i) kept[order[i]] = 1;
   for (int c : result.chosen)
     if (c >= 0) kept[c] = 1;
-  std::vector<int> new_index(n, -1);
-  std::vector<Hypothesis> hypotheses;
-  std::vector<GroundingMatrix> grounding;
-  std::vector<double> scores;
-  for (size_t i = 0; i < n; ++i) {
-    if (!kept[i]) continue;
-    new_index[i] = static_cast<int>(hypotheses.size());
-    kept_indices.push_back(i);
-    hypotheses.push_back(std::move(result.hypotheses[i]));
-    if (i < result.grounding.size()) grounding.push_back(std::move(result.grounding[i]));
-    scores.push_back(result.scores[i]);
-  }
-  for (int& c : result.chosen)
-    if (c >= 0) c = new_index[c];
-  result.hypotheses = std::move(hypotheses);
-  result.grounding = std::move(grounding);
-  result.scores = std::move(scores);
+  for (size_t i = 0; i < n; ++i)
+    if (kept[i]) kept_indices.push_back(i);
   return kept_indices;
 }
 
+// result's scores and grounding (where it has them) narrowed to `kept` of the n ranked, and
+// its choices renumbered.
+void narrow_to(EpisodeResult& result, size_t n, const std::vector<size_t>& kept) {
+  if (kept.size() == n) return;
+  std::vector<int> new_index(n, -1);
+  std::vector<GroundingMatrix> grounding;
+  std::vector<double> scores;
+  for (size_t k = 0; k < kept.size(); ++k) {
+    new_index[kept[k]] = static_cast<int>(k);
+    if (kept[k] < result.grounding.size()) grounding.push_back(std::move(result.grounding[kept[k]]));
+    scores.push_back(result.scores[kept[k]]);
+  }
+  for (int& c : result.chosen)
+    if (c >= 0) c = new_index[c];
+  result.grounding = std::move(grounding);
+  result.scores = std::move(scores);
+}
+
+size_t written_count(const MethodOptions& options, size_t n) {
+  return options.hypotheses == HypothesisMode::kAllNodes ? static_cast<size_t>(std::max(0, options.keep_hypotheses)) : n;
+}
+
+}  // namespace
+
+std::vector<size_t> keep_best_hypotheses(EpisodeResult& result, size_t keep) {
+  const size_t n = result.hypotheses.size();
+  const std::vector<size_t> kept = best_indices(result, n, keep);
+  if (kept.size() == n) return kept;
+  std::vector<Hypothesis> hypotheses;
+  hypotheses.reserve(kept.size());
+  for (size_t i : kept) hypotheses.push_back(std::move(result.hypotheses[i]));
+  result.hypotheses = std::move(hypotheses);
+  narrow_to(result, n, kept);
+  return kept;
+}
+
 std::vector<size_t> keep_written_hypotheses(EpisodeResult& result, const MethodOptions& options) {
-  const size_t keep = options.hypotheses == HypothesisMode::kAllNodes ? static_cast<size_t>(std::max(0, options.keep_hypotheses))
-                                                                        : result.hypotheses.size();
-  return keep_best_hypotheses(result, keep);
+  return keep_best_hypotheses(result, written_count(options, result.hypotheses.size()));
+}
+
+std::vector<size_t> keep_written_hypotheses(EpisodeResult& result, const HypothesisTable& ranked,
+                                            const MethodOptions& options) {
+  const std::vector<size_t> kept = best_indices(result, ranked.size(), written_count(options, ranked.size()));
+  result.hypotheses = ranked.hypotheses(kept);
+  narrow_to(result, ranked.size(), kept);
+  return kept;
 }
 
 Alignment rate_hypotheses(const Scene& scene, const PathRater& rater, const Episode& episode,

@@ -11,6 +11,7 @@
 #include "common/env/scene.hpp"
 #include "common/method/combined_ranking.hpp"
 #include "common/method/hypotheses.hpp"
+#include "common/method/hypothesis_table.hpp"
 #include "common/method/instruction_cues.hpp"
 #include "common/method/length_prior.hpp"
 #include "common/pipeline/episode_result.hpp"
@@ -102,6 +103,10 @@ Alignment rank_hypotheses(const std::vector<PathFeatures>& paths, const std::vec
 std::vector<size_t> keep_best_hypotheses(EpisodeResult& result, size_t keep);
 // keep_best_hypotheses with options.keep_hypotheses under all_nodes; otherwise keeps them all.
 std::vector<size_t> keep_written_hypotheses(EpisodeResult& result, const MethodOptions& options);
+// The same for a result ranked over `ranked` (its scores and choices index them): the kept ones
+// become result.hypotheses, the rest are never turned into Hypothesis values.
+std::vector<size_t> keep_written_hypotheses(EpisodeResult& result, const HypothesisTable& ranked,
+                                            const MethodOptions& options);
 
 // Approach II: the rater's 1-5 rating of each hypothesis are the scores; the best wins, ties
 // broken as for alignment.

@@ -54,19 +54,6 @@ void to_proto(const std::vector<Hypothesis>& hypotheses, google::protobuf::Repea
   }
 }
 
-void to_proto(std::vector<Hypothesis>&& hypotheses, google::protobuf::RepeatedPtrField<v1::Hypothesis>* out) {
-  out->Reserve(out->size() + static_cast<int>(hypotheses.size()));
-  for (auto& h : hypotheses) {
-    auto* m = out->Add();
-    m->set_goal(std::move(h.goal));
-    m->set_goal_score(h.goal_score);
-    m->mutable_path()->Reserve(static_cast<int>(h.path.size()));
-    for (auto& vp : h.path) m->add_path(std::move(vp));
-    m->set_first_turn_deg(h.first_turn_deg);
-    m->set_rise(h.rise);
-  }
-}
-
 std::vector<Hypothesis> from_proto(const google::protobuf::RepeatedPtrField<v1::Hypothesis>& hypotheses) {
   std::vector<Hypothesis> out;
   for (const auto& h : hypotheses)
@@ -74,19 +61,30 @@ std::vector<Hypothesis> from_proto(const google::protobuf::RepeatedPtrField<v1::
   return out;
 }
 
-std::vector<Hypothesis> from_proto(google::protobuf::RepeatedPtrField<v1::Hypothesis>&& hypotheses) {
-  std::vector<Hypothesis> out;
-  out.reserve(static_cast<size_t>(hypotheses.size()));
-  for (auto& h : hypotheses) {
-    Hypothesis& x = out.emplace_back();
-    x.goal = std::move(*h.mutable_goal());
-    x.goal_score = h.goal_score();
-    x.path.reserve(static_cast<size_t>(h.path_size()));
-    for (auto& vp : *h.mutable_path()) x.path.push_back(std::move(vp));
-    x.first_turn_deg = h.first_turn_deg();
-    x.rise = h.rise();
-  }
-  return out;
+void to_proto(const HypothesisTable& table, v1::HypothesisTable* out) {
+  out->mutable_nodes()->Reserve(static_cast<int>(table.nodes.size()));
+  for (const auto& vp : table.nodes) out->add_nodes(vp);
+  out->mutable_path_nodes()->Add(table.path_nodes.begin(), table.path_nodes.end());
+  out->mutable_path_ends()->Add(table.path_ends.begin(), table.path_ends.end());
+  out->mutable_goals()->Add(table.goals.begin(), table.goals.end());
+  out->mutable_goal_scores()->Add(table.goal_scores.begin(), table.goal_scores.end());
+  out->mutable_first_turn_deg()->Add(table.first_turn_deg.begin(), table.first_turn_deg.end());
+  out->mutable_rise()->Add(table.rise.begin(), table.rise.end());
+}
+
+HypothesisTable from_proto(v1::HypothesisTable&& m) {
+  HypothesisTable t;
+  t.nodes.reserve(static_cast<size_t>(m.nodes_size()));
+  for (auto& vp : *m.mutable_nodes()) t.nodes.push_back(std::move(vp));
+  t.path_nodes = to_vector(m.path_nodes());
+  t.path_ends = to_vector(m.path_ends());
+  t.goals = to_vector(m.goals());
+  t.goal_scores = to_vector(m.goal_scores());
+  t.first_turn_deg = to_vector(m.first_turn_deg());
+  t.rise = to_vector(m.rise());
+  if (const auto problem = t.problem(); !problem.empty())
+    throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT, "travel.v1.HypothesisTable: " + problem);
+  return t;
 }
 
 void to_proto(const std::vector<PathFeatures>& paths, google::protobuf::RepeatedPtrField<v1::PathFeatures>* out) {

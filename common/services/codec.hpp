@@ -4,6 +4,7 @@
 #include <string_view>
 #include <vector>
 
+#include "common/method/hypothesis_table.hpp"
 #include "common/pipeline/episode_result.hpp"
 #include "travel/v1/pipeline.pb.h"
 
@@ -16,11 +17,11 @@ void to_proto(const std::vector<ScoredNode>& nodes, google::protobuf::RepeatedPt
 std::vector<ScoredNode> from_proto(const google::protobuf::RepeatedPtrField<v1::ScoredNode>& nodes);
 
 void to_proto(const std::vector<Hypothesis>& hypotheses, google::protobuf::RepeatedPtrField<v1::Hypothesis>* out);
-// The same, moving the ids into the message.
-void to_proto(std::vector<Hypothesis>&& hypotheses, google::protobuf::RepeatedPtrField<v1::Hypothesis>* out);
 std::vector<Hypothesis> from_proto(const google::protobuf::RepeatedPtrField<v1::Hypothesis>& hypotheses);
-// The same, moving the ids out of the message (left with empty strings): no copy of each.
-std::vector<Hypothesis> from_proto(google::protobuf::RepeatedPtrField<v1::Hypothesis>&& hypotheses);
+void to_proto(const HypothesisTable& table, v1::HypothesisTable* out);
+// Moves the node ids out of the message; a table that is not one (HypothesisTable::problem)
+// throws net::ServiceError(INVALID_ARGUMENT).
+HypothesisTable from_proto(v1::HypothesisTable&& table);
 void to_proto(const std::vector<PathFeatures>& paths, google::protobuf::RepeatedPtrField<v1::PathFeatures>* out);
 std::vector<PathFeatures> from_proto(const google::protobuf::RepeatedPtrField<v1::PathFeatures>& paths);
 

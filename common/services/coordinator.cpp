@@ -419,13 +419,18 @@ class Coordinator::Impl {
     send(Stage::kPaths, id, kPathsService, request.SerializeAsString());
   }
 
+  // The hypotheses stay a table in the schedule while the episode is grounded and ranked; only
+  // the written ones become Hypothesis values (on_alignment, or all of them in fail).
   void on_paths(uint64_t id, v1::PathsReply&& reply) {
     Flight& f = flights_.at(id);
-    f.result.hypotheses = from_proto(std::move(*reply.mutable_hypotheses()));
+    HypothesisTable hypotheses = from_proto(std::move(*reply.mutable_hypotheses()));
     f.result.note = reply.problem();
     if (reply.kept_short()) f.result.note = kKeptShortNote;
-    if (options_.method.ranking == Ranking::kRating) return request_rating(id);
-    f.schedule = std::make_unique<GroundingSchedule>(f.result.hypotheses, f.result.landmarks.size(),
+    if (options_.method.ranking == Ranking::kRating) {
+      f.result.hypotheses = hypotheses.hypotheses();
+      return request_rating(id);
+    }
+    f.schedule = std::make_unique<GroundingSchedule>(std::move(hypotheses), f.result.landmarks.size(),
                                                      f.result.episode.instruction, options_.method);
     request_grounding_round(id);
   }
@@ -468,11 +473,11 @@ class Coordinator::Impl {
 
   void request_alignment(uint64_t id) {
     Flight& f = flights_.at(id);
-    f.result.count_grounding(f.schedule->grounded());
+    f.result.count_grounding(f.schedule->grounded().size(), f.schedule->hypotheses().path_nodes.size());
     v1::AlignmentRequest request;
     fill_header(request.mutable_header(), id, "alignment");
     GroundingMatrix matrix;
-    for (size_t h = 0; h < f.result.hypotheses.size(); ++h) {
+    for (size_t h = 0; h < f.schedule->hypotheses().size(); ++h) {
       f.schedule->ranking_matrix(h, matrix);
       to_proto(matrix, request.add_matrices());
     }
@@ -499,13 +504,13 @@ class Coordinator::Impl {
 
   void on_alignment(uint64_t id, const v1::AlignmentReply& reply) {
     Flight& f = flights_.at(id);
-    if (const auto problem = unusable_ranking(reply.scores(), reply.chosen(), f.result.hypotheses.size(),
-                                              options_.method.repeats);
+    const HypothesisTable& ranked = f.schedule->hypotheses();
+    if (const auto problem = unusable_ranking(reply.scores(), reply.chosen(), ranked.size(), options_.method.repeats);
         !problem.empty())
       return fail(id, "alignment service replied with " + problem);
     f.result.scores = to_vector(reply.scores());
     f.result.chosen = to_vector(reply.chosen());
-    f.result.grounding = f.schedule->result_matrices(keep_written_hypotheses(f.result, options_.method));
+    f.result.grounding = f.schedule->result_matrices(keep_written_hypotheses(f.result, ranked, options_.method));
     evaluate(id);
   }
 
@@ -545,6 +550,7 @@ class Coordinator::Impl {
   void fail(uint64_t id, const std::string& why) {
     Flight& f = flights_.at(id);
     f.result.error = why;
+    if (f.schedule && f.result.hypotheses.empty()) f.result.hypotheses = f.schedule->hypotheses().hypotheses();
     // Later replies of this episode's other requests find no task and are ignored.
     for (auto it = tasks_.begin(); it != tasks_.end();)
       if (it->second.flight == id && it->second.stage != Stage::kEvaluate) {

@@ -86,7 +86,7 @@ net::RequestHandler paths_handler(const World& world, MethodOptions method) {
             ? plan_stage(map, request.start(), request.heading(), to_vector(request.node_scores()), method)
             : plan_stage(map, request.start(), request.heading(), from_proto(request.goals()),
                          static_cast<size_t>(std::max(0, request.landmark_count())), method);
-    to_proto(std::move(set.hypotheses), reply.mutable_hypotheses());
+    to_proto(HypothesisTable::of(set.hypotheses), reply.mutable_hypotheses());
     reply.set_problem(set.problem);
     reply.set_kept_short(set.kept_short);
   });

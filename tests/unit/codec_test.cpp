@@ -1,6 +1,8 @@
 // The service codec's matrices (one packed field of cells, checked on decode), the path
-// features an alignment request carries instead of whole hypotheses, and hypotheses themselves.
+// features an alignment request carries instead of whole hypotheses, and hypotheses themselves
+// (a table of each node once and index paths).
 #include <cmath>
+#include <functional>
 #include <limits>
 
 #include <gtest/gtest.h>
@@ -78,27 +80,65 @@ TEST(CodecPathFeatures, AlignmentRequestCarriesWhatTheRankingReadsOfEachHypothes
   EXPECT_EQ(back[1].rise, -2.5);
 }
 
-TEST(CodecHypotheses, MovingInAndOutOfAMessageGivesWhatCopyingGives) {
-  const std::vector<Hypothesis> hypotheses{
-      {"goal-a-0123456789abcdef0123456789", 0.75, {"start-0123456789abcdef0123456789", "goal-a-0123456789abcdef0123456789"}, -30.0, 0.5},
-      {"s", 0.0, {"s"}, 0.0, 0.0},
-      {"", -1.0, {}, 180.0, -2.25}};
-  v1::PathsReply reply, moved_in;
-  to_proto(hypotheses, reply.mutable_hypotheses());
-  to_proto(std::vector<Hypothesis>(hypotheses), moved_in.mutable_hypotheses());
-  EXPECT_EQ(moved_in.SerializeAsString(), reply.SerializeAsString());
-  const std::vector<Hypothesis> copied = from_proto(reply.hypotheses());
-  const std::vector<Hypothesis> moved = from_proto(std::move(*reply.mutable_hypotheses()));
-  ASSERT_EQ(copied.size(), hypotheses.size());
-  ASSERT_EQ(moved.size(), hypotheses.size());
-  for (size_t h = 0; h < hypotheses.size(); ++h)
-    for (const auto* decoded : {&copied[h], &moved[h]}) {
-      EXPECT_EQ(decoded->goal, hypotheses[h].goal);
-      EXPECT_EQ(decoded->goal_score, hypotheses[h].goal_score);
-      EXPECT_EQ(decoded->path, hypotheses[h].path);
-      EXPECT_EQ(decoded->first_turn_deg, hypotheses[h].first_turn_deg);
-      EXPECT_EQ(decoded->rise, hypotheses[h].rise);
+// Hypotheses travel as a table (each node once, paths as indices) and come back the same.
+TEST(CodecHypotheses, ATableCarriesTheHypothesesAndTheirSharedNodesOnce) {
+  const std::string start = "start-0123456789abcdef0123456789", a = "node-a-0123456789abcdef012345678",
+                    b = "node-b-0123456789abcdef012345678";
+  const std::vector<Hypothesis> hypotheses{{a, 0.75, {start, a}, -30.0, 0.5},
+                                           {b, 0.25, {start, a, b}, -30.0, 1.25},
+                                           {start, 0.0, {start}, 0.0, 0.0},
+                                           {b, -1.0, {start, a}, 180.0, -2.25}};  // a goal off its path
+  v1::PathsReply reply;
+  to_proto(HypothesisTable::of(hypotheses), reply.mutable_hypotheses());
+  EXPECT_EQ(reply.hypotheses().nodes_size(), 3);
+  v1::PathsReply parsed;
+  ASSERT_TRUE(parsed.ParseFromString(reply.SerializeAsString()));
+  const HypothesisTable table = from_proto(std::move(*parsed.mutable_hypotheses()));
+  ASSERT_EQ(table.size(), hypotheses.size());
+  const std::vector<Hypothesis> back = table.hypotheses();
+  for (size_t h = 0; h < hypotheses.size(); ++h) {
+    EXPECT_EQ(back[h].goal, hypotheses[h].goal);
+    EXPECT_EQ(back[h].goal_score, hypotheses[h].goal_score);
+    EXPECT_EQ(back[h].path, hypotheses[h].path);
+    EXPECT_EQ(back[h].first_turn_deg, hypotheses[h].first_turn_deg);
+    EXPECT_EQ(back[h].rise, hypotheses[h].rise);
+  }
+  const std::vector<Hypothesis> some = table.hypotheses({3, 1});
+  ASSERT_EQ(some.size(), 2u);
+  EXPECT_EQ(some[0].path, hypotheses[3].path);
+  EXPECT_EQ(some[1].goal, hypotheses[1].goal);
+  const auto features = table.path_features(), wanted = path_features(hypotheses);
+  for (size_t h = 0; h < hypotheses.size(); ++h) {
+    EXPECT_EQ(features[h].hops, wanted[h].hops);
+    EXPECT_EQ(features[h].goal_score, wanted[h].goal_score);
+  }
+}
+
+TEST(CodecHypotheses, ATableThatIsNotOneIsRefusedNamingWhatIsWrong) {
+  v1::HypothesisTable good;
+  to_proto(HypothesisTable::of({{"b", 0.5, {"a", "b"}, 0.0, 0.0}, {"c", 0.25, {"a", "c"}, 0.0, 0.0}}), &good);
+  const std::vector<std::pair<std::string, std::function<void(v1::HypothesisTable&)>>> broken{
+      {"path_ends", [](auto& t) { t.add_path_ends(4); }},                  // more ends than goals
+      {"without nodes", [](auto& t) { t.set_path_ends(1, 2); }},          // an empty path
+      {"path_ends end at", [](auto& t) { t.add_path_nodes(0); }},         // a node after the last end
+      {"path_nodes[3] = 7", [](auto& t) { t.set_path_nodes(3, 7); }},     // out of range
+      {"path_nodes[0] = -1", [](auto& t) { t.set_path_nodes(0, -1); }},
+      {"goals[1] = 3", [](auto& t) { t.set_goals(1, 3); }},
+      {"'a' is listed twice", [](auto& t) { t.set_nodes(1, "a"); }},
+      {"rise", [](auto& t) { t.clear_rise(); }}};
+  for (const auto& [what, breaking] : broken) {
+    v1::HypothesisTable table = good;
+    breaking(table);
+    try {
+      (void)from_proto(std::move(table));
+      ADD_FAILURE() << "a table with a broken " << what << " was accepted";
+    } catch (const net::ServiceError& e) {
+      EXPECT_EQ(e.code(), v1::STATUS_CODE_INVALID_ARGUMENT);
+      EXPECT_NE(std::string(e.what()).find("travel.v1.HypothesisTable"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
     }
+  }
+  EXPECT_EQ(from_proto(v1::HypothesisTable(good)).size(), 2u);
 }
 
 }  // namespace

@@ -48,5 +48,32 @@ TEST(KeepBestHypotheses, OnlyAllNodesDropsAny) {
   EXPECT_EQ(r.chosen, (std::vector<int>{0}));
 }
 
+// The coordinator keeps an episode's hypotheses as a table and turns only the written ones
+// into Hypothesis values: the same ones, scores and choices as keeping from the whole list.
+TEST(KeepBestHypotheses, FromATableKeepsWhatTheListKeeps) {
+  std::vector<Hypothesis> all;
+  for (const char* g : {"a", "b", "c", "d", "e"}) all.push_back({g, 0.5, {"s", g}, 10.0, 1.0});
+  const HypothesisTable table = HypothesisTable::of(all);
+  MethodOptions options;
+  options.keep_hypotheses = 2;
+  for (const auto mode : {HypothesisMode::kAllNodes, HypothesisMode::kTopK}) {
+    options.hypotheses = mode;
+    EpisodeResult from_list, from_table;
+    from_list.hypotheses = all;
+    for (auto* r : {&from_list, &from_table}) {
+      r->scores = {0.1, 0.9, 0.5, 0.9, 0.2};
+      r->chosen = {3, 1, 4};
+    }
+    EXPECT_EQ(keep_written_hypotheses(from_table, table, options), keep_written_hypotheses(from_list, options));
+    ASSERT_EQ(from_table.hypotheses.size(), from_list.hypotheses.size());
+    for (size_t h = 0; h < from_list.hypotheses.size(); ++h) {
+      EXPECT_EQ(from_table.hypotheses[h].goal, from_list.hypotheses[h].goal);
+      EXPECT_EQ(from_table.hypotheses[h].path, from_list.hypotheses[h].path);
+    }
+    EXPECT_EQ(from_table.scores, from_list.scores);
+    EXPECT_EQ(from_table.chosen, from_list.chosen);
+  }
+}
+
 }  // namespace
 }  // namespace travel

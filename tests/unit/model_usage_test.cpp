@@ -224,7 +224,7 @@ TEST(ModelUsage, UsageTravelsInTheEpisodeResultMessage) {
   r.usage.stages["grounding"] = {.calls = 2, .http_requests = 3, .retries = 1, .failures = 0, .prompt_tokens = 40,
                                  .completion_tokens = 6, .cache_hits = 1, .cache_misses = 2, .malformed_replies = 1,
                                  .fallbacks = 0};
-  r.count_grounding({"a", "b"});
+  r.count_grounding(2, 2);  // "a" and "b", of the one path a -> b
   const v1::EpisodeResult m = services::to_proto(r, 3);
   v1::EpisodeResult parsed;
   ASSERT_TRUE(parsed.ParseFromString(m.SerializeAsString()));

@@ -72,7 +72,7 @@ TEST_F(AllNodesHandlers, NodeScoresPlanTheSameHypothesesAsEveryScoredNode) {
   v1::PathsReply a, b;
   ASSERT_TRUE(a.ParseFromString(paths_handler(*world_, method)(by_scores.SerializeAsString())));
   ASSERT_TRUE(b.ParseFromString(paths_handler(*world_, method)(by_goals.SerializeAsString())));
-  EXPECT_GT(a.hypotheses_size(), 3);
+  EXPECT_GT(a.hypotheses().path_ends_size(), 3);
   EXPECT_EQ(a.SerializeAsString(), b.SerializeAsString());
 }
 
