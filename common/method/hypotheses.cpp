@@ -1,5 +1,6 @@
 #include "common/method/hypotheses.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -15,12 +16,14 @@ HypothesisSet keep_long_enough(std::vector<Hypothesis> reachable, size_t landmar
     result.problem = "no retrieved goal is reachable from the start";
     return result;
   }
-  for (const Hypothesis& h : reachable)
-    if (h.path.size() >= landmark_count) result.hypotheses.push_back(h);
-  if (result.hypotheses.empty()) {
+  const auto long_enough = [&](const Hypothesis& h) { return h.path.size() >= landmark_count; };
+  if (std::none_of(reachable.begin(), reachable.end(), long_enough)) {
     result.hypotheses = std::move(reachable);
     result.kept_short = true;
+    return result;
   }
+  for (Hypothesis& h : reachable)
+    if (long_enough(h)) result.hypotheses.push_back(std::move(h));
   return result;
 }
 
