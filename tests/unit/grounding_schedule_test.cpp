@@ -225,6 +225,25 @@ TEST(GroundingSchedule, AHypothesisThatCouldTieIsGroundedOneThatCannotIsNot) {
   EXPECT_EQ(full.next_round(), (std::vector<ViewpointId>{"s", "a", "b", "c"}));
 }
 
+// A table names each node once; a goal that is on no path (the table allows it) is never
+// grounded, lazily or not.
+TEST(GroundingSchedule, FromATableGroundsThePathNodesOnly) {
+  const std::vector<Hypothesis> hypotheses{{"a", 0.9, {"s", "a"}}, {"x", 0.8, {"s", "b"}}};
+  HypothesisTable table = HypothesisTable::of(hypotheses);
+  ASSERT_EQ(table.nodes, (std::vector<ViewpointId>{"s", "a", "b", "x"}));
+  MethodOptions everything;
+  everything.lazy_grounding = false;
+  GroundingSchedule full(table, 1, "", everything);
+  EXPECT_EQ(full.next_round(), (std::vector<ViewpointId>{"s", "a", "b"}));
+  full.record({"s", "a", "b"}, {{1, 1, 0}});
+  EXPECT_TRUE(full.next_round().empty());
+  EXPECT_EQ(full.hypotheses().size(), 2u);
+  GroundingSchedule lazy(std::move(table), 1, "", MethodOptions{});
+  const Answers answers{{"s", {1}}, {"a", {1}}, {"b", {0}}};
+  ground_all_rounds(lazy, answers, 1);
+  for (const auto& node : lazy.grounded()) EXPECT_NE(node, "x");
+}
+
 TEST(GroundingSchedule, ANegativeAlignmentWeightGroundsEverything) {
   MethodOptions options;
   options.ranking = Ranking::kCombined;
