@@ -61,7 +61,7 @@ constexpr size_t kQueryLanes = 4;  // landmarks scored together
 constexpr size_t kTermsAtOnce = 4;
 
 // The dot products of a chunk of kQueryLanes queries (dimension-major, in double) with
-// kTermsAtOnce terms, each term read from its row: out[k * kQueryLanes + l] is
+// kTermsAtOnce terms, each term read from its lane of a block: out[k * kQueryLanes + l] is
 // query l with term k, summed in double in dimension order, the products those of dot_block
 // (so the same bits). Four terms at a time keep four independent sums in flight.
 __attribute__((target_clones("avx2", "default"))) void dot_terms(const double* queries, const float* const* terms,
@@ -70,10 +70,11 @@ __attribute__((target_clones("avx2", "default"))) void dot_terms(const double* q
   for (size_t d = 0; d < dim; ++d) {
     v4d q;
     std::memcpy(&q, queries + d * kQueryLanes, sizeof q);
-    sum0 += q * static_cast<double>(terms[0][d]);
-    sum1 += q * static_cast<double>(terms[1][d]);
-    sum2 += q * static_cast<double>(terms[2][d]);
-    sum3 += q * static_cast<double>(terms[3][d]);
+    const size_t at = d * kLanes;
+    sum0 += q * static_cast<double>(terms[0][at]);
+    sum1 += q * static_cast<double>(terms[1][at]);
+    sum2 += q * static_cast<double>(terms[2][at]);
+    sum3 += q * static_cast<double>(terms[3][at]);
   }
   for (size_t l = 0; l < kQueryLanes; ++l) {
     out[l] = sum0[l];
@@ -134,10 +135,8 @@ struct PhraseMatcher::SceneTerms {
     if (!query_has_vector || !term.has_vector) return 0.0;
     return std::nullopt;
   }
-  // The terms' unit vectors (0 without a vector) twice: kLanes terms to a block, each block
-  // dimension-major, floats()[(b * dim + d) * kLanes + k] is dimension d of term b * kLanes + k
-  // (one query against every term: retrieval); and rows()[t * dim + d] (a few queries against
-  // the scattered terms of a few nodes: grounding).
+  // The terms' unit vectors, kLanes terms to a block, each block dimension-major:
+  // blocks[(b * dim + d) * kLanes + k] is dimension d of term b * kLanes + k (0 without a vector).
   TermBlocks blocks{TermBlocks::Shape{}};  // and each term's has_vector, built or mapped (term_blocks.hpp)
   std::unordered_map<ViewpointId, std::vector<std::vector<int>>> sources;
   NodeTerms whole;  // node_terms of every node, in `ids` order (what retrieval asks for)
@@ -269,12 +268,7 @@ std::shared_ptr<const PhraseMatcher::SceneTerms> PhraseMatcher::build_terms(cons
         terms->terms.push_back({std::move(v.lemmas), !v.vector.empty()});
       }
       float* block = terms->blocks.floats_to_fill() + t / kLanes * kLanes * dim;
-      float* row = t < count ? terms->blocks.rows_to_fill() + t * dim : nullptr;
-      for (size_t d = 0; d < dim; ++d) {
-        const float x = v.vector.empty() ? 0.0f : v.vector[d];
-        block[d * kLanes + t % kLanes] = x;
-        if (row) row[d] = x;
-      }
+      for (size_t d = 0; d < dim; ++d) block[d * kLanes + t % kLanes] = v.vector.empty() ? 0.0f : v.vector[d];
     }
     if (!blocks_file.empty()) terms->blocks.write(blocks_file);
   }
@@ -417,7 +411,7 @@ void PhraseMatcher::score_terms(const SceneTerms& terms, const std::vector<Phras
     std::array<const float*, kTermsAtOnce> columns;
     for (size_t k = 0; k < kTermsAtOnce; ++k) {
       const auto t = static_cast<size_t>(dot_ids[i + std::min(k, group - 1)]);  // a short group repeats its last
-      columns[k] = terms.blocks.rows() + t * dim;
+      columns[k] = terms.blocks.floats() + t / kLanes * kLanes * dim + t % kLanes;
     }
     for (size_t c = 0; c < chunks; ++c) {
       std::array<double, kTermsAtOnce * kQueryLanes> dots;

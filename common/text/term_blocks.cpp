@@ -10,7 +10,7 @@ namespace travel {
 
 namespace {
 
-constexpr char kMagic[8] = {'T', 'R', 'V', 'L', 'B', 'L', 'K', '2'};
+constexpr char kMagic[8] = {'T', 'R', 'V', 'L', 'B', 'L', 'K', '1'};
 
 struct Header {
   char magic[8];
@@ -39,8 +39,6 @@ TermBlocks::TermBlocks(const Shape& shape) : shape_(shape) {
   const Header h = header_of(shape);
   std::memcpy(heap_.get(), &h, sizeof h);
   std::memset(heap_.get() + kHeaderBytes + shape.terms, 0, floats_offset(shape) - kHeaderBytes - shape.terms);
-  const size_t blocks_end = floats_offset(shape) + shape.floats * sizeof(float);
-  std::memset(heap_.get() + blocks_end, 0, rows_offset(shape) - blocks_end);
 }
 
 std::optional<TermBlocks> TermBlocks::map(const std::filesystem::path& file, const Shape& shape) {
@@ -60,7 +58,7 @@ std::string TermBlocks::key(const std::string& vectors_identity, const Shape& sh
   const std::string numbers = std::to_string(shape.terms) + " " + std::to_string(shape.floats) + " " +
                               std::to_string(shape.lanes) + " " + std::to_string(shape.dim);
   FastContentHasher hasher;
-  for (const std::string_view part : {std::string_view("term blocks 3"), std::string_view(vectors_identity),
+  for (const std::string_view part : {std::string_view("term blocks 2"), std::string_view(vectors_identity),
                                       std::string_view(numbers)})
     hasher.add(part);
   for (const auto& lemmas : term_lemmas) {

@@ -1,20 +1,15 @@
 #pragma once
-// The vectors of a scene's terms as PhraseMatcher scores them, in two layouts, kept beside the
-// term index: a process that finds them maps the file instead of averaging word vectors for
-// every term into fresh memory, and the processes of a host share its pages.
-//   blocks: kLanes terms to a block, dimension-major (phrase_matcher.cpp): one query against
-//           every term of a scene (retrieval) streams through them.
-//   rows:   one term's dim floats after another: a few queries against the scattered terms of a
-//           few nodes (grounding) read each term's vector from a few cache lines, not from one
-//           line per pair of dimensions. A process touches (and so holds) only the layout it uses.
+// The vectors of a scene's terms as PhraseMatcher scores them (kLanes terms to a block,
+// dimension-major; phrase_matcher.cpp), kept beside the term index: a process that finds them
+// maps the file instead of averaging word vectors for every term into fresh memory, and the
+// processes of a host share its pages.
 //
 //   <dir>/<scan>-<key>.blocks   key: a hash of the word vectors' identity, the dimension, the
 //                               block width and every term's lemmas
 //
-// Layout: char[8] "TRVLBLK2", uint64 terms, uint64 floats (of the blocks), uint32 lanes,
-// uint32 dim, then one byte per term (1: it has a vector), zeros up to a multiple of 64 bytes,
-// the blocks' floats, zeros up to a multiple of 64 bytes, then terms x dim floats of the rows
-// (each layout starts on a cache line, as mapped).
+// Layout: char[8] "TRVLBLK1", uint64 terms, uint64 floats, uint32 lanes, uint32 dim, then one
+// byte per term (1: it has a vector), zeros up to a multiple of 64 bytes (the floats start on a
+// cache line, as mapped), then the floats.
 // Files are written under a temporary name and renamed, so a mapped file is never rewritten in
 // place; one whose size or header disagrees with what is asked for is not used.
 #include <cstdint>
@@ -42,12 +37,9 @@ class TermBlocks {
   void write(const std::filesystem::path& file) const;
 
   const float* floats() const { return reinterpret_cast<const float*>(base_ + floats_offset(shape_)); }
-  // Term t's vector is rows()[t * dim, (t + 1) * dim).
-  const float* rows() const { return reinterpret_cast<const float*>(base_ + rows_offset(shape_)); }
   const char* has_vector() const { return base_ + kHeaderBytes; }
   // For the caller filling blocks made in memory (null for a mapped file, which is read-only).
   float* floats_to_fill() { return heap_ ? reinterpret_cast<float*>(heap_.get() + floats_offset(shape_)) : nullptr; }
-  float* rows_to_fill() { return heap_ ? reinterpret_cast<float*>(heap_.get() + rows_offset(shape_)) : nullptr; }
   char* has_vector_to_fill() { return heap_ ? heap_.get() + kHeaderBytes : nullptr; }
 
   static std::string key(const std::string& vectors_identity, const Shape& shape,
@@ -57,10 +49,8 @@ class TermBlocks {
  private:
   static constexpr size_t kHeaderBytes = 32;
   TermBlocks(const Shape& shape, MappedFile file);
-  static size_t line_up(size_t offset) { return (offset + 63) / 64 * 64; }
-  static size_t floats_offset(const Shape& s) { return line_up(kHeaderBytes + s.terms); }
-  static size_t rows_offset(const Shape& s) { return line_up(floats_offset(s) + s.floats * sizeof(float)); }
-  static size_t bytes(const Shape& s) { return rows_offset(s) + s.terms * s.dim * sizeof(float); }
+  static size_t floats_offset(const Shape& s) { return (kHeaderBytes + s.terms + 63) / 64 * 64; }
+  static size_t bytes(const Shape& s) { return floats_offset(s) + s.floats * sizeof(float); }
 
   Shape shape_;
   std::shared_ptr<char> heap_;  // built here, or

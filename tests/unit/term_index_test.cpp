@@ -206,7 +206,7 @@ TEST_F(TermIndexCache, TermBlocksAreMappedFromTheCacheAndADamagedFileIsReplaced)
   const std::vector<ViewpointId> all = {"a", "b", "c", "d"};
   const auto uncached = matcher({});
   const std::vector<std::string> landmarks{"bedroom", "long hallway", "kitchen cabinet", "stove", "piano"};
-  // One landmark against the nodes reads the blocks; several at once (grounding) read the rows.
+  // One landmark against the nodes (retrieval) and several at once (grounding) both score with the blocks.
   const auto expect_same_answers = [&] {
     const auto cached = matcher(dir_.path());
     for (const auto& landmark : landmarks) expect_same(cached.match(*s, landmark, all), uncached.match(*s, landmark, all));
@@ -246,7 +246,7 @@ TEST_F(TermIndexCache, TermBlocksAreMappedFromTheCacheAndADamagedFileIsReplaced)
     }
   }
   EXPECT_TRUE(one_differs) << "the matcher did not score one landmark with the cached blocks";
-  EXPECT_TRUE(several_differ) << "the matcher did not score several landmarks with the cached rows";
+  EXPECT_TRUE(several_differ) << "the matcher did not score several landmarks with the cached blocks";
 
   std::ofstream(blocks.front(), std::ios::binary | std::ios::trunc) << bytes.substr(0, bytes.size() - 4);
   expect_same_answers();
