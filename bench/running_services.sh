@@ -9,7 +9,9 @@
 # EpisodeDone) and the CPU seconds each service process spent on it (utime + stime from /proc);
 # the first submission finds every worker without the split's scans loaded, the later ones
 # find them loaded. Checks that every submission's episodes.jsonl is byte-identical to the
-# in-process run's. Extra `travel-launch` options go in TRAVEL_LAUNCH_ARGS.
+# in-process run's. Extra `travel-launch` options go in TRAVEL_LAUNCH_ARGS. PAIRED=1 runs the
+# in-process command again before each submission (the services idle meanwhile) and prints
+# the submission's wall time over that run's: a ratio from one phase of a noisy machine.
 set -euo pipefail
 bin=${1:-build/bin}
 out=${2:-out/bench-running}
@@ -39,6 +41,10 @@ cpu() {  # pid name cpu-ticks, of every service process
 }
 bad=0
 for i in $(seq 1 "$submissions"); do
+  if [ "${PAIRED:-0}" = 1 ]; then
+    "$bin/travel" run --config "$config" --data "$data" --split "$split" --out "$out/in-process-$i" >"$out/in-process-$i.log" 2>&1
+    paired=$(grep -ho "timing (in-process): wall [0-9.]* s" "$out/in-process-$i.log" | grep -o "[0-9.]* s$" | cut -d' ' -f1)
+  fi
   cpu >"$out/cpu-before"
   "$bin/travel" submit --coordinator "ipc://$out/ipc/coordinator.ipc" --data "$data" --split "$split" \
     --out "$out/submission-$i" >"$out/submission-$i.log" 2>&1
@@ -46,6 +52,11 @@ for i in $(seq 1 "$submissions"); do
   same=yes
   cmp -s "$out/in-process/episodes.jsonl" "$out/submission-$i/episodes.jsonl" || { same=NO; bad=1; }
   echo "submission $i: $(grep -ho '[0-9.]* episodes/s, latency p50 [0-9]* ms, p99 [0-9]* ms' "$out/submission-$i.log"), identical to in-process: $same"
+  if [ "${PAIRED:-0}" = 1 ]; then
+    took=$(grep -ho '[0-9.]* episodes/s' "$out/submission-$i.log" | head -1 | cut -d' ' -f1)
+    episodes=$(wc -l <"$out/submission-$i/episodes.jsonl")
+    echo "  paired: in-process wall $paired s, submission $(echo "scale=3; $episodes / $took" | bc) s, ratio $(echo "scale=2; $episodes / $took / $paired" | bc)x"
+  fi
   join "$out/cpu-before" "$out/cpu-after" |
     awk '{cpu[$2] += ($5 - $3) / 100; total += ($5 - $3) / 100}
          END {line = ""; for (n in cpu) line = line sprintf(" %s %.2f", n, cpu[n]); printf "  CPU s:%s; all %.2f\n", line, total}'

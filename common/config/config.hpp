@@ -26,7 +26,7 @@ struct ServicesConfig {
   int liveness = 3;
   int request_timeout_ms = 10000;
   int request_retries = 3;
-  int window = 256;  // episodes in flight in the coordinator
+  int window = 512;  // episodes in flight in the coordinator
   int grounding_batch_nodes = 8;  // nodes per grounding request (all landmarks each)
   int worker_batch = 32;  // requests a worker (stages and evaluator) takes in one message
   std::string log_dir = "out/logs";

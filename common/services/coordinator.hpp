@@ -33,7 +33,7 @@ inline constexpr const char* kEvaluatorService = "evaluator";
 struct CoordinatorOptions {
   std::string bind;    // where clients connect (ROUTER)
   std::string broker;  // where the stage services and the evaluator are reached
-  int window = 256;    // episodes in flight at once, over all runs
+  int window = 512;    // episodes in flight at once, over all runs
   int grounding_batch_nodes = 8;  // nodes per grounding request
   std::filesystem::path journal_dir;  // empty: each run's journal in its out_dir
   std::chrono::milliseconds status_interval{5000};  // a "load:" log line this often while busy
