@@ -1,9 +1,9 @@
 #pragma once
 // An episode's hypotheses as columns: each distinct node once, paths as indices into them.
 // What the paths service sends and the coordinator holds while an episode is grounded and
-// ranked: an all_nodes episode has ~80 hypotheses over ~60 distinct nodes, so this is a few
-// arrays instead of hundreds of id strings, and only the written hypotheses are ever turned
-// back into Hypothesis values.
+// ranked: an all_nodes episode has a hypothesis per node within max_hops, whose shortest paths
+// share most of their nodes, so this is a few arrays instead of an id string per path node,
+// and only the written hypotheses are ever turned back into Hypothesis values.
 #include <cstdint>
 #include <string>
 #include <vector>
