@@ -1,5 +1,6 @@
 #include "common/method/hypothesis_table.hpp"
 
+#include <numeric>
 #include <string_view>
 #include <unordered_map>
 #include <unordered_set>
@@ -44,10 +45,9 @@ std::vector<Hypothesis> HypothesisTable::hypotheses(const std::vector<size_t>& i
 }
 
 std::vector<Hypothesis> HypothesisTable::hypotheses() const {
-  std::vector<Hypothesis> out;
-  out.reserve(size());
-  for (size_t h = 0; h < size(); ++h) out.push_back(hypothesis(h));
-  return out;
+  std::vector<size_t> all(size());
+  std::iota(all.begin(), all.end(), 0);
+  return hypotheses(all);
 }
 
 std::vector<PathFeatures> HypothesisTable::path_features() const {

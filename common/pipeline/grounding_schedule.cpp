@@ -108,7 +108,7 @@ std::vector<ViewpointId> GroundingSchedule::next_round() {
     asked_everything_ = true;
     std::vector<ViewpointId> all;
     for (size_t c = 0; c < table_.nodes.size(); ++c)
-      if (!answered_[c] && hypotheses_of_column_.size(c) > 0) all.push_back(table_.nodes[c]);  // not a goal off every path
+      if (!answered_[c] && hypotheses_of_column_.size(c) > 0) all.push_back(table_.nodes[c]);  // on some path
     return all;
   }
   for (size_t h : newly_finished_) {  // the bar_rank_ best finished scores, the lowest on top
