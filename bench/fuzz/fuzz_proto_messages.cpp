@@ -38,10 +38,7 @@ const std::vector<std::function<void(std::string_view)>> kMessages = {
     [](auto b) { decode<v1::GroundingRequest>(b); },
     [](auto b) { decode<v1::GroundingReply>(b, [](const auto& m) { (void)from_proto(m.matrix()); usage(m.usage()); }); },
     [](auto b) {
-      decode<v1::AlignmentRequest>(b, [](const auto& m) {
-        for (const auto& matrix : m.matrices()) (void)from_proto(matrix);
-        (void)from_proto(m.paths());
-      });
+      decode<v1::AlignmentRequest>(b, [](const auto& m) { (void)from_proto(m); });
     },
     [](auto b) { decode<v1::AlignmentReply>(b); },
     [](auto b) { decode<v1::RatingRequest>(b, [](const auto& m) { (void)from_proto(m.hypotheses()); }); },

@@ -104,10 +104,14 @@ int main(int argc, char** argv) {
     if (!r.grounding.empty()) services::to_proto(r.grounding.front(), grounding_reply.mutable_matrix());
     v1::AlignmentRequest alignment;
     header(alignment, episode.id);
-    for (const auto& g : r.grounding) services::to_proto(g, alignment.add_matrices());
+    MethodOptions ground_all = method;
+    ground_all.lazy_grounding = false;
+    GroundingSchedule schedule(r.hypotheses, r.landmarks.size(), episode.instruction, ground_all);
+    for (size_t h = 0; h < r.grounding.size() && h < r.hypotheses.size(); ++h)
+      schedule.record(r.hypotheses[h].path, r.grounding[h]);
+    services::to_proto(schedule, &alignment);
     alignment.set_repeats(method.repeats);
     alignment.set_seed(method.seed);
-    services::to_proto(path_features(r.hypotheses), alignment.mutable_paths());
     alignment.set_instruction(episode.instruction);
     v1::AlignmentReply alignment_reply;
     for (double s : r.scores) alignment_reply.add_scores(s);

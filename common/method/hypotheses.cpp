@@ -50,42 +50,31 @@ std::vector<double> node_scores(const NavGraph& map, const std::vector<ScoredNod
   return scores;
 }
 
-HypothesisSet plan_all_hypotheses(const NavGraph& map, const ViewpointId& start, const std::vector<ScoredNode>& goals,
-                                  int max_hops, size_t landmark_count) {
-  return plan_all_hypotheses(map, start, node_scores(map, goals), max_hops, landmark_count);
-}
-
-HypothesisSet plan_all_hypotheses(const NavGraph& map, const ViewpointId& start, const std::vector<double>& scores,
-                                  int max_hops, size_t landmark_count) {
-  if (scores.size() != static_cast<size_t>(map.size()))
-    throw Error(std::to_string(scores.size()) + " node scores for the " + std::to_string(map.size()) +
-                " nodes of the planning map of " + map.scan());
-  const int from = map.index_of(start);
-  if (from < 0) return {{}, "start " + start + " is not on the planning map", false};
-  const NavGraph::BfsTree tree = map.bfs(from);
-  std::vector<Hypothesis> reachable;
-  for (int v = 0; v < map.size(); ++v) {
-    if (tree.hops[v] < 1 || tree.hops[v] > max_hops) continue;
-    reachable.push_back({map.id(v), scores[v], map.path_to(tree, v)});
-  }
-  return keep_long_enough(std::move(reachable), landmark_count);
-}
-
 void describe_geometry(const NavGraph& map, double heading, Hypothesis& h) {
   h.first_turn_deg = 0.0;
   h.rise = 0.0;
   if (h.path.empty()) return;
-  const Eigen::Vector3d& start = map.position(map.require_index(h.path.front()));
-  h.rise = map.position(map.require_index(h.path.back())).z() - start.z();
-  if (h.path.size() < 2) return;
-  const Eigen::Vector3d step = map.position(map.require_index(h.path[1])) - start;
+  const int second = h.path.size() < 2 ? -1 : map.require_index(h.path[1]);
+  const PathGeometry g =
+      path_geometry(map, heading, map.require_index(h.path.front()), second, map.require_index(h.path.back()));
+  h.first_turn_deg = g.first_turn_deg;
+  h.rise = g.rise;
+}
+
+PathGeometry path_geometry(const NavGraph& map, double heading, int start_index, int second, int last) {
+  PathGeometry g;
+  const Eigen::Vector3d& start = map.position(start_index);
+  g.rise = map.position(last).z() - start.z();
+  if (second < 0) return g;
+  const Eigen::Vector3d step = map.position(second) - start;
   double turn = std::atan2(step.x(), step.y()) - heading;
   if (!std::isfinite(turn)) throw Error("start heading " + std::to_string(heading) + " is not a finite angle");
   // A heading of many turns (from a request or a file) would take the loops below billions of steps.
   if (std::abs(turn) > 4 * std::numbers::pi) turn = std::remainder(turn, 2 * std::numbers::pi);
   while (turn > std::numbers::pi) turn -= 2 * std::numbers::pi;
   while (turn <= -std::numbers::pi) turn += 2 * std::numbers::pi;
-  h.first_turn_deg = turn * 180.0 / std::numbers::pi;
+  g.first_turn_deg = turn * 180.0 / std::numbers::pi;
+  return g;
 }
 
 PathFeatures path_features(const Hypothesis& h) {

@@ -46,19 +46,17 @@ struct HypothesisSet {
 HypothesisSet plan_hypotheses(const NavGraph& map, const ViewpointId& start, const std::vector<ScoredNode>& goals,
                               size_t landmark_count);
 
-// Beyond the paper: every node within 1..max_hops hops of the start is a goal, with its score
-// from `goals` (0 where absent), so no good goal is lost to a poor top-k. The same BFS tree
-// serves all of them; the dropping rule of plan_hypotheses applies.
-HypothesisSet plan_all_hypotheses(const NavGraph& map, const ViewpointId& start, const std::vector<ScoredNode>& goals,
-                                  int max_hops, size_t landmark_count);
-// The same from every node's score in map order (node_scores); throws travel::Error when
-// there is not one score per node of `map`.
-HypothesisSet plan_all_hypotheses(const NavGraph& map, const ViewpointId& start, const std::vector<double>& scores,
-                                  int max_hops, size_t landmark_count);
 // Every node's score in map order: its first entry in `goals`, 0 where it has none.
 std::vector<double> node_scores(const NavGraph& map, const std::vector<ScoredNode>& goals);
 
 // Fills first_turn_deg and rise. `heading` is the simulator's: radians, 0 facing +y, clockwise.
 void describe_geometry(const NavGraph& map, double heading, Hypothesis& hypothesis);
+// The same of a path given by map indices: its first node, its second (-1 for a path of one
+// node) and its last.
+struct PathGeometry {
+  double first_turn_deg = 0.0;
+  double rise = 0.0;
+};
+PathGeometry path_geometry(const NavGraph& map, double heading, int start, int second, int last);
 
 }  // namespace travel

@@ -5,6 +5,8 @@
 #include <unordered_map>
 #include <unordered_set>
 
+#include "common/core/error.hpp"
+
 namespace travel {
 
 HypothesisTable HypothesisTable::of(const std::vector<Hypothesis>& hypotheses) {
@@ -64,20 +66,8 @@ std::string HypothesisTable::problem() const {
     return std::to_string(n) + " path_ends but " + std::to_string(goals.size()) + " goals, " +
            std::to_string(goal_scores.size()) + " goal_scores, " + std::to_string(first_turn_deg.size()) +
            " first_turn_deg and " + std::to_string(rise.size()) + " rise";
-  int64_t previous = 0;
-  for (size_t h = 0; h < n; ++h) {
-    if (path_ends[h] <= previous)
-      return "path_ends[" + std::to_string(h) + "] = " + std::to_string(path_ends[h]) +
-             " leaves hypothesis " + std::to_string(h) + " without nodes";
-    previous = path_ends[h];
-  }
-  if (static_cast<uint64_t>(previous) != path_nodes.size())
-    return "path_ends end at " + std::to_string(previous) + " of " + std::to_string(path_nodes.size()) + " path_nodes";
+  if (std::string problem = paths_problem(path_nodes, path_ends, nodes.size()); !problem.empty()) return problem;
   const auto in_range = [&](int32_t i) { return i >= 0 && static_cast<size_t>(i) < nodes.size(); };
-  for (size_t i = 0; i < path_nodes.size(); ++i)
-    if (!in_range(path_nodes[i]))
-      return "path_nodes[" + std::to_string(i) + "] = " + std::to_string(path_nodes[i]) + " is not one of the " +
-             std::to_string(nodes.size()) + " nodes";
   for (size_t h = 0; h < n; ++h)
     if (!in_range(goals[h]))
       return "goals[" + std::to_string(h) + "] = " + std::to_string(goals[h]) + " is not one of the " +
@@ -85,6 +75,73 @@ std::string HypothesisTable::problem() const {
   std::unordered_set<std::string_view> seen;
   for (const auto& vp : nodes)
     if (!seen.insert(vp).second) return "node '" + vp + "' is listed twice";
+  return {};
+}
+
+HypothesisPlan plan_all_hypotheses(const NavGraph& map, const ViewpointId& start, const std::vector<double>& scores,
+                                   int max_hops) {
+  if (scores.size() != static_cast<size_t>(map.size()))
+    throw Error(std::to_string(scores.size()) + " node scores for the " + std::to_string(map.size()) +
+                " nodes of the planning map of " + map.scan());
+  HypothesisPlan plan;
+  const int from = map.index_of(start);
+  if (from < 0) {
+    plan.problem = "start " + start + " is not on the planning map";
+    return plan;
+  }
+  const NavGraph::BfsTree tree = map.bfs(from);
+  HypothesisTable& t = plan.table;
+  std::vector<int32_t> column(static_cast<size_t>(map.size()), -1);  // map index -> index into t.nodes
+  std::vector<int> path;                                              // goal ... start, as map indices
+  for (int v = 0; v < map.size(); ++v) {
+    if (tree.hops[v] < 1 || tree.hops[v] > max_hops) continue;
+    path.clear();
+    for (int u = v; u >= 0; u = tree.parent[u]) path.push_back(u);
+    for (auto u = path.rbegin(); u != path.rend(); ++u) {
+      if (column[*u] < 0) {
+        column[*u] = static_cast<int32_t>(t.nodes.size());
+        t.nodes.push_back(map.id(*u));
+      }
+      t.path_nodes.push_back(column[*u]);
+    }
+    t.path_ends.push_back(static_cast<int32_t>(t.path_nodes.size()));
+    t.goals.push_back(column[v]);
+    t.goal_scores.push_back(scores[v]);
+  }
+  if (t.size() == 0) plan.problem = "no retrieved goal is reachable from the start";
+  t.first_turn_deg.assign(t.size(), 0.0);
+  t.rise.assign(t.size(), 0.0);
+  return plan;
+}
+
+void describe_geometry(const NavGraph& map, double heading, HypothesisTable& t) {
+  std::vector<int> index;
+  index.reserve(t.nodes.size());
+  for (const auto& vp : t.nodes) index.push_back(map.require_index(vp));
+  for (size_t h = 0; h < t.size(); ++h) {
+    const size_t begin = t.path_begin(h), end = t.path_end(h);
+    const int second = end - begin < 2 ? -1 : index[static_cast<size_t>(t.path_nodes[begin + 1])];
+    const PathGeometry g = path_geometry(map, heading, index[static_cast<size_t>(t.path_nodes[begin])], second,
+                                         index[static_cast<size_t>(t.path_nodes[end - 1])]);
+    t.first_turn_deg[h] = g.first_turn_deg;
+    t.rise[h] = g.rise;
+  }
+}
+
+std::string paths_problem(const std::vector<int32_t>& path_nodes, const std::vector<int32_t>& path_ends, size_t nodes) {
+  int64_t previous = 0;
+  for (size_t h = 0; h < path_ends.size(); ++h) {
+    if (path_ends[h] <= previous)
+      return "path_ends[" + std::to_string(h) + "] = " + std::to_string(path_ends[h]) + " leaves hypothesis " +
+             std::to_string(h) + " without nodes";
+    previous = path_ends[h];
+  }
+  if (static_cast<uint64_t>(previous) != path_nodes.size())
+    return "path_ends end at " + std::to_string(previous) + " of " + std::to_string(path_nodes.size()) + " path_nodes";
+  for (size_t i = 0; i < path_nodes.size(); ++i)
+    if (path_nodes[i] < 0 || static_cast<size_t>(path_nodes[i]) >= nodes)
+      return "path_nodes[" + std::to_string(i) + "] = " + std::to_string(path_nodes[i]) + " is not one of the " +
+             std::to_string(nodes) + " nodes";
   return {};
 }
 

@@ -33,4 +33,28 @@ struct HypothesisTable {
   std::string problem() const;
 };
 
+// Planned hypotheses: a table, or why there is none (the start is not on the planning map, or
+// no goal is reachable from it); kept_short as in HypothesisSet.
+struct HypothesisPlan {
+  HypothesisTable table;
+  std::string problem;
+  bool kept_short = false;
+};
+
+// Beyond the paper (method.hypotheses: all_nodes): every node within 1..max_hops hops of the
+// start is a goal, in map order, with its score from `scores` (one per node of `map` in map
+// order, as node_scores gives), so no good goal is lost to a poor top-k. Short paths are kept:
+// the length prior, not the landmark count, judges length there. One BFS tree serves every
+// goal, and the table is written straight from it (no id string per path node): it equals
+// HypothesisTable::of the hypotheses those shortest paths make. Throws travel::Error when there
+// is not one score per node.
+HypothesisPlan plan_all_hypotheses(const NavGraph& map, const ViewpointId& start, const std::vector<double>& scores,
+                                   int max_hops);
+// describe_geometry for every hypothesis of `table`, each distinct node looked up once.
+void describe_geometry(const NavGraph& map, double heading, HypothesisTable& table);
+
+// Why path_nodes and path_ends, as a table has them, are not paths over `nodes` node columns:
+// a path that is empty or out of order, an index out of range; empty when they are.
+std::string paths_problem(const std::vector<int32_t>& path_nodes, const std::vector<int32_t>& path_ends, size_t nodes);
+
 }  // namespace travel

@@ -88,8 +88,6 @@ void GroundingSchedule::fill(size_t h, double unknown, GroundingMatrix& out) con
     }
 }
 
-void GroundingSchedule::ranking_matrix(size_t h, GroundingMatrix& out) const { fill(h, 1.0, out); }
-
 double GroundingSchedule::refresh_bound(size_t h) {
   fill(h, 1.0, scratch_);
   bound_[h] = ranking_score(paths_[h], scratch_, cues_, options_);
@@ -191,6 +189,15 @@ std::vector<GroundingMatrix> GroundingSchedule::ranking_matrices() const {
   std::vector<GroundingMatrix> out(paths_.size());
   for (size_t h = 0; h < paths_.size(); ++h) fill(h, 1.0, out[h]);
   return out;
+}
+
+std::vector<double> GroundingSchedule::ranking_cells() const {
+  const size_t nodes = table_.nodes.size();
+  std::vector<double> cells(landmarks_ * nodes, 1.0);
+  for (size_t c = 0; c < nodes; ++c)
+    if (answered_[c])
+      for (size_t i = 0; i < landmarks_; ++i) cells[i * nodes + c] = answers_[c * landmarks_ + i];
+  return cells;
 }
 
 std::vector<GroundingMatrix> GroundingSchedule::result_matrices(const std::vector<size_t>& hypotheses) const {

@@ -55,12 +55,12 @@ class GroundingSchedule {
 
   // The nodes grounded so far, in the order they were asked for.
   const std::vector<ViewpointId>& grounded() const { return grounded_; }
-  // Hypothesis h's matrix (landmarks x path nodes) with cells not grounded set to 1: what the
-  // ranking scores (an unfinished hypothesis gets its bound). Written into `out`, reusing its
-  // storage.
-  void ranking_matrix(size_t h, GroundingMatrix& out) const;
-  // Every hypothesis's ranking matrix.
+  // Every hypothesis's matrix (landmarks x path nodes) with cells not grounded set to 1: what
+  // the ranking scores (an unfinished hypothesis gets its bound).
   std::vector<GroundingMatrix> ranking_matrices() const;
+  // The cells those matrices are made of, each node's once: landmark i at node c of
+  // hypotheses().nodes at [i * nodes + c], 1 where not grounded.
+  std::vector<double> ranking_cells() const;
   // The matrices of `hypotheses` (indices) with cells not grounded as NaN: what the result
   // carries; without an argument, of every hypothesis.
   std::vector<GroundingMatrix> result_matrices(const std::vector<size_t>& hypotheses) const;

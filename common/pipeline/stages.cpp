@@ -81,23 +81,22 @@ int retrieval_k(const MethodOptions& options) {
   return options.hypotheses == HypothesisMode::kAllNodes ? std::numeric_limits<int>::max() : options.top_k;
 }
 
-// all_nodes keeps short paths: the length prior, not the landmark count, judges length there.
-HypothesisSet plan_stage(const NavGraph& map, const ViewpointId& start, double heading,
-                         const std::vector<ScoredNode>& goals, size_t landmark_count, const MethodOptions& options) {
-  HypothesisSet set = options.hypotheses == HypothesisMode::kAllNodes
-                          ? plan_all_hypotheses(map, start, goals, options.max_hops, 0)
-                          : plan_hypotheses(map, start, goals, landmark_count);
+HypothesisPlan plan_stage(const NavGraph& map, const ViewpointId& start, double heading,
+                          const std::vector<ScoredNode>& goals, size_t landmark_count, const MethodOptions& options) {
+  if (options.hypotheses == HypothesisMode::kAllNodes)
+    return plan_stage(map, start, heading, node_scores(map, goals), options);
+  HypothesisSet set = plan_hypotheses(map, start, goals, landmark_count);
   for (auto& h : set.hypotheses) describe_geometry(map, heading, h);
-  return set;
+  return {HypothesisTable::of(set.hypotheses), std::move(set.problem), set.kept_short};
 }
 
-HypothesisSet plan_stage(const NavGraph& map, const ViewpointId& start, double heading,
-                         const std::vector<double>& node_scores, const MethodOptions& options) {
+HypothesisPlan plan_stage(const NavGraph& map, const ViewpointId& start, double heading,
+                          const std::vector<double>& node_scores, const MethodOptions& options) {
   if (options.hypotheses != HypothesisMode::kAllNodes)
     throw Error("node scores plan every node's hypothesis (hypotheses: all_nodes), not top_k");
-  HypothesisSet set = plan_all_hypotheses(map, start, node_scores, options.max_hops, 0);
-  for (auto& h : set.hypotheses) describe_geometry(map, heading, h);
-  return set;
+  HypothesisPlan plan = plan_all_hypotheses(map, start, node_scores, options.max_hops);
+  describe_geometry(map, heading, plan.table);
+  return plan;
 }
 
 namespace {

@@ -58,12 +58,12 @@ void prepare_method(MethodOptions& options, const DataRoot& root, const std::str
 int retrieval_k(const MethodOptions& options);
 
 // Step 3 with the configured mode, and the geometry the combined ranking reads.
-HypothesisSet plan_stage(const NavGraph& map, const ViewpointId& start, double heading,
-                         const std::vector<ScoredNode>& goals, size_t landmark_count, const MethodOptions& options);
+HypothesisPlan plan_stage(const NavGraph& map, const ViewpointId& start, double heading,
+                          const std::vector<ScoredNode>& goals, size_t landmark_count, const MethodOptions& options);
 // all_nodes from every planning-map node's score in map order (node_scores); throws
 // travel::Error under top_k or when the scores do not fit the map.
-HypothesisSet plan_stage(const NavGraph& map, const ViewpointId& start, double heading,
-                         const std::vector<double>& node_scores, const MethodOptions& options);
+HypothesisPlan plan_stage(const NavGraph& map, const ViewpointId& start, double heading,
+                          const std::vector<double>& node_scores, const MethodOptions& options);
 
 // The note of an episode whose hypotheses were all shorter than its landmark list.
 inline constexpr const char* kKeptShortNote = "every hypothesis is shorter than the landmark list; all kept";

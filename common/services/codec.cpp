@@ -87,24 +87,6 @@ HypothesisTable from_proto(v1::HypothesisTable&& m) {
   return t;
 }
 
-void to_proto(const std::vector<PathFeatures>& paths, google::protobuf::RepeatedPtrField<v1::PathFeatures>* out) {
-  out->Reserve(static_cast<int>(paths.size()));
-  for (const auto& p : paths) {
-    auto* m = out->Add();
-    m->set_goal_score(p.goal_score);
-    m->set_hops(p.hops);
-    m->set_first_turn_deg(p.first_turn_deg);
-    m->set_rise(p.rise);
-  }
-}
-
-std::vector<PathFeatures> from_proto(const google::protobuf::RepeatedPtrField<v1::PathFeatures>& paths) {
-  std::vector<PathFeatures> out;
-  out.reserve(static_cast<size_t>(paths.size()));
-  for (const auto& p : paths) out.push_back({p.goal_score(), p.hops(), p.first_turn_deg(), p.rise()});
-  return out;
-}
-
 void to_proto(const GroundingMatrix& matrix, v1::Matrix* out) {
   const size_t columns = matrix.empty() ? 0 : matrix.front().size();
   for (const auto& row : matrix)
@@ -116,7 +98,9 @@ void to_proto(const GroundingMatrix& matrix, v1::Matrix* out) {
   for (const auto& row : matrix) out->mutable_cells()->Add(row.begin(), row.end());
 }
 
-GroundingMatrix from_proto(const v1::Matrix& matrix) {
+namespace {
+
+void check_shape(const v1::Matrix& matrix) {
   // Landmarks are few; a matrix of more rows is garbage, however few its cells.
   constexpr uint32_t kMaxRows = 4096;
   const uint64_t rows = matrix.row_count(), columns = matrix.column_count();
@@ -127,11 +111,62 @@ GroundingMatrix from_proto(const v1::Matrix& matrix) {
     throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT,
                             "travel.v1.Matrix: " + std::to_string(rows) + " x " + std::to_string(columns) + " but " +
                                 std::to_string(matrix.cells_size()) + " cells");
+}
+
+}  // namespace
+
+GroundingMatrix from_proto(const v1::Matrix& matrix) {
+  check_shape(matrix);
+  const size_t rows = matrix.row_count(), columns = matrix.column_count();
   GroundingMatrix out(rows);
   for (size_t i = 0; i < rows; ++i)
     out[i].assign(matrix.cells().begin() + static_cast<ptrdiff_t>(i * columns),
                   matrix.cells().begin() + static_cast<ptrdiff_t>((i + 1) * columns));
   return out;
+}
+
+void to_proto(const GroundingSchedule& schedule, v1::AlignmentRequest* out) {
+  const HypothesisTable& table = schedule.hypotheses();
+  const std::vector<double> cells = schedule.ranking_cells();
+  v1::Matrix* node_cells = out->mutable_node_cells();
+  node_cells->set_row_count(static_cast<uint32_t>(table.nodes.empty() ? 0 : cells.size() / table.nodes.size()));
+  node_cells->set_column_count(static_cast<uint32_t>(table.nodes.size()));
+  node_cells->mutable_cells()->Add(cells.begin(), cells.end());
+  out->mutable_path_nodes()->Add(table.path_nodes.begin(), table.path_nodes.end());
+  out->mutable_path_ends()->Add(table.path_ends.begin(), table.path_ends.end());
+  out->mutable_goal_scores()->Add(table.goal_scores.begin(), table.goal_scores.end());
+  out->mutable_first_turn_deg()->Add(table.first_turn_deg.begin(), table.first_turn_deg.end());
+  out->mutable_rise()->Add(table.rise.begin(), table.rise.end());
+}
+
+RankingInputs from_proto(const v1::AlignmentRequest& m) {
+  const auto invalid = [](const std::string& why) {
+    return net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT, "travel.v1.AlignmentRequest: " + why);
+  };
+  const int n = m.path_ends_size();
+  if (m.goal_scores_size() != n || m.first_turn_deg_size() != n || m.rise_size() != n)
+    throw invalid(std::to_string(n) + " path_ends but " + std::to_string(m.goal_scores_size()) + " goal_scores, " +
+                  std::to_string(m.first_turn_deg_size()) + " first_turn_deg and " + std::to_string(m.rise_size()) +
+                  " rise");
+  check_shape(m.node_cells());
+  const size_t rows = m.node_cells().row_count(), nodes = m.node_cells().column_count();
+  const std::vector<int32_t> path_nodes = to_vector(m.path_nodes()), path_ends = to_vector(m.path_ends());
+  if (const std::string problem = paths_problem(path_nodes, path_ends, nodes); !problem.empty())
+    throw invalid(problem);
+  RankingInputs in;
+  in.paths.reserve(static_cast<size_t>(n));
+  in.matrices.reserve(static_cast<size_t>(n));
+  const auto& cells = m.node_cells().cells();
+  for (int h = 0; h < n; ++h) {
+    const size_t begin = h == 0 ? 0 : static_cast<size_t>(path_ends[h - 1]), end = static_cast<size_t>(path_ends[h]);
+    in.paths.push_back({m.goal_scores(h), static_cast<int>(end - begin) - 1, m.first_turn_deg(h), m.rise(h)});
+    GroundingMatrix& matrix = in.matrices.emplace_back(rows);
+    for (size_t i = 0; i < rows; ++i) {
+      matrix[i].reserve(end - begin);
+      for (size_t j = begin; j < end; ++j) matrix[i].push_back(cells[static_cast<int>(i * nodes) + path_nodes[j]]);
+    }
+  }
+  return in;
 }
 
 void to_proto(const EpisodeUsage& u, v1::EpisodeResult::Usage* usage) {

@@ -6,6 +6,7 @@
 
 #include "common/method/hypothesis_table.hpp"
 #include "common/pipeline/episode_result.hpp"
+#include "common/pipeline/grounding_schedule.hpp"
 #include "travel/v1/pipeline.pb.h"
 
 namespace travel::services {
@@ -22,8 +23,17 @@ void to_proto(const HypothesisTable& table, v1::HypothesisTable* out);
 // Moves the node ids out of the message; a table that is not one (HypothesisTable::problem)
 // throws net::ServiceError(INVALID_ARGUMENT).
 HypothesisTable from_proto(v1::HypothesisTable&& table);
-void to_proto(const std::vector<PathFeatures>& paths, google::protobuf::RepeatedPtrField<v1::PathFeatures>* out);
-std::vector<PathFeatures> from_proto(const google::protobuf::RepeatedPtrField<v1::PathFeatures>& paths);
+
+// An AlignmentRequest's hypotheses: the schedule's table without node ids and its ranking_cells.
+void to_proto(const GroundingSchedule& schedule, v1::AlignmentRequest* out);
+// What rank_hypotheses reads of an AlignmentRequest: each hypothesis's path features and
+// ranking matrix. Columns that disagree, paths that are empty or out of order, or a node
+// column out of range throw net::ServiceError(INVALID_ARGUMENT) naming the field.
+struct RankingInputs {
+  std::vector<PathFeatures> paths;
+  std::vector<GroundingMatrix> matrices;
+};
+RankingInputs from_proto(const v1::AlignmentRequest& request);
 
 // A ragged matrix throws travel::Error; a message whose counts and cells disagree (or of more
 // rows than any instruction has landmarks) throws net::ServiceError(INVALID_ARGUMENT).

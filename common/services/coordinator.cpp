@@ -476,17 +476,10 @@ class Coordinator::Impl {
     f.result.count_grounding(f.schedule->grounded().size(), f.schedule->hypotheses().path_nodes.size());
     v1::AlignmentRequest request;
     fill_header(request.mutable_header(), id, "alignment");
-    GroundingMatrix matrix;
-    for (size_t h = 0; h < f.schedule->hypotheses().size(); ++h) {
-      f.schedule->ranking_matrix(h, matrix);
-      to_proto(matrix, request.add_matrices());
-    }
+    to_proto(*f.schedule, &request);
     request.set_repeats(options_.method.repeats);
     request.set_seed(options_.method.seed);
-    if (options_.method.ranking == Ranking::kCombined) {
-      to_proto(f.schedule->paths(), request.mutable_paths());
-      request.set_instruction(f.result.episode.instruction);
-    }
+    if (options_.method.ranking == Ranking::kCombined) request.set_instruction(f.result.episode.instruction);
     send(Stage::kAlignment, id, kAlignmentService, request.SerializeAsString());
   }
 

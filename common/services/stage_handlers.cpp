@@ -81,14 +81,14 @@ net::RequestHandler paths_handler(const World& world, MethodOptions method) {
     if (request.node_scores_size() > 0 && method.hypotheses != HypothesisMode::kAllNodes)
       throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT,
                               "PathsRequest: node scores plan all_nodes hypotheses; this paths worker plans top_k");
-    HypothesisSet set =
+    const HypothesisPlan plan =
         request.node_scores_size() > 0
             ? plan_stage(map, request.start(), request.heading(), to_vector(request.node_scores()), method)
             : plan_stage(map, request.start(), request.heading(), from_proto(request.goals()),
                          static_cast<size_t>(std::max(0, request.landmark_count())), method);
-    to_proto(HypothesisTable::of(set.hypotheses), reply.mutable_hypotheses());
-    reply.set_problem(set.problem);
-    reply.set_kept_short(set.kept_short);
+    to_proto(plan.table, reply.mutable_hypotheses());
+    reply.set_problem(plan.problem);
+    reply.set_kept_short(plan.kept_short);
   });
 }
 
@@ -106,9 +106,8 @@ net::RequestHandler alignment_handler(MethodOptions defaults) {
       [defaults](const v1::AlignmentRequest& request, v1::AlignmentReply& reply) {
         MethodOptions options = with_repeats(defaults, request.repeats(), "AlignmentRequest");
         options.seed = request.seed();
-        std::vector<GroundingMatrix> matrices;
-        for (const auto& m : request.matrices()) matrices.push_back(from_proto(m));
-        const Alignment a = rank_hypotheses(from_proto(request.paths()), matrices, request.instruction(), options,
+        const RankingInputs inputs = from_proto(request);
+        const Alignment a = rank_hypotheses(inputs.paths, inputs.matrices, request.instruction(), options,
                                             request.header().episode_id());
         for (double s : a.scores) reply.add_scores(s);
         for (int c : a.chosen) reply.add_chosen(c);

@@ -1,5 +1,5 @@
-// The service codec's matrices (one packed field of cells, checked on decode), the path
-// features an alignment request carries instead of whole hypotheses, and hypotheses themselves
+// The service codec's matrices (one packed field of cells, checked on decode), the alignment
+// request (each node's cells once, the paths as indices into them) and hypotheses themselves
 // (a table of each node once and index paths).
 #include <cmath>
 #include <functional>
@@ -65,19 +65,62 @@ TEST(CodecMatrix, ARaggedMatrixIsNotSent) {
   EXPECT_THROW(to_proto(GroundingMatrix{{1.0, 2.0}, {3.0}}, &message), Error);
 }
 
-TEST(CodecPathFeatures, AlignmentRequestCarriesWhatTheRankingReadsOfEachHypothesis) {
-  const std::vector<Hypothesis> hypotheses{{"g1", 0.75, {"s", "a", "g1"}, -35.5, 0.0}, {"s", 0.0, {"s"}, 0.0, -2.5}};
+// An alignment request sends each node's cells once (not once per path through it) and gives
+// the ranking back every hypothesis's matrix and path features.
+TEST(CodecAlignmentRequest, CarriesEachNodeOnceAndGivesBackEveryHypothesisMatrix) {
+  const std::vector<Hypothesis> hypotheses{{"g1", 0.75, {"s", "a", "g1"}, -35.5, 0.0},
+                                           {"a", 0.5, {"s", "a"}, -35.5, 0.25},
+                                           {"s", 0.0, {"s"}, 0.0, -2.5}};
+  MethodOptions options;
+  options.lazy_grounding = false;
+  GroundingSchedule schedule(hypotheses, 2, "", options);
+  schedule.record({"s", "a"}, {{0.25, 0.0}, {1.0, 0.5}});  // g1 is not grounded: its cells are 1
   v1::AlignmentRequest request;
-  to_proto(path_features(hypotheses), request.mutable_paths());
+  to_proto(schedule, &request);
+  EXPECT_EQ(request.node_cells().row_count(), 2u);
+  EXPECT_EQ(request.node_cells().column_count(), 3u);
   v1::AlignmentRequest parsed;
   ASSERT_TRUE(parsed.ParseFromString(request.SerializeAsString()));
-  const auto back = from_proto(parsed.paths());
-  ASSERT_EQ(back.size(), 2u);
-  EXPECT_EQ(back[0].goal_score, 0.75);
-  EXPECT_EQ(back[0].hops, 2);
-  EXPECT_EQ(back[0].first_turn_deg, -35.5);
-  EXPECT_EQ(back[1].hops, 0);
-  EXPECT_EQ(back[1].rise, -2.5);
+  const RankingInputs back = from_proto(parsed);
+  EXPECT_EQ(back.matrices, schedule.ranking_matrices());
+  EXPECT_EQ(back.matrices[0], (GroundingMatrix{{0.25, 0.0, 1.0}, {1.0, 0.5, 1.0}}));
+  ASSERT_EQ(back.paths.size(), 3u);
+  for (size_t h = 0; h < 3; ++h) {
+    EXPECT_EQ(back.paths[h].goal_score, schedule.paths()[h].goal_score);
+    EXPECT_EQ(back.paths[h].hops, schedule.paths()[h].hops);
+    EXPECT_EQ(back.paths[h].first_turn_deg, schedule.paths()[h].first_turn_deg);
+    EXPECT_EQ(back.paths[h].rise, schedule.paths()[h].rise);
+  }
+  EXPECT_EQ(back.paths[0].hops, 2);
+  EXPECT_EQ(back.paths[2].hops, 0);
+}
+
+TEST(CodecAlignmentRequest, ARequestThatIsNotOneIsRefusedNamingWhatIsWrong) {
+  MethodOptions options;
+  options.lazy_grounding = false;
+  GroundingSchedule schedule({{"b", 0.5, {"a", "b"}, 0.0, 0.0}, {"c", 0.25, {"a", "c"}, 0.0, 0.0}}, 1, "", options);
+  v1::AlignmentRequest good;
+  to_proto(schedule, &good);
+  const std::vector<std::pair<std::string, std::function<void(v1::AlignmentRequest&)>>> broken{
+      {"goal_scores", [](auto& r) { r.add_path_ends(5); }},                   // more ends than features
+      {"rise", [](auto& r) { r.clear_rise(); }},
+      {"without nodes", [](auto& r) { r.set_path_ends(1, 2); }},             // an empty path
+      {"path_ends end at", [](auto& r) { r.add_path_nodes(0); }},            // a node after the last end
+      {"path_nodes[3] = 3", [](auto& r) { r.set_path_nodes(3, 3); }},        // past node_cells' 3 columns
+      {"path_nodes[0] = -1", [](auto& r) { r.set_path_nodes(0, -1); }},
+      {"travel.v1.Matrix: 1 x 3 but 2 cells", [](auto& r) { r.mutable_node_cells()->mutable_cells()->RemoveLast(); }}};
+  for (const auto& [what, breaking] : broken) {
+    v1::AlignmentRequest request = good;
+    breaking(request);
+    try {
+      (void)from_proto(request);
+      ADD_FAILURE() << "a request with a broken " << what << " was accepted";
+    } catch (const net::ServiceError& e) {
+      EXPECT_EQ(e.code(), v1::STATUS_CODE_INVALID_ARGUMENT);
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_EQ(from_proto(good).matrices.size(), 2u);
 }
 
 // Hypotheses travel as a table (each node once, paths as indices) and come back the same.

@@ -205,16 +205,15 @@ TEST(GroundingSchedule, AHypothesisThatCouldTieIsGroundedOneThatCannotIsNot) {
   EXPECT_TRUE(std::isnan(written[2][0][2]));
   EXPECT_EQ(written[2][0][1], 0.0);
   EXPECT_EQ(schedule.ranking_matrices()[2][1][2], 1.0);
-  // A subset of the written matrices, and one ranking matrix into storage of another shape.
+  // A subset of the written matrices, and the cells the ranking matrices are cut from: per
+  // landmark, nodes s, a, b, c (never grounded: 1).
   const auto some = schedule.result_matrices({2, 0});
   ASSERT_EQ(some.size(), 2u);
   EXPECT_TRUE(std::isnan(some[0][0][2]));
   EXPECT_EQ(some[0][0][1], written[2][0][1]);
   EXPECT_EQ(some[1], written[0]);
   EXPECT_THROW(schedule.result_matrices({3}), Error);
-  GroundingMatrix reused{{7, 7, 7, 7}, {7}, {7, 7}};
-  schedule.ranking_matrix(1, reused);
-  EXPECT_EQ(reused, schedule.ranking_matrices()[1]);
+  EXPECT_EQ(schedule.ranking_cells(), (std::vector<double>{1, 0, 0, 1, 0, 1, 0, 1}));
   const Outcome lazy = rank(hypotheses, answers, 2, options, "");
   EXPECT_EQ(lazy.scores, (std::vector<double>{1.0, 0.5, 2.0 / 3.0}));
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "common/core/error.hpp"
+#include "common/method/hypothesis_table.hpp"
 
 namespace travel {
 namespace {
@@ -63,20 +64,45 @@ namespace {
 
 TEST(AllNodeHypotheses, EveryNodeWithinReachIsAGoal) {
   const NavGraph g = diamond();
-  const auto set = plan_all_hypotheses(g, "a", {{"d", 0.9}}, 2, 0);
+  const auto plan = plan_all_hypotheses(g, "a", node_scores(g, {{"d", 0.9}}), 2);
+  EXPECT_TRUE(plan.problem.empty());
+  EXPECT_FALSE(plan.kept_short);
   // Within 2 hops of a: b, c, e, f (d is 3 hops away, island unreachable).
   std::vector<std::string> goals;
-  for (const auto& h : set.hypotheses) goals.push_back(h.goal);
+  for (const auto& h : plan.table.hypotheses()) goals.push_back(h.goal);
   EXPECT_EQ(goals, (std::vector<std::string>{"b", "c", "e", "f"}));
-  EXPECT_DOUBLE_EQ(set.hypotheses[0].goal_score, 0.0);
-  const auto with_d = plan_all_hypotheses(g, "a", {{"d", 0.9}}, 3, 0);
-  ASSERT_EQ(with_d.hypotheses.size(), 5u);
-  EXPECT_EQ(with_d.hypotheses[2].goal, "d");  // map order
-  EXPECT_DOUBLE_EQ(with_d.hypotheses[2].goal_score, 0.9);
-  EXPECT_EQ(with_d.hypotheses[2].path, (Path{"a", "b", "c", "d"}));
+  EXPECT_DOUBLE_EQ(plan.table.goal_scores[0], 0.0);
+  const auto with_d = plan_all_hypotheses(g, "a", node_scores(g, {{"d", 0.9}}), 3);
+  const std::vector<Hypothesis> hypotheses = with_d.table.hypotheses();
+  ASSERT_EQ(hypotheses.size(), 5u);
+  EXPECT_EQ(hypotheses[2].goal, "d");  // map order
+  EXPECT_DOUBLE_EQ(hypotheses[2].goal_score, 0.9);
+  EXPECT_EQ(hypotheses[2].path, (Path{"a", "b", "c", "d"}));
+  const NavGraph::BfsTree tree = g.bfs(g.index_of("a"));
+  for (const auto& h : hypotheses) EXPECT_EQ(h.path, g.path_to(tree, g.index_of(h.goal))) << h.goal;
+  // Written straight from the tree, it is the table of() makes of those hypotheses.
+  const HypothesisTable of = HypothesisTable::of(hypotheses);
+  EXPECT_EQ(with_d.table.nodes, of.nodes);
+  EXPECT_EQ(with_d.table.path_nodes, of.path_nodes);
+  EXPECT_EQ(with_d.table.path_ends, of.path_ends);
+  EXPECT_EQ(with_d.table.goals, of.goals);
+  EXPECT_TRUE(with_d.table.problem().empty()) << with_d.table.problem();
 }
 
-TEST(AllNodeHypotheses, NodeScoresInMapOrderPlanWhatTheGoalsPlan) {
+TEST(AllNodeHypotheses, AStartOffTheMapOrAloneHasNoHypotheses) {
+  const NavGraph g = diamond();
+  const std::vector<double> scores(static_cast<size_t>(g.size()), 0.5);
+  const auto nowhere = plan_all_hypotheses(g, "nowhere", scores, 3);
+  EXPECT_EQ(nowhere.table.size(), 0u);
+  EXPECT_NE(nowhere.problem.find("nowhere"), std::string::npos);
+  const auto alone = plan_all_hypotheses(g, "island", scores, 3);
+  EXPECT_EQ(alone.table.size(), 0u);
+  EXPECT_FALSE(alone.problem.empty());
+  EXPECT_TRUE(alone.table.problem().empty());
+  EXPECT_THROW(plan_all_hypotheses(g, "a", std::vector<double>{0.5}, 3), Error);
+}
+
+TEST(AllNodeHypotheses, NodeScoresInMapOrder) {
   const NavGraph g = diamond();
   // A node's first score counts; a goal off the map is ignored.
   const std::vector<ScoredNode> goals{{"d", 0.9}, {"b", 0.4}, {"d", 0.1}, {"elsewhere", 2.0}};
@@ -85,15 +111,22 @@ TEST(AllNodeHypotheses, NodeScoresInMapOrderPlanWhatTheGoalsPlan) {
   EXPECT_DOUBLE_EQ(scores[g.index_of("d")], 0.9);
   EXPECT_DOUBLE_EQ(scores[g.index_of("b")], 0.4);
   EXPECT_DOUBLE_EQ(scores[g.index_of("c")], 0.0);
-  const auto from_goals = plan_all_hypotheses(g, "a", goals, 3, 0);
-  const auto from_scores = plan_all_hypotheses(g, "a", scores, 3, 0);
-  ASSERT_EQ(from_goals.hypotheses.size(), from_scores.hypotheses.size());
-  for (size_t i = 0; i < from_goals.hypotheses.size(); ++i) {
-    EXPECT_EQ(from_goals.hypotheses[i].goal, from_scores.hypotheses[i].goal);
-    EXPECT_EQ(from_goals.hypotheses[i].goal_score, from_scores.hypotheses[i].goal_score);
-    EXPECT_EQ(from_goals.hypotheses[i].path, from_scores.hypotheses[i].path);
+}
+
+// The table's geometry is each hypothesis's describe_geometry, to the bit.
+TEST(AllNodeHypotheses, TheTableHasEachHypothesisGeometry) {
+  NavGraph g("s", {"a", "b", "c", "d"}, {{0, 0, 0}, {1, 0, 0}, {0, 1, 3}, {1, 2, -1}}, {{0, 1}, {0, 2}, {2, 3}});
+  auto plan = plan_all_hypotheses(g, "a", std::vector<double>(4, 0.0), 3);
+  describe_geometry(g, 0.3, plan.table);
+  std::vector<Hypothesis> hypotheses = plan.table.hypotheses();
+  ASSERT_EQ(hypotheses.size(), 3u);
+  for (size_t h = 0; h < hypotheses.size(); ++h) {
+    Hypothesis one = hypotheses[h];
+    describe_geometry(g, 0.3, one);
+    EXPECT_EQ(plan.table.first_turn_deg[h], one.first_turn_deg) << one.goal;
+    EXPECT_EQ(plan.table.rise[h], one.rise) << one.goal;
   }
-  EXPECT_THROW(plan_all_hypotheses(g, "a", std::vector<double>{0.5}, 3, 0), Error);
+  EXPECT_EQ(plan.table.rise[2], -1.0);  // d, by way of c
 }
 
 TEST(Geometry, FirstTurnAndRise) {
