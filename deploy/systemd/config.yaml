@@ -17,7 +17,7 @@ method:
   repeats: 3               # tie-break repeats, mean ± std reported
   seed: 0
   success_ndtw: 0.87       # the paper's "accuracy": nDTW above this
-  lazy_round_nodes: 4      # lazy grounding rounds of ~4 nodes: fewer rounds, a few more calls
+  lazy_round_nodes: 8      # lazy grounding rounds of ~8 nodes: fewer rounds, a few more calls
   weights:                 # of the combined ranking, tuned on train
     goal: 1.0
     alignment: 2.0
