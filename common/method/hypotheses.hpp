@@ -51,12 +51,12 @@ std::vector<double> node_scores(const NavGraph& map, const std::vector<ScoredNod
 
 // Fills first_turn_deg and rise. `heading` is the simulator's: radians, 0 facing +y, clockwise.
 void describe_geometry(const NavGraph& map, double heading, Hypothesis& hypothesis);
-// The same of a path given by map indices: its first node, its second (-1 for a path of one
-// node) and its last.
 struct PathGeometry {
   double first_turn_deg = 0.0;
   double rise = 0.0;
 };
+// The same of a path given by map indices: its first node, its second (-1 for a path of one
+// node) and its last.
 PathGeometry path_geometry(const NavGraph& map, double heading, int start, int second, int last);
 
 }  // namespace travel

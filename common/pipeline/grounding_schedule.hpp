@@ -44,6 +44,7 @@ class GroundingSchedule {
   GroundingSchedule& operator=(GroundingSchedule&&) = default;
 
   bool lazy() const { return lazy_; }
+  size_t landmarks() const { return landmarks_; }
   const HypothesisTable& hypotheses() const { return table_; }
   // What the ranking reads of each hypothesis besides its matrix.
   const std::vector<PathFeatures>& paths() const { return paths_; }

@@ -129,7 +129,7 @@ void to_proto(const GroundingSchedule& schedule, v1::AlignmentRequest* out) {
   const HypothesisTable& table = schedule.hypotheses();
   const std::vector<double> cells = schedule.ranking_cells();
   v1::Matrix* node_cells = out->mutable_node_cells();
-  node_cells->set_row_count(static_cast<uint32_t>(table.nodes.empty() ? 0 : cells.size() / table.nodes.size()));
+  node_cells->set_row_count(static_cast<uint32_t>(schedule.landmarks()));
   node_cells->set_column_count(static_cast<uint32_t>(table.nodes.size()));
   node_cells->mutable_cells()->Add(cells.begin(), cells.end());
   out->mutable_path_nodes()->Add(table.path_nodes.begin(), table.path_nodes.end());
