@@ -2,12 +2,14 @@
 
 #include <utility>
 
+#include "common/core/utf8.hpp"
+
 namespace travel::net {
 
 travel::v1::Status make_status(travel::v1::StatusCode code, std::string message) {
   travel::v1::Status status;
   status.set_code(code);
-  status.set_message(std::move(message));
+  status.set_message(valid_utf8(std::move(message)));
   return status;
 }
 

@@ -6,6 +6,7 @@
 
 namespace travel::net {
 
+// The message made valid UTF-8 (valid_utf8): a Status with other bytes would not parse.
 [[nodiscard]] travel::v1::Status make_status(travel::v1::StatusCode code, std::string message);
 
 [[nodiscard]] inline bool is_ok(const travel::v1::Status& status) {

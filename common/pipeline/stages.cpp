@@ -8,6 +8,7 @@
 
 #include "common/core/cache_file.hpp"
 #include "common/core/error.hpp"
+#include "common/core/utf8.hpp"
 #include "common/data/episode.hpp"
 #include "common/method/instruction_cues.hpp"
 #include "common/method/length_prior_cache.hpp"
@@ -19,7 +20,7 @@ namespace travel {
 EpisodeResult failed_result(const Episode& episode, std::string error) {
   EpisodeResult result;
   result.episode = episode;
-  result.error = std::move(error);
+  result.error = valid_utf8(std::move(error));
   return result;
 }
 

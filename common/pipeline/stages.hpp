@@ -68,7 +68,8 @@ HypothesisPlan plan_stage(const NavGraph& map, const ViewpointId& start, double 
 // The note of an episode whose hypotheses were all shorter than its landmark list.
 inline constexpr const char* kKeptShortNote = "every hypothesis is shorter than the landmark list; all kept";
 
-// An error record: the episode, the reason, nothing else.
+// An error record: the episode, the reason (made valid UTF-8: it may quote a model server's
+// reply, and episodes.jsonl and the wire take only UTF-8), nothing else.
 EpisodeResult failed_result(const Episode& episode, std::string error);
 
 // The distinct nodes of all hypotheses, in first-seen order: each is grounded once however

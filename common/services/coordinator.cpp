@@ -14,6 +14,7 @@
 #include <zmq_addon.hpp>
 
 #include "common/pipeline/grounding_schedule.hpp"
+#include "common/net/status.hpp"
 #include "common/net/zap_authenticator.hpp"
 #include "common/services/codec.hpp"
 #include "common/services/run_journal.hpp"
@@ -300,8 +301,7 @@ class Coordinator::Impl {
 
   void reject(const std::string& client, const std::string& why) {
     v1::CoordinatorMessage m;
-    m.mutable_rejected()->set_code(v1::STATUS_CODE_INVALID_ARGUMENT);
-    m.mutable_rejected()->set_message(why);
+    *m.mutable_rejected() = net::make_status(v1::STATUS_CODE_INVALID_ARGUMENT, why);
     reply_to(client, m);
   }
 
@@ -715,8 +715,7 @@ class Coordinator::Impl {
     finished->set_out_dir(run.options.out_dir());
     finished->set_summary_json(summary_json);
     finished->set_stage_requests(run.stage_requests);
-    finished->mutable_status()->set_code(ok ? v1::STATUS_CODE_OK : v1::STATUS_CODE_INTERNAL);
-    finished->mutable_status()->set_message(why);
+    *finished->mutable_status() = net::make_status(ok ? v1::STATUS_CODE_OK : v1::STATUS_CODE_INTERNAL, why);
     reply_to(run.client, out);
     if (ok) run.journal->remove();
     spdlog::info("run {} finished: {} episodes ({} from its journal), {} errors, {} stage requests", run.id,

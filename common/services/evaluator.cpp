@@ -10,6 +10,7 @@
 #include "common/eval/result_json.hpp"
 #include "common/eval/summary.hpp"
 #include "common/net/service_error.hpp"
+#include "common/net/status.hpp"
 #include "common/services/codec.hpp"
 #include "travel/v1/run.pb.h"
 
@@ -25,8 +26,7 @@ v1::EvaluatorReply ok_reply() {
 
 v1::EvaluatorReply error_reply(v1::StatusCode code, const std::string& message) {
   v1::EvaluatorReply reply;
-  reply.mutable_status()->set_code(code);
-  reply.mutable_status()->set_message(message);
+  *reply.mutable_status() = net::make_status(code, message);
   return reply;
 }
 
