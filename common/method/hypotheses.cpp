@@ -13,7 +13,7 @@ namespace {
 HypothesisSet keep_long_enough(std::vector<Hypothesis> reachable, size_t landmark_count) {
   HypothesisSet result;
   if (reachable.empty()) {
-    result.problem = "no retrieved goal is reachable from the start";
+    result.problem = kNoReachableGoal;
     return result;
   }
   const auto long_enough = [&](const Hypothesis& h) { return h.path.size() >= landmark_count; };
@@ -77,8 +77,12 @@ PathGeometry path_geometry(const NavGraph& map, double heading, int start_index,
   return g;
 }
 
+PathFeatures path_features(double goal_score, size_t path_nodes, double first_turn_deg, double rise) {
+  return {goal_score, static_cast<int>(path_nodes) - 1, first_turn_deg, rise};
+}
+
 PathFeatures path_features(const Hypothesis& h) {
-  return {h.goal_score, static_cast<int>(h.path.size()) - 1, h.first_turn_deg, h.rise};
+  return path_features(h.goal_score, h.path.size(), h.first_turn_deg, h.rise);
 }
 
 std::vector<PathFeatures> path_features(const std::vector<Hypothesis>& hypotheses) {

@@ -29,8 +29,13 @@ struct PathFeatures {
   double first_turn_deg = 0.0;
   double rise = 0.0;
 };
+// Of a path of `path_nodes` nodes, however its hypothesis is held.
+PathFeatures path_features(double goal_score, size_t path_nodes, double first_turn_deg, double rise);
 PathFeatures path_features(const Hypothesis& hypothesis);
 std::vector<PathFeatures> path_features(const std::vector<Hypothesis>& hypotheses);
+
+// The problem of a plan whose start reaches no goal, in either mode.
+inline constexpr const char* kNoReachableGoal = "no retrieved goal is reachable from the start";
 
 struct HypothesisSet {
   std::vector<Hypothesis> hypotheses;

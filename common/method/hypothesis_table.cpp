@@ -56,7 +56,7 @@ std::vector<PathFeatures> HypothesisTable::path_features() const {
   std::vector<PathFeatures> out;
   out.reserve(size());
   for (size_t h = 0; h < size(); ++h)
-    out.push_back({goal_scores[h], static_cast<int>(path_end(h) - path_begin(h)) - 1, first_turn_deg[h], rise[h]});
+    out.push_back(travel::path_features(goal_scores[h], path_end(h) - path_begin(h), first_turn_deg[h], rise[h]));
   return out;
 }
 
@@ -108,7 +108,7 @@ HypothesisPlan plan_all_hypotheses(const NavGraph& map, const ViewpointId& start
     t.goals.push_back(column[v]);
     t.goal_scores.push_back(scores[v]);
   }
-  if (t.size() == 0) plan.problem = "no retrieved goal is reachable from the start";
+  if (t.size() == 0) plan.problem = kNoReachableGoal;
   t.first_turn_deg.assign(t.size(), 0.0);
   t.rise.assign(t.size(), 0.0);
   return plan;

@@ -87,8 +87,9 @@ HypothesisPlan plan_stage(const NavGraph& map, const ViewpointId& start, double 
   if (options.hypotheses == HypothesisMode::kAllNodes)
     return plan_stage(map, start, heading, node_scores(map, goals), options);
   HypothesisSet set = plan_hypotheses(map, start, goals, landmark_count);
-  for (auto& h : set.hypotheses) describe_geometry(map, heading, h);
-  return {HypothesisTable::of(set.hypotheses), std::move(set.problem), set.kept_short};
+  HypothesisPlan plan{HypothesisTable::of(set.hypotheses), std::move(set.problem), set.kept_short};
+  describe_geometry(map, heading, plan.table);
+  return plan;
 }
 
 HypothesisPlan plan_stage(const NavGraph& map, const ViewpointId& start, double heading,

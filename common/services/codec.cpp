@@ -159,7 +159,7 @@ RankingInputs from_proto(const v1::AlignmentRequest& m) {
   const auto& cells = m.node_cells().cells();
   for (int h = 0; h < n; ++h) {
     const size_t begin = h == 0 ? 0 : static_cast<size_t>(path_ends[h - 1]), end = static_cast<size_t>(path_ends[h]);
-    in.paths.push_back({m.goal_scores(h), static_cast<int>(end - begin) - 1, m.first_turn_deg(h), m.rise(h)});
+    in.paths.push_back(path_features(m.goal_scores(h), end - begin, m.first_turn_deg(h), m.rise(h)));
     GroundingMatrix& matrix = in.matrices.emplace_back(rows);
     for (size_t i = 0; i < rows; ++i) {
       matrix[i].reserve(end - begin);
