@@ -61,15 +61,25 @@ std::vector<Hypothesis> from_proto(const google::protobuf::RepeatedPtrField<v1::
   return out;
 }
 
-void to_proto(const HypothesisTable& table, v1::HypothesisTable* out) {
-  out->mutable_nodes()->Reserve(static_cast<int>(table.nodes.size()));
-  for (const auto& vp : table.nodes) out->add_nodes(vp);
+namespace {
+
+// The columns a HypothesisTable and an AlignmentRequest both carry, under the same names.
+template <typename Message>
+void add_path_columns(const HypothesisTable& table, Message* out) {
   out->mutable_path_nodes()->Add(table.path_nodes.begin(), table.path_nodes.end());
   out->mutable_path_ends()->Add(table.path_ends.begin(), table.path_ends.end());
-  out->mutable_goals()->Add(table.goals.begin(), table.goals.end());
   out->mutable_goal_scores()->Add(table.goal_scores.begin(), table.goal_scores.end());
   out->mutable_first_turn_deg()->Add(table.first_turn_deg.begin(), table.first_turn_deg.end());
   out->mutable_rise()->Add(table.rise.begin(), table.rise.end());
+}
+
+}  // namespace
+
+void to_proto(const HypothesisTable& table, v1::HypothesisTable* out) {
+  out->mutable_nodes()->Reserve(static_cast<int>(table.nodes.size()));
+  for (const auto& vp : table.nodes) out->add_nodes(vp);
+  add_path_columns(table, out);
+  out->mutable_goals()->Add(table.goals.begin(), table.goals.end());
 }
 
 HypothesisTable from_proto(v1::HypothesisTable&& m) {
@@ -132,11 +142,7 @@ void to_proto(const GroundingSchedule& schedule, v1::AlignmentRequest* out) {
   node_cells->set_row_count(static_cast<uint32_t>(schedule.landmarks()));
   node_cells->set_column_count(static_cast<uint32_t>(table.nodes.size()));
   node_cells->mutable_cells()->Add(cells.begin(), cells.end());
-  out->mutable_path_nodes()->Add(table.path_nodes.begin(), table.path_nodes.end());
-  out->mutable_path_ends()->Add(table.path_ends.begin(), table.path_ends.end());
-  out->mutable_goal_scores()->Add(table.goal_scores.begin(), table.goal_scores.end());
-  out->mutable_first_turn_deg()->Add(table.first_turn_deg.begin(), table.first_turn_deg.end());
-  out->mutable_rise()->Add(table.rise.begin(), table.rise.end());
+  add_path_columns(table, out);
 }
 
 RankingInputs from_proto(const v1::AlignmentRequest& m) {
