@@ -7,8 +7,10 @@
 #include <optional>
 #include <thread>
 
+#include "common/core/abandonment.hpp"
 #include "common/model/backoff.hpp"
 #include "common/model/base64.hpp"
+#include "common/model/model_activity.hpp"
 #include "common/model/model_errors.hpp"
 #include "common/model/openai_replies.hpp"
 
@@ -23,7 +25,27 @@ void init_curl_once() {
 
 size_t append_body(char* data, size_t size, size_t count, void* out) {
   static_cast<std::string*>(out)->append(data, size * count);
+  note_model_activity();
   return size * count;
+}
+
+// libcurl calls this often while a transfer goes on, and about once a second while it waits.
+int transfer_going_on(void*, curl_off_t, curl_off_t, curl_off_t, curl_off_t) {
+  note_model_activity();
+  return 0;
+}
+
+std::int64_t steady_ms() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// A backoff slept in slices, each counted as activity: waiting out a retry is not being stuck.
+void wait_out(std::chrono::milliseconds delay) {
+  const auto until = std::chrono::steady_clock::now() + delay;
+  for (auto now = std::chrono::steady_clock::now(); now < until; now = std::chrono::steady_clock::now()) {
+    std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(until - now, std::chrono::milliseconds(500)));
+    note_model_activity();
+  }
 }
 
 struct Attempt {
@@ -76,6 +98,8 @@ Attempt send_once(const std::string& url, const std::string& body, const std::st
   curl_easy_setopt(curl, CURLOPT_TIMEOUT_MS, static_cast<long>(timeout_s * 1000));
   curl_easy_setopt(curl, CURLOPT_NOSIGNAL, 1L);
   curl_easy_setopt(curl, CURLOPT_ERRORBUFFER, error);
+  curl_easy_setopt(curl, CURLOPT_XFERINFOFUNCTION, transfer_going_on);
+  curl_easy_setopt(curl, CURLOPT_NOPROGRESS, 0L);
   a.curl = curl_easy_perform(curl);
   if (a.curl == CURLE_OK) {
     curl_easy_getinfo(curl, CURLINFO_RESPONSE_CODE, &a.status);
@@ -132,24 +156,30 @@ std::vector<float> OpenAiClient::embed(const std::string& text) const {
 nlohmann::json OpenAiClient::post(const std::string& endpoint, const nlohmann::json& body) const {
   const std::string url = options_.base_url + endpoint;
   const std::string payload = body.dump();
-  const int attempts = 1 + options_.retry.retries;
+  const auto& policy = options_.retry;
   Attempt last;
-  for (int attempt = 1; attempt <= attempts; ++attempt) {
+  int http_retries = 0;  // after an HTTP error; an unreachable server has its own budget
+  for (int attempt = 1;; ++attempt) {
     if (attempt > 1) {
       std::chrono::milliseconds delay;
       {
         std::lock_guard lock(rng_mutex_);
-        delay = backoff_delay(options_.retry, attempt - 1, last.retry_after, rng_);
+        delay = backoff_delay(policy, attempt - 1, last.retry_after, rng_);
       }
       spdlog::debug("model server {}: {}; retry {} in {} ms", url, describe(last), attempt - 1, delay.count());
       counters_->add(&CallCounters::retries);
-      std::this_thread::sleep_for(delay);
+      wait_out(delay);
     }
     {
       Slot slot(slots_);
+      if (work_abandoned())
+        throw ServerError("not asked: the request this call belongs to was given to another worker meanwhile");
       counters_->add(&CallCounters::http_requests);
+      note_model_activity();
       last = send_once(url, payload, api_key_, options_.timeout_s);
+      note_model_activity();
     }
+    if (last.curl == CURLE_OK) unreachable_since_ms_.store(0);
     if (last.curl == CURLE_OK && last.status >= 200 && last.status < 300) {
       nlohmann::json reply;
       try {
@@ -163,10 +193,26 @@ nlohmann::json OpenAiClient::post(const std::string& endpoint, const nlohmann::j
       return reply;
     }
     if (!retryable(last)) break;
+    if (last.curl != CURLE_OK) {
+      // Unreachable: tried again while the outage is shorter than the timeout; once it is not,
+      // this and every later call fail at once.
+      std::int64_t since = 0;
+      const std::int64_t now = steady_ms();
+      unreachable_since_ms_.compare_exchange_strong(since, now);
+      const std::int64_t outage = now - (since == 0 ? now : since);
+      if (outage >= policy.unreachable_timeout_ms) {
+        counters_->add(&CallCounters::failures);
+        throw ServerError("model server " + url + " is unreachable (" + describe(last) + ") and has been for " +
+                          std::to_string(outage / 1000) + " s (unreachable_timeout_s: " +
+                          std::to_string(policy.unreachable_timeout_ms / 1000) + ")");
+      }
+      continue;
+    }
+    if (++http_retries > policy.retries) break;
   }
   counters_->add(&CallCounters::failures);
   throw ServerError("model server " + url + ": " + describe(last) +
-                    (retryable(last) ? " (after " + std::to_string(attempts) + " attempts)" : ""));
+                    (retryable(last) ? " (after " + std::to_string(1 + policy.retries) + " attempts)" : ""));
 }
 
 void OpenAiClient::record_usage(const nlohmann::json& reply) const {

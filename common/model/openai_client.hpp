@@ -5,10 +5,14 @@
 //            ({"type":"image_url","image_url":{"url":"data:image/jpeg;base64,..."}});
 //   embed(): POST {base_url}/embeddings, {"model", "input": [text]} plus `modality` when set
 //            (the infinity server's field).
-// At most options.max_concurrency requests are in flight per client; 429, 5xx, timeouts and
-// connection errors are retried with backoff (Retry-After honoured). Token usage and request
+// At most options.max_concurrency requests are in flight per client; 429 and 5xx are retried
+// with backoff (Retry-After honoured) `retries` times; a server that cannot be reached is tried
+// again until it has been unreachable for unreachable_timeout (shared by every call of the
+// client, so once a server is gone each call fails at once). Token usage and request
 // counts go to the counters. Safe to call from many threads. The API key is sent as a bearer
 // token and appears in no message or log.
+#include <atomic>
+#include <cstdint>
 #include <memory>
 #include <mutex>
 #include <random>
@@ -52,6 +56,8 @@ class OpenAiClient {
   std::string api_key_;
   std::shared_ptr<CallCounters> counters_;
   mutable std::counting_semaphore<4096> slots_;
+  // Steady-clock milliseconds since the server stopped answering at all; 0 while it answers.
+  mutable std::atomic<std::int64_t> unreachable_since_ms_{0};
   mutable std::mutex rng_mutex_;
   mutable std::mt19937_64 rng_;
 };

@@ -1,7 +1,8 @@
 #pragma once
 // Runs body(i) for i in [0, n) on up to `threads` threads (the caller's included) and
 // rethrows the first exception once all have stopped; the rest of the work is skipped after
-// a failure. The helpers count model usage where the caller does (UsageScope).
+// a failure. The helpers count model usage where the caller does (UsageScope) and share its
+// abandonment check (AbandonmentScope).
 #include <algorithm>
 #include <atomic>
 #include <exception>
@@ -10,6 +11,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/core/abandonment.hpp"
 #include "common/model/call_counters.hpp"
 
 namespace travel::model {
@@ -20,8 +22,10 @@ inline void parallel_for(size_t n, int threads, const std::function<void(size_t)
   std::exception_ptr first;
   std::mutex mutex;
   UsageSink* const sink = UsageScope::current();
+  const StillWanted* const wanted = AbandonmentScope::current();
   const auto work = [&] {
     UsageScope scope(sink);
+    AbandonmentScope abandonment(wanted);
     for (size_t i; !failed && (i = next++) < n;) {
       try {
         body(i);

@@ -19,6 +19,9 @@ ServerOptions read_server_options(OptionReader& reader) {
   o.retry.backoff_initial_ms = reader.get<int>("backoff_initial_ms", o.retry.backoff_initial_ms);
   o.retry.backoff_max_ms = reader.get<int>("backoff_max_ms", o.retry.backoff_max_ms);
   o.retry.retry_after_max_ms = static_cast<int>(1000 * reader.get<double>("retry_after_max_s", o.retry.retry_after_max_ms / 1000.0));
+  o.retry.unreachable_timeout_ms =
+      static_cast<int>(1000 * reader.get<double>("unreachable_timeout_s", o.retry.unreachable_timeout_ms / 1000.0));
+  if (o.retry.unreachable_timeout_ms < 0) throw Error(reader.where("unreachable_timeout_s") + " must not be negative");
   if (o.max_tokens < 1) throw Error(reader.where("max_tokens") + " must be at least 1");
   if (o.timeout_s <= 0) throw Error(reader.where("timeout_s") + " must be positive");
   if (o.max_concurrency < 1) throw Error(reader.where("max_concurrency") + " must be at least 1");

@@ -5,6 +5,7 @@
 //   api_key_env: OPENAI_API_KEY          # the NAME of the variable; the key is never logged
 //   temperature: 0   max_tokens: 256   timeout_s: 60   max_concurrency: 8
 //   retries: 4   backoff_initial_ms: 500   backoff_max_ms: 20000   retry_after_max_s: 120
+//   unreachable_timeout_s: 60
 #include <string>
 
 #include "common/model/option_reader.hpp"
@@ -16,6 +17,9 @@ struct RetryPolicy {
   int backoff_initial_ms = 500;    // the delay before retry 1; doubles each retry
   int backoff_max_ms = 20000;      // the doubling stops here
   int retry_after_max_ms = 120000; // a server's Retry-After is honoured up to this
+  // A server that cannot be reached (refused, reset, timed out) is tried again, past `retries`,
+  // until it has been unreachable this long (a restart); after that every call fails at once.
+  int unreachable_timeout_ms = 60000;
 };
 
 struct ServerOptions {

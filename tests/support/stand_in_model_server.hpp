@@ -23,12 +23,13 @@ class StandInModelServer {
  public:
   using Handler = std::function<void(const httplib::Request&, httplib::Response&)>;
 
-  StandInModelServer() {
+  // port 0: an ephemeral one; another: that one (a server started again where one was).
+  explicit StandInModelServer(int port = 0) {
     // Held requests (hang_for) must not queue the others behind them: a thread each.
     server_.new_task_queue = [] { return new httplib::ThreadPool(64); };
     server_.Post("/v1/chat/completions", [this](const httplib::Request& q, httplib::Response& r) { serve(chat_, q, r); });
     server_.Post("/v1/embeddings", [this](const httplib::Request& q, httplib::Response& r) { serve(embeddings_, q, r); });
-    port_ = server_.bind_to_any_port("127.0.0.1");
+    port_ = port == 0 ? server_.bind_to_any_port("127.0.0.1") : (server_.bind_to_port("127.0.0.1", port) ? port : -1);
     if (port_ <= 0) throw std::runtime_error("stand-in model server could not bind 127.0.0.1");
     thread_ = std::thread([this] { server_.listen_after_bind(); });
     while (!server_.is_running()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -41,6 +42,7 @@ class StandInModelServer {
   StandInModelServer& operator=(const StandInModelServer&) = delete;
 
   std::string base_url() const { return "http://127.0.0.1:" + std::to_string(port_) + "/v1"; }
+  int port() const { return port_; }
   void on_chat(Handler handler) {
     std::lock_guard lock(mutex_);
     chat_ = std::move(handler);

@@ -174,7 +174,7 @@ TEST(ModelClient, ClientErrorsAreNotRetried) {
   EXPECT_EQ(server.requests(), 1);
 }
 
-TEST(ModelClient, ATimeoutIsRetriedThenReported) {
+TEST(ModelClient, ATimeoutIsRetriedUntilTheServerHasBeenUnreachableTooLongThenReported) {
   StandInModelServer server;
   server.on_chat([](const httplib::Request&, httplib::Response& r) {
     std::this_thread::sleep_for(std::chrono::milliseconds(400));
@@ -182,7 +182,8 @@ TEST(ModelClient, ATimeoutIsRetriedThenReported) {
   });
   ServerOptions options = fast_options(server.base_url());
   options.timeout_s = 0.1;
-  options.retry.retries = 1;
+  options.retry.retries = 0;  // counts HTTP errors only; an unreachable server has its own budget
+  options.retry.unreachable_timeout_ms = 250;
   OpenAiClient client(options, nullptr);
   const auto start = std::chrono::steady_clock::now();
   try {
@@ -190,20 +191,58 @@ TEST(ModelClient, ATimeoutIsRetriedThenReported) {
     FAIL();
   } catch (const ServerError& e) {
     EXPECT_NE(std::string(e.what()).find("Timeout"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("unreachable_timeout_s"), std::string::npos) << e.what();
   }
-  EXPECT_LT(seconds_since(start), 0.6);
-  EXPECT_EQ(client.counters().snapshot().http_requests, 2);
+  EXPECT_GE(seconds_since(start), 0.3);  // the first failure at 0.1 s, then 250 ms of outage
+  EXPECT_LT(seconds_since(start), 1.0);
+  EXPECT_GE(client.counters().snapshot().http_requests, 3);
 }
 
-TEST(ModelClient, ARefusedConnectionIsRetriedThenReported) {
+TEST(ModelClient, OnceAServerHasBeenUnreachableTooLongEveryCallFailsAtOnce) {
   int port = 0;
   {
     StandInModelServer closed;  // bind a free port, then let it go
-    port = std::stoi(closed.base_url().substr(std::string("http://127.0.0.1:").size()));
+    port = closed.port();
   }
-  OpenAiClient client(fast_options("http://127.0.0.1:" + std::to_string(port) + "/v1"), nullptr);
+  ServerOptions options = fast_options("http://127.0.0.1:" + std::to_string(port) + "/v1");
+  options.retry.unreachable_timeout_ms = 150;
+  OpenAiClient client(options, nullptr);
+  try {
+    client.chat(hello());
+    FAIL();
+  } catch (const ServerError& e) {
+    EXPECT_NE(std::string(e.what()).find("is unreachable"), std::string::npos) << e.what();
+  }
+  const int asked = client.counters().snapshot().http_requests;
+  EXPECT_GT(asked, 3);  // past `retries`: refused connections are tried until the outage is too long
+  const auto start = std::chrono::steady_clock::now();
   EXPECT_THROW(client.chat(hello()), ServerError);
-  EXPECT_EQ(client.counters().snapshot().http_requests, 3);
+  EXPECT_LT(seconds_since(start), 0.1);
+  EXPECT_EQ(client.counters().snapshot().http_requests, asked + 1);
+}
+
+TEST(ModelClient, AServerThatComesBackWithinTheUnreachableTimeoutAnswersTheWaitingCall) {
+  int port = 0;
+  {
+    StandInModelServer closed;
+    port = closed.port();
+  }
+  ServerOptions options = fast_options("http://127.0.0.1:" + std::to_string(port) + "/v1");
+  options.retry.retries = 0;
+  options.retry.backoff_max_ms = 50;
+  options.retry.unreachable_timeout_ms = 5000;
+  OpenAiClient client(options, nullptr);
+  std::string answer;
+  std::thread caller([&] { answer = client.chat(hello()); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));  // refused meanwhile
+  StandInModelServer restarted(port);
+  restarted.on_chat([](const httplib::Request&, httplib::Response& r) {
+    r.set_content(StandInModelServer::chat_reply("back"), "application/json");
+  });
+  caller.join();
+  EXPECT_EQ(answer, "back");
+  EXPECT_GT(client.counters().snapshot().retries, 2);
+  EXPECT_EQ(client.counters().snapshot().failures, 0);
 }
 
 TEST(ModelClient, ASlowServerSeesAtMostMaxConcurrencyRequests) {
