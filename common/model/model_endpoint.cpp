@@ -47,10 +47,45 @@ std::string ModelEndpoint::chat(const Conversation& conversation, const AcceptRe
     counters_->add(&CallCounters::cache_hits);
     return *cached;
   }
+  const std::string question = key.backend + '\n' + key.model + '\n' + key.image_hash + '\n' + key.prompt;
+  std::promise<std::optional<std::string>> mine;
+  if (const auto theirs = join_asking(question, mine)) {
+    // Their answer, accepted or not (the caller's correction follows as for its own); when
+    // theirs failed, this caller asks (or joins) again.
+    if (const auto answer = theirs->get()) {
+      counters_->add(&CallCounters::cache_hits);
+      return *answer;
+    }
+    return chat(conversation, accept);
+  }
   counters_->add(&CallCounters::cache_misses);
-  std::string reply = client_.chat(conversation);
+  std::string reply;
+  try {
+    reply = client_.chat(conversation);
+  } catch (...) {
+    finish_asking(question, mine, std::nullopt);
+    throw;
+  }
   if (accept(reply)) cache_->store(key, reply);
+  finish_asking(question, mine, reply);
   return reply;
+}
+
+std::optional<ModelEndpoint::Answer> ModelEndpoint::join_asking(const std::string& question,
+                                                                std::promise<std::optional<std::string>>& mine) const {
+  std::lock_guard lock(asking_mutex_);
+  if (const auto found = asking_.find(question); found != asking_.end()) return found->second;
+  asking_.emplace(question, mine.get_future().share());
+  return std::nullopt;
+}
+
+void ModelEndpoint::finish_asking(const std::string& question, std::promise<std::optional<std::string>>& mine,
+                                  std::optional<std::string> answer) const {
+  {
+    std::lock_guard lock(asking_mutex_);
+    asking_.erase(question);
+  }
+  mine.set_value(std::move(answer));
 }
 
 std::vector<float> ModelEndpoint::embed(const std::string& text) const {

@@ -1,11 +1,15 @@
 #pragma once
 // A backend's way to its model: the OpenAI-compatible client behind the reply cache. Only
 // replies the backend accepts are stored, so a malformed answer is asked again next time
-// rather than remembered.
+// rather than remembered. With the cache on, a question another thread of this process is
+// already asking waits for that answer instead of asking the server again.
 #include <functional>
+#include <future>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "common/model/openai_client.hpp"
@@ -39,11 +43,20 @@ class ModelEndpoint {
 
  private:
   CacheKey chat_key(const Conversation& conversation) const;
+  using Answer = std::shared_future<std::optional<std::string>>;
+
+  // The answer of the same question in flight, or nullopt when this caller asks (and must
+  // finish_asking).
+  std::optional<Answer> join_asking(const std::string& question, std::promise<std::optional<std::string>>& mine) const;
+  void finish_asking(const std::string& question, std::promise<std::optional<std::string>>& mine,
+                     std::optional<std::string> answer) const;
 
   std::string backend_;
   std::shared_ptr<CallCounters> counters_;
   OpenAiClient client_;
   std::shared_ptr<const ReplyCache> cache_;
+  mutable std::mutex asking_mutex_;
+  mutable std::unordered_map<std::string, Answer> asking_;  // questions in flight, by cache key
 };
 
 }  // namespace travel::model
