@@ -10,7 +10,8 @@ target_link_libraries(travel_unit_tests PRIVATE travel_common GTest::gtest_main 
 target_compile_definitions(travel_unit_tests PRIVATE
   TRAVEL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   TRAVEL_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
-gtest_discover_tests(travel_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+# A TIMEOUT on each case: a hang fails the case instead of the whole run.
+gtest_discover_tests(travel_unit_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit TIMEOUT 120)
 
 # Integration tests: real processes, real files, real sockets.
 file(GLOB TRAVEL_INTEGRATION_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/integration/*.cpp)
@@ -21,7 +22,7 @@ if(TRAVEL_INTEGRATION_TESTS)
   target_compile_definitions(travel_integration_tests PRIVATE
     TRAVEL_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
     TRAVEL_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
-  gtest_discover_tests(travel_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration)
+  gtest_discover_tests(travel_integration_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS integration TIMEOUT 300)
   # The tests spawn these from TRAVEL_BIN_DIR (travel-launch starts the services), so
   # `make travel_integration_tests` builds them too. Every services/<name> process counts.
   set(TRAVEL_SPAWNED travel travel-launch)

@@ -150,7 +150,7 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
 
   const YAML::Node services = root["services"];
   reader.check_keys(services, "services", {"broker", "coordinator", "evaluator", "workers", "heartbeat_ms", "liveness",
-                                           "request_timeout_ms", "request_retries", "window", "grounding_batch_nodes", "worker_batch", "log_dir",
+                                           "request_timeout_ms", "request_retries", "request_deadline_ms", "window", "grounding_batch_nodes", "worker_batch", "log_dir",
                                            "security", "journal_dir"});
   auto& s = c.services;
   reader.read(services, "broker", "services", s.broker);
@@ -164,6 +164,10 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
   reader.read(services, "liveness", "services", s.liveness);
   reader.read(services, "request_timeout_ms", "services", s.request_timeout_ms);
   reader.read(services, "request_retries", "services", s.request_retries);
+  reader.read(services, "request_deadline_ms", "services", s.request_deadline_ms);
+  if (s.request_timeout_ms < 1) reader.fail("services.request_timeout_ms", "must be at least 1");
+  if (s.request_retries < 0) reader.fail("services.request_retries", "must not be negative");
+  if (s.request_deadline_ms < 0) reader.fail("services.request_deadline_ms", "must not be negative (0: no deadline)");
   reader.read(services, "window", "services", s.window);
   reader.read(services, "grounding_batch_nodes", "services", s.grounding_batch_nodes);
   reader.read(services, "worker_batch", "services", s.worker_batch);

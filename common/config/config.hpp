@@ -24,8 +24,9 @@ struct ServicesConfig {
   std::map<std::string, int> workers{{"landmarks", 1}, {"retrieval", 1}, {"paths", 1}, {"grounding", 2}, {"alignment", 1}, {"rating", 1}};
   int heartbeat_ms = 1000;
   int liveness = 3;
-  int request_timeout_ms = 10000;
-  int request_retries = 3;
+  int request_timeout_ms = 10000;  // a stalled worker's requests go elsewhere after this long
+  int request_retries = 3;         // times a request's worker may be lost before it fails
+  int request_deadline_ms = 0;     // end to end per stage request; 0: none (queueing is not failure)
   int window = 512;  // episodes in flight in the coordinator
   int grounding_batch_nodes = 8;  // nodes per grounding request (all landmarks each)
   int worker_batch = 32;  // requests a worker (stages and evaluator) takes in one message

@@ -14,28 +14,14 @@ namespace {
 using mdp::Clock;
 using mdp::ClientCommand;
 
-// The request-id frame: "<request id>.<attempt>", so that an answer names the attempt it is for.
-std::string wire_request_id(RequestId id, int attempt) {
-  return std::to_string(id) + "." + std::to_string(attempt);
-}
-
-struct WireRequestId {
+std::optional<RequestId> parse_request_id(std::string_view text) {
   RequestId id = 0;
-  int attempt = 0;
-};
-
-std::optional<WireRequestId> parse_wire_request_id(std::string_view text) {
-  auto dot = text.find('.');
-  if (dot == std::string_view::npos) return std::nullopt;
-  WireRequestId parsed;
-  auto id_end = text.data() + dot;
-  if (std::from_chars(text.data(), id_end, parsed.id).ptr != id_end) return std::nullopt;
-  auto attempt_end = text.data() + text.size();
-  if (std::from_chars(id_end + 1, attempt_end, parsed.attempt).ptr != attempt_end) {
-    return std::nullopt;
-  }
-  return parsed;
+  const auto end = text.data() + text.size();
+  if (text.empty() || std::from_chars(text.data(), end, id).ptr != end) return std::nullopt;
+  return id;
 }
+
+std::string ms_text(std::chrono::milliseconds ms) { return std::to_string(ms.count()) + " ms"; }
 
 }  // namespace
 
@@ -65,6 +51,7 @@ RequestId Client::send(std::string service, std::string body, RetryPolicy policy
              {});
     return id;
   }
+  if (pending.policy.deadline.count() > 0) pending.deadline = Clock::now() + pending.policy.deadline;
   auto [entry, inserted] = pending_.emplace(id, std::move(pending));
   transmit(id, entry->second);
   return id;
@@ -78,14 +65,18 @@ void Client::transmit(RequestId id, Pending& pending) {
 
 void Client::flush() {
   if (outbox_.empty()) return;
-  // Grouped by service and time-out, in the order they were sent; a message stays well under
-  // the size limit.
+  // Grouped by service and time to live, in the order they were sent; a message stays well
+  // under the size limit.
   std::map<std::pair<std::string, std::int64_t>, std::vector<RequestId>> groups;
   std::vector<std::pair<std::string, std::int64_t>> order;
+  const auto now = Clock::now();
   for (RequestId id : std::exchange(outbox_, {})) {
     auto found = pending_.find(id);
     if (found == pending_.end()) continue;  // cancelled meanwhile
-    std::pair key{found->second.service, static_cast<std::int64_t>(found->second.policy.timeout.count())};
+    std::int64_t ttl = 0;
+    if (found->second.deadline)
+      ttl = std::max<std::int64_t>(1, std::chrono::ceil<std::chrono::milliseconds>(*found->second.deadline - now).count());
+    std::pair key{found->second.service, ttl};
     auto [group, inserted] = groups.try_emplace(key);
     if (inserted) order.push_back(key);
     group->second.push_back(id);
@@ -118,19 +109,19 @@ void Client::send_batch(const std::string& service, std::chrono::milliseconds tt
   frames.push_back(make_frame(service));
   if (single) {
     const Pending& pending = pending_.at(ids.front());
-    frames.push_back(make_frame(wire_request_id(ids.front(), pending.attempt)));
+    frames.push_back(make_frame(std::to_string(ids.front())));
     frames.push_back(make_frame(std::to_string(ttl.count())));
     frames.push_back(make_frame(pending.body));
   } else {
     frames.push_back(make_frame(std::to_string(ttl.count())));
     for (RequestId id : ids) {
       const Pending& pending = pending_.at(id);
-      frames.push_back(make_frame(wire_request_id(id, pending.attempt)));
+      frames.push_back(make_frame(std::to_string(id)));
       frames.push_back(make_frame(pending.body));
     }
   }
-  // A message that cannot be queued now is as lost as one that gets no reply: the timeout
-  // retries it.
+  // A message that cannot be queued now is as lost as one the broker never saw: the broker
+  // does not name it, so the timeout sends it again.
   if (!try_send(socket_, frames)) {
     spdlog::debug("client: could not queue {} request(s) for '{}'", ids.size(), service);
   }
@@ -164,8 +155,10 @@ Reply Client::request(std::string service, std::string body, RetryPolicy policy)
 std::optional<Clock::time_point> Client::next_deadline() const {
   if (!completed_.empty() || !outbox_.empty()) return Clock::now();
   std::optional<Clock::time_point> due;
-  for (const auto& [id, pending] : pending_)
+  for (const auto& [id, pending] : pending_) {
     if (!due || pending.attempt_deadline < *due) due = pending.attempt_deadline;
+    if (pending.deadline && *pending.deadline < *due) due = pending.deadline;
+  }
   return due;
 }
 
@@ -180,7 +173,10 @@ void Client::pump(Clock::time_point until) {
     flush();
     if (completed_.size() > completed_before || pending_.empty() || now >= until) return;
     auto due = until;
-    for (const auto& [id, pending] : pending_) due = std::min(due, pending.attempt_deadline);
+    for (const auto& [id, pending] : pending_) {
+      due = std::min(due, pending.attempt_deadline);
+      if (pending.deadline) due = std::min(due, *pending.deadline);
+    }
     zmq::pollitem_t items[] = {{socket_.handle(), 0, ZMQ_POLLIN, 0}};
     try {
       zmq::poll(items, 1, mdp::poll_timeout_until(due, now));
@@ -196,6 +192,9 @@ void Client::receive_pending_messages() {
 
 void Client::handle_message(Frames& frames) {
   const auto command = frames.size() > 2 ? command_byte(frames[2]) : std::nullopt;
+  if (command == static_cast<std::uint8_t>(ClientCommand::kHeartbeat) && frames[0].size() == 0 &&
+      frame_view(frames[1]) == mdp::kClientHeader)
+    return handle_heartbeat(frames);
   const bool batch = command == static_cast<std::uint8_t>(ClientCommand::kReplies);
   const bool well_formed =
       frames.size() >= 3 && frames[0].size() == 0 && frame_view(frames[1]) == mdp::kClientHeader &&
@@ -217,9 +216,19 @@ void Client::handle_message(Frames& frames) {
   }
 }
 
+// The broker holds these requests: their timeout starts again.
+void Client::handle_heartbeat(const Frames& frames) {
+  const auto due = Clock::now();
+  for (std::size_t i = 3; i < frames.size(); ++i) {
+    const auto id = parse_request_id(frame_view(frames[i]));
+    const auto pending = id ? pending_.find(*id) : pending_.end();
+    if (pending != pending_.end()) pending->second.attempt_deadline = due + pending->second.policy.timeout;
+  }
+}
+
 void Client::handle_answer(std::uint8_t command, std::string_view wire_request_id, const zmq::message_t& body) {
-  auto wire_id = parse_wire_request_id(wire_request_id);
-  auto pending = wire_id ? pending_.find(wire_id->id) : pending_.end();
+  auto id = parse_request_id(wire_request_id);
+  auto pending = id ? pending_.find(*id) : pending_.end();
   if (pending == pending_.end()) {
     ++late_replies_dropped_;
     spdlog::debug("client: dropped late or duplicate answer for request {}", printable(wire_request_id));
@@ -236,33 +245,33 @@ void Client::handle_answer(std::uint8_t command, std::string_view wire_request_i
   if (!status.ParseFromArray(body.data(), static_cast<int>(body.size()))) {
     status = make_status(travel::v1::STATUS_CODE_INTERNAL, "unreadable error status");
   }
-  if (status.code() == travel::v1::STATUS_CODE_DEADLINE_EXCEEDED) {
-    // The broker gave up on one attempt: only the current one matters, and it may be retried.
-    if (wire_id->attempt == pending->second.attempt) retry_or_fail(pending->first, pending->second);
-    return;
-  }
   complete(pending->first, pending->second, std::move(status), {});
 }
 
-void Client::retry_or_fail(RequestId id, Pending& pending) {
+void Client::retry_or_fail(RequestId id, Pending& pending, Clock::time_point now) {
+  if (pending.deadline && *pending.deadline <= now) {
+    const auto message = "its deadline of " + ms_text(pending.policy.deadline) + " passed before service '" +
+                         pending.service + "' answered";
+    return complete(id, pending, make_status(travel::v1::STATUS_CODE_DEADLINE_EXCEEDED, message), {});
+  }
   if (pending.attempt < pending.policy.max_attempts) {
-    spdlog::debug("client: request {} for '{}' timed out (attempt {}); retrying", id,
-                  pending.service, pending.attempt);
+    spdlog::debug("client: the broker has not mentioned request {} for '{}' for {}; sending it again (attempt {})", id,
+                  pending.service, ms_text(pending.policy.timeout), pending.attempt + 1);
     transmit(id, pending);
     return;
   }
-  auto message = "no reply from service '" + pending.service + "' after " +
-                 std::to_string(pending.attempt) + " attempts of " +
-                 std::to_string(pending.policy.timeout.count()) + " ms";
-  complete(id, pending, make_status(travel::v1::STATUS_CODE_DEADLINE_EXCEEDED, message), {});
+  auto message = "no word from the broker about the request to service '" + pending.service + "' for " +
+                 ms_text(pending.policy.timeout) + ", " + std::to_string(pending.attempt) +
+                 " times (is the broker running?)";
+  complete(id, pending, make_status(travel::v1::STATUS_CODE_UNAVAILABLE, message), {});
 }
 
 void Client::retry_or_fail_expired(Clock::time_point now) {
   std::vector<RequestId> expired;
   for (const auto& [id, pending] : pending_) {
-    if (pending.attempt_deadline <= now) expired.push_back(id);
+    if (pending.attempt_deadline <= now || (pending.deadline && *pending.deadline <= now)) expired.push_back(id);
   }
-  for (RequestId id : expired) retry_or_fail(id, pending_.at(id));
+  for (RequestId id : expired) retry_or_fail(id, pending_.at(id), now);
 }
 
 void Client::complete(RequestId id, Pending& pending, travel::v1::Status status,

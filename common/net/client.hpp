@@ -1,9 +1,11 @@
 #pragma once
 // A Majordomo client with many requests in flight: send() queues a request and returns its id,
 // poll() hands back the requests that completed (with a reply or for good with an error).
-// Requests are assumed idempotent: an attempt that gets no reply within the timeout is sent
-// again, and the broker then gives it to whichever worker is ready. The first reply of any
-// attempt completes the request; later or duplicate replies are recognised by id and dropped.
+// The broker owns delivery (mdp.hpp): it redelivers what a lost worker held and every heartbeat
+// names the requests it holds. A request the broker has not named for the timeout (the broker
+// was restarted, a message was lost) is sent again under the same id, which the broker
+// recognises; after max_attempts sends it fails with UNAVAILABLE. The first reply completes the
+// request; later or duplicate replies are recognised by id and dropped.
 // Requests sent between two polls go out together: one REQUESTS message per service (mdp.hpp),
 // which the broker queues as separate requests, so batching changes the message count only.
 // Not thread-safe: use one Client per thread.
@@ -26,8 +28,10 @@ namespace travel::net {
 using RequestId = std::uint64_t;
 
 struct RetryPolicy {
-  std::chrono::milliseconds timeout{3000};  // per attempt
-  int max_attempts = 3;
+  std::chrono::milliseconds timeout{3000};  // without a word from the broker about the request
+  int max_attempts = 3;                     // sends before it fails
+  // End to end, from send() to the reply, however long it waited; 0: none.
+  std::chrono::milliseconds deadline{0};
 };
 
 struct ClientOptions {
@@ -84,7 +88,8 @@ class Client {
     std::string body;
     RetryPolicy policy;
     int attempt = 0;
-    mdp::Clock::time_point attempt_deadline{};
+    mdp::Clock::time_point attempt_deadline{};  // the broker's last word about it + timeout
+    std::optional<mdp::Clock::time_point> deadline;  // end to end
   };
 
   // Starts an attempt: the request waits in the outbox for the next flush().
@@ -94,11 +99,12 @@ class Client {
   void flush();
   void send_batch(const std::string& service, std::chrono::milliseconds ttl, const std::vector<RequestId>& ids);
   void handle_answer(std::uint8_t command, std::string_view wire_request_id, const zmq::message_t& body);
+  void handle_heartbeat(const Frames& frames);
   // Receives, retries and fails until something completes or `until` passes.
   void pump(mdp::Clock::time_point until);
   void receive_pending_messages();
   void handle_message(Frames& frames);
-  void retry_or_fail(RequestId id, Pending& pending);
+  void retry_or_fail(RequestId id, Pending& pending, mdp::Clock::time_point now);
   void retry_or_fail_expired(mdp::Clock::time_point now);
   void complete(RequestId id, Pending& pending, travel::v1::Status status, std::string body);
 

@@ -9,6 +9,7 @@ std::string_view to_string(ClientCommand command) {
     case ClientCommand::kError: return "ERROR";
     case ClientCommand::kRequests: return "REQUESTS";
     case ClientCommand::kReplies: return "REPLIES";
+    case ClientCommand::kHeartbeat: return "HEARTBEAT";
   }
   return "UNKNOWN";
 }

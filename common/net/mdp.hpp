@@ -6,31 +6,42 @@
 // DEALER sends or receives (the broker's ROUTER sees the peer identity prepended).
 //
 // Client <-> broker
-//   REQUEST  C->B  "" | MDPC02 | 0x01 | service | request-id | ttl-ms | body
-//   REPLY    B->C  "" | MDPC02 | 0x02 | service | request-id | body
-//   ERROR    B->C  "" | MDPC02 | 0x03 | service | request-id | travel.v1.Status
-//   REQUESTS C->B  "" | MDPC02 | 0x04 | service | ttl-ms | (request-id | body) x N
-//   REPLIES  B->C  "" | MDPC02 | 0x05 | service | (0x02 or 0x03 | request-id | body) x N
+//   REQUEST   C->B  "" | MDPC02 | 0x01 | service | request-id | ttl-ms | body
+//   REPLY     B->C  "" | MDPC02 | 0x02 | service | request-id | body
+//   ERROR     B->C  "" | MDPC02 | 0x03 | service | request-id | travel.v1.Status
+//   REQUESTS  C->B  "" | MDPC02 | 0x04 | service | ttl-ms | (request-id | body) x N
+//   REPLIES   B->C  "" | MDPC02 | 0x05 | service | (0x02 or 0x03 | request-id | body) x N
+//   HEARTBEAT B->C  "" | MDPC02 | 0x06 | (request-id) x N
 // Worker <-> broker
-//   READY      W->B  "" | MDPW02 | 0x01 | service [| batch]
+//   READY      W->B  "" | MDPW02 | 0x01 | service [| batch [| concurrency]]
 //   REQUEST    B->W  "" | MDPW02 | 0x02 | client-identity | request-id | body
 //   REPLY      W->B  "" | MDPW02 | 0x03 | client-identity | request-id | body
-//   HEARTBEAT  both  "" | MDPW02 | 0x04
+//   HEARTBEAT  both  "" | MDPW02 | 0x04 [| progress]   (progress: W->B only)
 //   DISCONNECT both  "" | MDPW02 | 0x05
 //   ERROR      W->B  "" | MDPW02 | 0x06 | client-identity | request-id | travel.v1.Status
 //   REQUESTS   B->W  "" | MDPW02 | 0x07 | (client-identity | request-id | body) x N
 //   REPLIES    W->B  "" | MDPW02 | 0x08 | (0x03 or 0x06 | client-identity | request-id | body) x N
 //
-// request-id is chosen by the client and returned verbatim; the broker never interprets it.
-// ttl-ms is the request's time to live in the broker's queue as decimal ASCII ("0": no limit);
-// relative so that client and broker clocks need not agree.
+// request-id is chosen by the client, kept when the client sends a request again, and returned
+// verbatim; the broker compares it only to recognise a request it already holds (a copy still
+// queued is replaced, one a worker holds is left to that worker). ttl-ms is the request's end-to-end
+// deadline, relative so that clocks need not agree, as decimal ASCII ("0": none): queueing is not
+// failure, so by default a request waits for as long as a live worker of its service may take it.
+// The broker owns delivery: it keeps what each worker holds and gives it to another worker when
+// that one dies (no heartbeat for liveness x interval) or stalls (its heartbeats carry a progress
+// count that stops moving while it holds requests); a request whose worker was lost more than the
+// allowed number of times, or whose service has had no worker for a while, fails with UNAVAILABLE.
+// Every interval the broker tells each client which of its requests it holds (client HEARTBEAT);
+// a client sends again only a request the broker has not mentioned for its timeout (a broker
+// restarted, a message lost).
 // Batches: REQUESTS carries N >= 1 requests in one message, each queued and answered on its own
-// (its own ttl, worker, reply and retries), so batching saves messages, not semantics. A worker
-// whose READY names a batch above 1 may get up to that many queued requests in one REQUESTS,
+// (its own deadline, worker, reply and redelivery), so batching saves messages, not semantics. A
+// worker whose READY names a batch above 1 may get up to that many queued requests in one REQUESTS,
 // which it answers with one REPLIES; the broker splits a service's queue over its workers
-// (ceil(queued / workers) each) so a batch never takes work an idle worker could do.
-// A worker that sends REPLY, ERROR or REPLIES is ready for the next request. A peer that hears nothing
-// from the other side for liveness x interval considers it dead.
+// (ceil(queued / workers) each) so a batch never takes work an idle worker could do. A worker whose
+// READY names a concurrency above 1 holds up to that many REQUEST/REQUESTS messages at once and
+// answers each when it is done (a model-backed worker keeping its model busy).
+// A peer that hears nothing from the other side for liveness x interval considers it dead.
 #include <algorithm>
 #include <chrono>
 #include <cstdint>
@@ -47,6 +58,7 @@ enum class ClientCommand : std::uint8_t {
   kError = 0x03,
   kRequests = 0x04,
   kReplies = 0x05,
+  kHeartbeat = 0x06,
 };
 
 enum class WorkerCommand : std::uint8_t {
@@ -86,6 +98,9 @@ inline constexpr std::int64_t kDefaultMaxMessageSize = 64LL * 1024 * 1024;
 // The broker answers a request for this service itself: body = a service name, reply body =
 // "200" when a worker of that service is registered, "404" otherwise.
 inline constexpr std::string_view kServiceDiscovery = "mmi.service";
+// Likewise: body = a service name, reply body = "<capacity> <queue limit>", the requests its
+// registered workers take at once (batch x concurrency, summed) and how many may wait queued.
+inline constexpr std::string_view kServiceCapacity = "mmi.capacity";
 
 struct Heartbeat {
   std::chrono::milliseconds interval = kDefaultHeartbeatInterval;

@@ -10,6 +10,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "common/core/abandonment.hpp"
 #include "common/net/frames.hpp"
 #include "common/net/job_thread.hpp"
 #include "common/net/service_error.hpp"
@@ -36,6 +37,13 @@ struct Job {
   bool batch = false;  // came as REQUESTS, answered with REPLIES
   std::uint64_t connection = 0;
   std::atomic<bool> done{false};
+  std::atomic<bool> abandoned{false};  // its connection is gone: the broker gave it to another worker
+};
+
+// One concurrent job's thread and the job it runs, if any.
+struct Slot {
+  std::unique_ptr<Job> job;
+  JobThread thread;  // after the job: its destructor waits for the job to return
 };
 
 HandlerOutcome internal_failure(const std::string& what) {
@@ -70,6 +78,8 @@ class Worker::Impl {
   Impl(zmq::context_t& context, WorkerOptions options, BatchHandler handler)
       : context_(context), options_(std::move(options)), handler_(std::move(handler)) {
     options_.max_batch = std::clamp<std::size_t>(options_.max_batch, 1, mdp::kMaxBatch);
+    options_.concurrency = std::clamp<std::size_t>(options_.concurrency, 1, mdp::kMaxBatch);
+    for (std::size_t i = 0; i < options_.concurrency; ++i) slots_.push_back(std::make_unique<Slot>());
     // Here rather than at the first connect, in run(): a misconfigured worker fails at once.
     require_curve_off_loopback(options_.security, options_.broker_endpoint, "worker '" + options_.service + "'", false);
     if (options_.security.enabled()) require_curve();
@@ -94,11 +104,14 @@ class Worker::Impl {
       context_alive = false;
     }
     backlog_.clear();
-    if (job_ && context_alive) {
-      finish_job();
-    } else if (job_) {
-      jobs_.wait();
-      job_.reset();
+    for (auto& slot : slots_) {
+      if (!slot->job) continue;
+      if (context_alive) {
+        finish_job(*slot);
+      } else {
+        slot->thread.wait();
+        slot->job.reset();
+      }
     }
     if (socket_ && context_alive) {
       send_signal(WorkerCommand::kDisconnect);
@@ -110,6 +123,7 @@ class Worker::Impl {
 
  private:
   void serve_until_stopped() {
+    tick();
     while (!stop_requested_.load()) {
       zmq::pollitem_t items[] = {{socket_->handle(), 0, ZMQ_POLLIN, 0},
                                  {nullptr, wakeup_.read_fd(), ZMQ_POLLIN, 0}};
@@ -121,8 +135,19 @@ class Worker::Impl {
         throw;
       }
       if (items[1].revents & ZMQ_POLLIN) wakeup_.drain();
+      if (Clock::now() - last_tick() >= options_.heartbeat.expiry()) {
+        // Frozen (or starved) past the broker's patience: what it held is someone else's now,
+        // and the heartbeats waiting in the socket are stale.
+        spdlog::warn("worker '{}': stopped for {} ms, longer than the broker waits; reconnecting", options_.service,
+                     std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - last_tick()).count());
+        reconnect();
+        tick();
+        continue;
+      }
+      tick();
       if (items[0].revents & ZMQ_POLLIN) receive_pending_messages();
-      if (job_ && job_->done.load()) finish_job();
+      for (auto& slot : slots_)
+        if (slot->job && slot->job->done.load()) finish_job(*slot);
       if (!socket_) continue;
 
       auto now = Clock::now();
@@ -133,11 +158,15 @@ class Worker::Impl {
         continue;
       }
       if (now >= next_heartbeat_) {
-        send_signal(WorkerCommand::kHeartbeat);
+        send_heartbeat();
         next_heartbeat_ = now + options_.heartbeat.interval;
       }
     }
   }
+
+  // The loop's last turn; handlers read it to tell a worker the broker still counts on.
+  void tick() { loop_tick_.store(Clock::now().time_since_epoch().count()); }
+  Clock::time_point last_tick() const { return Clock::time_point(Clock::duration(loop_tick_.load())); }
 
   void connect() {
     socket_.emplace(context_, zmq::socket_type::dealer);
@@ -148,7 +177,8 @@ class Worker::Impl {
     ++connection_;
     auto ready = make_frames({"", mdp::kWorkerHeader, "", options_.service});
     ready[2] = make_command_frame(static_cast<std::uint8_t>(WorkerCommand::kReady));
-    if (options_.max_batch > 1) ready.push_back(make_frame(std::to_string(options_.max_batch)));
+    if (options_.max_batch > 1 || options_.concurrency > 1) ready.push_back(make_frame(std::to_string(options_.max_batch)));
+    if (options_.concurrency > 1) ready.push_back(make_frame(std::to_string(options_.concurrency)));
     try_send(*socket_, ready);
     auto now = Clock::now();
     broker_expiry_ = now + options_.heartbeat.expiry();
@@ -157,6 +187,8 @@ class Worker::Impl {
   }
 
   void reconnect() {
+    for (auto& slot : slots_)
+      if (slot->job) slot->job->abandoned.store(true);
     socket_.reset();
     backlog_.clear();
     ++reconnects_;
@@ -208,30 +240,37 @@ class Worker::Impl {
   }
 
   void accept(Frames frames) {
-    if (job_) {
-      backlog_.push_back(std::move(frames));
-    } else {
-      start_job(frames);
-    }
+    for (auto& slot : slots_)
+      if (!slot->job) return start_job(*slot, frames);
+    backlog_.push_back(std::move(frames));
   }
 
   // frames: "" | MDPW02 | REQUEST | client | request-id | body, or REQUESTS and (client |
   // request-id | body) x N.
-  void start_job(Frames& request) {
-    job_ = std::make_unique<Job>();
-    job_->batch = *command_byte(request[2]) == static_cast<std::uint8_t>(WorkerCommand::kRequests);
-    job_->connection = connection_;
+  void start_job(Slot& slot, Frames& request) {
+    slot.job = std::make_unique<Job>();
+    Job& job = *slot.job;
+    job.batch = *command_byte(request[2]) == static_cast<std::uint8_t>(WorkerCommand::kRequests);
+    job.connection = connection_;
     for (std::size_t i = 3; i + 2 < request.size(); i += mdp::kWorkerRequestsItemFrames)
-      job_->items.push_back({std::string(frame_view(request[i])), std::string(frame_view(request[i + 1])),
-                             std::string(frame_view(request[i + 2])), {}});
-    jobs_.run([this, job = job_.get()] {
-      run_handler(*job);
-      job->done.store(true);
+      job.items.push_back({std::string(frame_view(request[i])), std::string(frame_view(request[i + 1])),
+                           std::string(frame_view(request[i + 2])), {}});
+    slot.thread.run([this, &job] {
+      run_handler(job);
+      job.done.store(true);
       wakeup_.notify();
     });
   }
 
   void run_handler(Job& job) {
+    // Wanted while its connection lasts and the worker's loop is not so far behind that the
+    // broker has taken this worker for dead (a process frozen, then continued, learns so here
+    // before its loop has caught up).
+    const StillWanted wanted = [this, &job] {
+      const bool behind = Clock::now() - last_tick() >= options_.heartbeat.expiry();  // read before `abandoned`
+      return !behind && !job.abandoned.load();
+    };
+    AbandonmentScope abandonment(&wanted);
     std::vector<std::string_view> bodies;
     for (const auto& item : job.items) bodies.push_back(item.body);
     std::vector<HandlerOutcome> outcomes;
@@ -258,19 +297,20 @@ class Worker::Impl {
     }
   }
 
-  void finish_job() {
-    jobs_.wait();
-    for (const auto& item : job_->items) {
+  void finish_job(Slot& slot) {
+    slot.thread.wait();
+    std::unique_ptr<Job> job = std::move(slot.job);
+    for (const auto& item : job->items) {
       if (!item.outcome.failure) continue;
       ++handler_failures_;
       spdlog::warn("worker '{}': request {} failed: {}", options_.service, printable(item.request_id),
                    describe(*item.outcome.failure));
     }
-    if (socket_ && job_->connection == connection_) {
-      if (job_->batch) {
-        send_replies(job_->items);
+    if (socket_ && job->connection == connection_) {
+      if (job->batch) {
+        send_replies(job->items);
       } else {
-        const auto& item = job_->items.front();
+        const auto& item = job->items.front();
         const auto& outcome = item.outcome;
         auto command = outcome.failure ? WorkerCommand::kError : WorkerCommand::kReply;
         Frames reply;
@@ -282,13 +322,12 @@ class Worker::Impl {
         reply.push_back(make_frame(outcome.failure ? outcome.failure->SerializeAsString() : outcome.reply));
         try_send(*socket_, reply);
       }
-      requests_served_ += job_->items.size();
+      requests_served_ += job->items.size();
     }
-    job_.reset();
     if (!backlog_.empty()) {
       Frames next = std::move(backlog_.front());
       backlog_.pop_front();
-      start_job(next);
+      start_job(slot, next);
     }
   }
 
@@ -321,6 +360,13 @@ class Worker::Impl {
     flush();
   }
 
+  void send_heartbeat() {
+    auto frames = make_frames({"", mdp::kWorkerHeader, ""});
+    frames[2] = make_command_frame(static_cast<std::uint8_t>(WorkerCommand::kHeartbeat));
+    if (options_.progress) frames.push_back(make_frame(std::to_string(options_.progress())));
+    try_send(*socket_, frames);
+  }
+
   void send_signal(WorkerCommand command) {
     auto frames = make_frames({"", mdp::kWorkerHeader, ""});
     frames[2] = make_command_frame(static_cast<std::uint8_t>(command));
@@ -334,15 +380,16 @@ class Worker::Impl {
   std::uint64_t connection_ = 0;
   WakeupPipe wakeup_;
   std::atomic<bool> stop_requested_{false};
-  std::unique_ptr<Job> job_;
-  std::deque<Frames> backlog_;  // requests that arrived while busy; the broker should send none
+  std::deque<Frames> backlog_;  // requests that arrived with every slot busy (after a reconnect)
+  std::atomic<Clock::rep> loop_tick_{0};
   Clock::time_point broker_expiry_{};
   Clock::time_point next_heartbeat_{};
 
   std::atomic<std::uint64_t> requests_served_{0};
   std::atomic<std::uint64_t> handler_failures_{0};
   std::atomic<std::uint64_t> reconnects_{0};
-  JobThread jobs_;  // last: its thread ends (after the job in hand) before the members it uses
+  // Last: their threads end (after the job in hand) before the members they use.
+  std::vector<std::unique_ptr<Slot>> slots_;
 };
 
 Worker::Worker(zmq::context_t& context, WorkerOptions options, BatchHandler handler)

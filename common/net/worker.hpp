@@ -1,8 +1,9 @@
 #pragma once
-// A Majordomo worker: serves one service through the broker, one request (or, with max_batch
-// above 1, one batch of requests) at a time. The handler runs on one long-lived thread of the
-// worker's (common/net/job_thread.hpp) so that heartbeats keep flowing while it works; when the
-// broker goes silent the worker reconnects and registers again, so a broker restart is survived.
+// A Majordomo worker: serves one service through the broker, `concurrency` requests (or, with
+// max_batch above 1, batches of requests) at a time, each answered when it is done. Handlers run
+// on long-lived threads of the worker's (common/net/job_thread.hpp), one per concurrent job, so
+// that heartbeats keep flowing while they work; when the broker goes silent the worker reconnects
+// and registers again, so a broker restart is survived.
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -49,6 +50,14 @@ struct WorkerOptions {
   CurveSecurity security{};  // this worker's key pair and the broker's public key, or plain
   // The most requests the broker may hand over in one message (READY says it); 1: no batches.
   std::size_t max_batch = 1;
+  // Messages (requests or batches) handled at once, on as many threads; the handler must then be
+  // safe to call from several threads.
+  std::size_t concurrency = 1;
+  // When set, heartbeats carry this count, which must grow while the handlers get anywhere (a
+  // model answered, a retry waited out); the broker gives what a worker holds to another worker
+  // when the count stands still for its stall timeout. Unset: the worker is judged by its
+  // heartbeats alone.
+  std::function<std::uint64_t()> progress;
 };
 
 struct WorkerCounters {

@@ -8,6 +8,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <unordered_map>
 #include <unordered_set>
 
@@ -77,6 +78,7 @@ class Coordinator::Impl {
       if (client_.in_flight() > 0)
         for (auto& reply : client_.poll(std::chrono::milliseconds(0))) handle_reply(reply);
       announce_finished();
+      ask_capacities();
       log_load();
     }
   }
@@ -92,7 +94,8 @@ class Coordinator::Impl {
     kAlignment,
     kRating,
     kEvaluate,
-    kCloseRun
+    kCloseRun,
+    kCapacity  // the broker's mmi.capacity answer for the service in run_id
   };
 
   struct Run {
@@ -139,7 +142,26 @@ class Coordinator::Impl {
     uint64_t flight = 0;
     size_t offset = 0;  // first node of a grounding batch
     std::string run_id;
+    std::string service;
   };
+
+  // A request waiting for room in its service's share of outstanding requests.
+  struct Outgoing {
+    Task task;
+    std::string body;
+    net::RetryPolicy policy;
+  };
+
+  // Backpressure: requests outstanding at the broker per service stay within `limit`, which
+  // follows what the service's workers take at once (the broker's mmi.capacity); the rest wait
+  // here, in order, and cost nothing at the broker or its workers.
+  struct ServiceLoad {
+    size_t outstanding = 0;
+    size_t limit = kInitialOutstandingLimit;
+    std::deque<Outgoing> waiting;
+  };
+  static constexpr size_t kInitialOutstandingLimit = 64;
+  static constexpr size_t kOutstandingPerCapacity = 8;
 
   // ---- clients -------------------------------------------------------------------------
   void drain_frontend() {
@@ -337,28 +359,75 @@ class Coordinator::Impl {
   void fill_header(Header* header, uint64_t flight, const std::string& what) {
     header->set_request_id(std::to_string(flight) + "/" + what + "/" + std::to_string(next_request_++));
     header->set_episode_id(flights_.at(flight).result.episode.id);
-    header->set_deadline_unix_ms(unix_ms_now() + options_.retry.timeout.count() * options_.retry.max_attempts);
+    if (options_.retry.deadline.count() > 0) header->set_deadline_unix_ms(unix_ms_now() + options_.retry.deadline.count());
   }
 
   void send(Stage stage, uint64_t flight, const std::string& service, std::string body, std::string run_id = {},
             size_t offset = 0) {
-    // Writing a big run's report takes the evaluator a while: the close is not retried early.
-    net::RetryPolicy policy = options_.retry;
-    if (stage == Stage::kCloseRun) policy.timeout = std::max(policy.timeout, std::chrono::milliseconds(120000));
-    const net::RequestId id = client_.send(service, std::move(body), policy);
     if (service != kEvaluatorService) {
       const auto f = flights_.find(flight);
       const auto run = f == flights_.end() ? runs_.end() : runs_.find(f->second.run_id);
       if (run != runs_.end()) run->second.stage_requests++;
     }
-    tasks_[id] = Task{stage, flight, offset, std::move(run_id)};
+    ServiceLoad& load = load_[service];
+    Outgoing outgoing{Task{stage, flight, offset, std::move(run_id), service}, std::move(body), options_.retry};
+    if (load.outstanding < load.limit && load.waiting.empty()) return transmit(load, std::move(outgoing));
+    load.waiting.push_back(std::move(outgoing));
+  }
+
+  void transmit(ServiceLoad& load, Outgoing outgoing) {
+    const net::RequestId id = client_.send(outgoing.task.service, std::move(outgoing.body), outgoing.policy);
+    ++load.outstanding;
+    tasks_[id] = std::move(outgoing.task);
+  }
+
+  // A request of `service` is no longer outstanding: the next waiting ones go out.
+  void release(const std::string& service) {
+    ServiceLoad& load = load_[service];
+    if (load.outstanding > 0) --load.outstanding;
+    release_waiting(load);
+  }
+
+  // Once a second, each service in use is asked what its workers take at once.
+  void ask_capacities() {
+    const auto now = std::chrono::steady_clock::now();
+    if (now < next_capacity_query_) return;
+    next_capacity_query_ = now + std::chrono::milliseconds(1000);
+    for (const auto& [service, load] : load_) {
+      if (asking_capacity_.count(service)) continue;
+      asking_capacity_.insert(service);
+      const net::RequestId id = client_.send(std::string(net::mdp::kServiceCapacity), service, options_.retry);
+      tasks_[id] = Task{Stage::kCapacity, 0, 0, service, {}};
+    }
+  }
+
+  // "<capacity> <queue limit>": the limit follows the capacity, within the broker's queue.
+  void on_capacity(const std::string& service, const net::Reply& reply) {
+    asking_capacity_.erase(service);
+    std::istringstream text(reply.body);
+    size_t capacity = 0, queue_limit = 0;
+    if (!reply.ok() || !(text >> capacity >> queue_limit)) return;
+    ServiceLoad& load = load_[service];
+    const size_t ceiling = std::max<size_t>(1, queue_limit / 2);
+    load.limit = std::min(ceiling, std::max(kInitialOutstandingLimit, kOutstandingPerCapacity * capacity));
+    release_waiting(load);
+  }
+
+  void release_waiting(ServiceLoad& load) {
+    while (load.outstanding < load.limit && !load.waiting.empty()) {
+      Outgoing next = std::move(load.waiting.front());
+      load.waiting.pop_front();
+      transmit(load, std::move(next));
+    }
   }
 
   void handle_reply(net::Reply& reply) {
     auto it = tasks_.find(reply.id);
     if (it == tasks_.end()) return;
-    const Task task = it->second;
+    const Task task = std::move(it->second);
     tasks_.erase(it);
+    if (task.stage == Stage::kCapacity) return on_capacity(task.run_id, reply);
+    release(task.service);
     if (task.stage == Stage::kOpenRun || task.stage == Stage::kCloseRun) return handle_run_reply(task, reply);
     if (task.stage == Stage::kReopenRun) return handle_reopened(task, reply);
     if (!flights_.count(task.flight)) return;
@@ -544,14 +613,20 @@ class Coordinator::Impl {
     Flight& f = flights_.at(id);
     f.result.error = why;
     if (f.schedule && f.result.hypotheses.empty()) f.result.hypotheses = f.schedule->hypotheses().hypotheses();
-    // Later replies of this episode's other requests find no task and are ignored.
+    // Later replies of this episode's other requests find no task and are ignored; its requests
+    // still waiting for room are dropped.
+    std::vector<std::string> released;
     for (auto it = tasks_.begin(); it != tasks_.end();)
-      if (it->second.flight == id && it->second.stage != Stage::kEvaluate) {
+      if (it->second.flight == id && it->second.stage != Stage::kEvaluate && it->second.stage != Stage::kCapacity) {
         client_.cancel(it->first);
+        released.push_back(it->second.service);
         it = tasks_.erase(it);
       } else {
         ++it;
       }
+    for (auto& [service, load] : load_)
+      std::erase_if(load.waiting, [id](const Outgoing& o) { return o.task.flight == id && o.task.stage != Stage::kEvaluate; });
+    for (const auto& service : released) release(service);
     evaluate(id);
   }
 
@@ -621,10 +696,12 @@ class Coordinator::Impl {
     }
   }
 
-  // The evaluator's request ran out of attempts (it is down, or restarting): it is the only one
-  // that writes the record, so it is asked again rather than the episode given up.
+  // No evaluator took the request (it is down, or restarting) or the broker went silent: the
+  // evaluator is the only one that writes the record, so it is asked again rather than the
+  // episode given up.
   static bool evaluator_silent(const net::Reply& reply) {
-    return reply.status.code() == v1::STATUS_CODE_DEADLINE_EXCEEDED;
+    return reply.status.code() == v1::STATUS_CODE_DEADLINE_EXCEEDED ||
+           reply.status.code() == v1::STATUS_CODE_UNAVAILABLE;
   }
 
   void reopen(Run& run) {
@@ -731,8 +808,10 @@ class Coordinator::Impl {
     next_status_ = now + options_.status_interval;
     size_t queued = 0;
     for (const auto& [id, run] : runs_) queued += run.queued.size();
-    spdlog::info("load: {} runs, {} episodes in flight, {} queued, {} requests outstanding", runs_.size(),
-                 flights_.size(), queued, client_.in_flight());
+    size_t waiting = 0;
+    for (const auto& [service, load] : load_) waiting += load.waiting.size();
+    spdlog::info("load: {} runs, {} episodes in flight, {} queued, {} requests outstanding, {} waiting for room",
+                 runs_.size(), flights_.size(), queued, client_.in_flight(), waiting);
   }
 
   CoordinatorOptions options_;
@@ -743,6 +822,9 @@ class Coordinator::Impl {
   std::map<uint64_t, Flight> flights_;
   std::vector<Finished> finished_;  // journaled but not yet synced and announced
   std::unordered_map<net::RequestId, Task> tasks_;
+  std::unordered_map<std::string, ServiceLoad> load_;
+  std::set<std::string> asking_capacity_;
+  std::chrono::steady_clock::time_point next_capacity_query_{};
   uint64_t next_flight_ = 1;
   uint64_t next_request_ = 1;
   std::chrono::steady_clock::time_point next_status_{};

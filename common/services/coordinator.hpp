@@ -2,8 +2,10 @@
 // The coordinator owns each episode's life: it takes runs from clients, streams their episodes
 // through the five stage services with at most `window` in flight, fans an episode's grounding
 // out in batches across the grounding workers, and hands each finished episode to the
-// evaluator. A stage that fails for good (after the client's retries) turns the episode into
-// an error record: every submitted episode ends as a result or an explicit error.
+// evaluator. A stage that fails for good (its worker lost too often, no worker at all, an end-to-end
+// deadline when one is set) turns the episode into an error record: every submitted episode ends
+// as a result or an explicit error. Requests outstanding per service stay within what its
+// workers take at once (backpressure); the rest wait in the coordinator.
 //
 // Faults: each finished episode goes into the run's journal (run_journal.hpp) before its
 // EpisodeDone is sent, so a coordinator killed and started again resumes a run its client opens

@@ -8,11 +8,24 @@
 #include <iostream>
 #include <map>
 
+#include "common/model/model_activity.hpp"
+#include "common/model/server_options.hpp"
 #include "common/net/termination_signal.hpp"
 #include "common/core/option_text.hpp"
 #include "common/services/security_flags.hpp"
 
 namespace travel::services {
+
+namespace {
+
+// The backend's max_concurrency as its factory reads it (the server options' default when unset).
+int backend_max_concurrency(const BackendConfig& backend) {
+  const int fallback = model::ServerOptions{}.max_concurrency;
+  if (!backend.options || !backend.options.IsMap() || !backend.options["max_concurrency"]) return fallback;
+  return std::max(1, backend.options["max_concurrency"].as<int>(fallback));
+}
+
+}  // namespace
 
 int stage_worker_main(int argc, char** argv, const std::string& service, StageSelection backends,
                       const HandlerFactory& make_handler) {
@@ -70,11 +83,16 @@ int stage_worker_main(int argc, char** argv, const std::string& service, StageSe
     options.heartbeat.liveness = context.config.services.liveness;
     options.security = std::move(curve);
     options.reconnect_delay = std::min(options.reconnect_delay, options.heartbeat.interval);
-    // A model-backed stage takes one request at a time, so that its backend's max_concurrency
-    // bounds the calls it has in flight; batching saves messages, which cost nothing next to a
-    // model call.
+    // A model-backed stage holds as many requests as its backend keeps calls in flight, each on
+    // its own thread and answered when done (the backend's max_concurrency bounds the calls over
+    // all of them), and reports the model's activity so that a slow model is not taken for a
+    // stalled worker. An embedded stage takes batches, one at a time: messages are its cost.
     const bool model_backed = backend && backend->kind != "embedded";
     options.max_batch = model_backed ? 1 : static_cast<std::size_t>(context.config.services.worker_batch);
+    if (model_backed) {
+      options.concurrency = static_cast<std::size_t>(backend_max_concurrency(*backend));
+      options.progress = [] { return model::model_activity(); };
+    }
 
     zmq::context_t zmq_context;
     net::Worker worker = std::visit(

@@ -140,6 +140,14 @@ int launch(const Arguments& args) {
     if (!s.allow_list.empty()) broker_security.insert(broker_security.end(), {"--allow-list", fs::absolute(s.allow_list).string()});
   }
 
+  // Heartbeats, and how long a request waits on a stalled worker or a service without workers.
+  const auto& timing = config.services;
+  const std::vector<std::string> broker_timing{
+      "--heartbeat-ms", std::to_string(timing.heartbeat_ms), "--liveness", std::to_string(timing.liveness),
+      "--stall-timeout-ms", std::to_string(timing.request_timeout_ms), "--unserved-timeout-ms",
+      std::to_string(static_cast<long long>(timing.request_timeout_ms) * std::max(1, timing.request_retries)),
+      "--max-redeliveries", std::to_string(timing.request_retries)};
+
   travel::deploy::ProcessSupervisor supervisor({.log_dir = log_dir, .stop_grace = std::chrono::milliseconds(args.grace_ms)});
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(args.start_timeout_s);
   // Waits until `done()` or a failure, a signal or the start timeout; false unless done.
@@ -179,9 +187,7 @@ int launch(const Arguments& args) {
   // The broker first: everything else connects to it, and with port * only it knows the port.
   const auto broker = supervisor.start({.name = "broker",
                                         .executable = exe("travel-broker"),
-                                        .args = join(join({"--bind", broker_endpoint, "--heartbeat-ms",
-                                                           std::to_string(config.services.heartbeat_ms), "--liveness",
-                                                           std::to_string(config.services.liveness)},
+                                        .args = join(join(join({"--bind", broker_endpoint}, broker_timing),
                                                           broker_security),
                                                      args.log_level ? std::vector<std::string>{"--log-level", *args.log_level}
                                                                     : std::vector<std::string>{}),
@@ -190,8 +196,7 @@ int launch(const Arguments& args) {
   if (!wait_until([&] { return supervisor.ready(broker); }, "the broker")) return shut_down(1);
   const std::string broker_bound = supervisor.ready_text(broker);
   {
-    std::vector<std::string> restart{"--bind", broker_bound, "--heartbeat-ms", std::to_string(config.services.heartbeat_ms),
-                                     "--liveness", std::to_string(config.services.liveness)};
+    std::vector<std::string> restart = join({"--bind", broker_bound}, broker_timing);
     if (args.log_level) restart.insert(restart.end(), {"--log-level", *args.log_level});
     supervisor.set_restart_args(broker, join(restart, broker_security));
   }

@@ -33,6 +33,21 @@ int main(int argc, char** argv) {
                  "requests per service waiting for a worker before new ones are refused")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
+  int stall_timeout_ms = static_cast<int>(options.stall_timeout.count());
+  int unserved_timeout_ms = static_cast<int>(options.unserved_timeout.count());
+  app.add_option("--stall-timeout-ms", stall_timeout_ms,
+                 "a worker that reports progress and holds requests without it moving this long is "
+                 "dropped and its requests go to another worker")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--unserved-timeout-ms", unserved_timeout_ms,
+                 "requests of a service without any worker fail after this long")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--max-redeliveries", options.max_redeliveries,
+                 "times a request is handed out again after its worker was lost before it fails")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   app.add_option("--max-message-bytes", options.max_message_size,
                  "largest frame accepted; bigger ones drop the sender's connection")
       ->check(CLI::PositiveNumber)
@@ -43,6 +58,8 @@ int main(int argc, char** argv) {
   travel::services::add_security_flags(app, security, {.binds = true});
   CLI11_PARSE(app, argc, argv);
   options.heartbeat.interval = std::chrono::milliseconds(heartbeat_ms);
+  options.stall_timeout = std::chrono::milliseconds(stall_timeout_ms);
+  options.unserved_timeout = std::chrono::milliseconds(unserved_timeout_ms);
 
   spdlog::set_default_logger(spdlog::stderr_color_mt("travel-broker"));
   spdlog::set_level(spdlog::level::from_str(log_level));

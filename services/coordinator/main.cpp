@@ -46,6 +46,7 @@ int main(int argc, char** argv) {
     options.journal_dir = config.services.journal_dir;
     options.retry.timeout = std::chrono::milliseconds(config.services.request_timeout_ms);
     options.retry.max_attempts = config.services.request_retries;
+    options.retry.deadline = std::chrono::milliseconds(config.services.request_deadline_ms);
     options.method = config.method;
     // Lazy grounding bounds the combined score, which needs the length prior.
     if (options.method.lazy_grounding) travel::prepare_method(options.method, travel::DataRoot(data.value_or(config.data_root.string())));

@@ -1,6 +1,7 @@
 // travel-echo-worker: a Majordomo worker that answers "<name>:<request body>", optionally after
 // sleeping (to play a slow or stalled worker) or by failing (to play a broken handler). For tests
 // and smoke checks of a broker deployment. Prints "started <name>" as its first stdout line.
+#include <atomic>
 #include <chrono>
 #include <iostream>
 #include <stdexcept>
@@ -29,6 +30,10 @@ int main(int argc, char** argv) {
   app.add_option("--name", name, "prefix of every reply")->capture_default_str();
   app.add_option("--delay-ms", delay_ms, "sleep before each reply")->capture_default_str();
   app.add_option("--batch", options.max_batch, "most requests taken at once")->check(CLI::Range(1, 1024))->capture_default_str();
+  app.add_option("--concurrency", options.concurrency, "requests handled at once")->check(CLI::Range(1, 1024))->capture_default_str();
+  bool report_progress = false;
+  app.add_flag("--report-progress", report_progress,
+               "heartbeats carry the count of answered requests (a handler that hangs then looks stalled)");
   app.add_option("--fail-on", fail_on, "throw from the handler when the body equals this");
   app.add_option("--heartbeat-ms", heartbeat_ms, "heartbeat interval in milliseconds")
       ->check(CLI::PositiveNumber)
@@ -45,8 +50,11 @@ int main(int argc, char** argv) {
   spdlog::set_default_logger(spdlog::stderr_color_mt("travel-echo-worker"));
   spdlog::set_level(spdlog::level::from_str(log_level));
 
+  std::atomic<std::uint64_t> answered{0};
+  if (report_progress) options.progress = [&answered] { return answered.load(); };
   auto handler = [&](std::string_view body) {
     if (delay_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
+    ++answered;
     if (!fail_on.empty() && body == fail_on) throw std::runtime_error("asked to fail");
     return name + ":" + std::string(body);
   };

@@ -73,7 +73,9 @@ TEST(BrokerRobustness, OversizedFrameIsRejectedAndTheBrokerKeepsServing) {
   ClientOptions oversized_options{broker.endpoint, {500ms, 1}, 16 * 1024 * 1024};
   Client oversized(context, oversized_options);
   auto rejected = oversized.request("echo", std::string(256 * 1024, 'x'));
-  EXPECT_EQ(rejected.status.code(), travel::v1::STATUS_CODE_DEADLINE_EXCEEDED);
+  // ZeroMQ drops the connection: the broker never holds the request, so it never names it.
+  EXPECT_EQ(rejected.status.code(), travel::v1::STATUS_CODE_UNAVAILABLE);
+  EXPECT_NE(rejected.status.message().find("no word from the broker"), std::string::npos) << rejected.status.message();
 
   Client normal(context, ClientOptions{broker.endpoint, {2000ms, 1}});
   auto reply = normal.request("echo", std::string(1024, 'y'));

@@ -18,6 +18,8 @@ using net::ClientOptions;
 using net::RetryPolicy;
 
 const std::vector<std::string> kFastHeartbeat{"--heartbeat-ms", "100", "--liveness", "3"};
+// The broker's: a worker that reports progress and makes none for 400 ms has stalled.
+const std::vector<std::string> kBrokerTiming{"--heartbeat-ms", "100", "--liveness", "3", "--stall-timeout-ms", "400"};
 
 std::vector<std::string> with_fast_heartbeat(std::vector<std::string> args) {
   args.insert(args.end(), kFastHeartbeat.begin(), kFastHeartbeat.end());
@@ -26,7 +28,7 @@ std::vector<std::string> with_fast_heartbeat(std::vector<std::string> args) {
 
 class BrokerRouting : public ::testing::Test {
  protected:
-  void SetUp() override { broker_ = start_broker(dir_.file("broker.log"), kFastHeartbeat); }
+  void SetUp() override { broker_ = start_broker(dir_.file("broker.log"), kBrokerTiming); }
 
   ChildProcess worker(const std::string& name, std::vector<std::string> args = {}) {
     return start_echo_worker(broker_.endpoint, name, dir_.file(name + ".log"),
@@ -90,18 +92,31 @@ TEST_F(BrokerRouting, TwoWorkersShareTheLoad) {
   EXPECT_EQ(answered_by, (std::set<std::string>{"w1", "w2"}));
 }
 
-TEST_F(BrokerRouting, StalledWorkersRequestIsRetriedAndAnsweredByAnother) {
-  auto stalled = worker("stalled", {"--delay-ms", "5000"});
+TEST_F(BrokerRouting, StalledWorkersRequestGoesToAnotherWorkerWithoutTheClientSendingItAgain) {
+  auto stalled = worker("stalled", {"--delay-ms", "5000", "--report-progress"});
   wait_until_registered();
   auto healthy = worker("healthy");
   std::this_thread::sleep_for(200ms);  // the stalled worker stays first in line (LRU)
-  auto reply = client({400ms, 3}).request("echo", "x");
+  auto reply = client({300ms, 3}).request("echo", "x");
   ASSERT_TRUE(reply.ok()) << reply.status.message();
   EXPECT_EQ(reply.body, "healthy:x");
-  EXPECT_EQ(reply.attempts, 2);
+  EXPECT_EQ(reply.attempts, 1);
+  const auto log = read_text_file(broker_.log_path);
+  EXPECT_NE(log.find("made no progress"), std::string::npos) << log;
 }
 
-TEST_F(BrokerRouting, WorkerKilledMidRequestIsDroppedAndTheRequestRetriedElsewhere) {
+TEST_F(BrokerRouting, SlowWorkerThatHeartbeatsKeepsItsRequestPastTheClientTimeout) {
+  auto slow = worker("slow", {"--delay-ms", "1200"});  // no progress reports: judged by heartbeats
+  wait_until_registered();
+  auto other = worker("other");
+  std::this_thread::sleep_for(200ms);
+  auto reply = client({300ms, 2}).request("echo", "x");
+  ASSERT_TRUE(reply.ok()) << reply.status.message();
+  EXPECT_EQ(reply.body, "slow:x");
+  EXPECT_EQ(reply.attempts, 1);
+}
+
+TEST_F(BrokerRouting, WorkerKilledMidRequestIsDroppedAndTheRequestRedeliveredElsewhere) {
   auto victim = worker("victim", {"--delay-ms", "5000"});
   wait_until_registered();
   auto retrying = client({800ms, 3});
@@ -115,9 +130,28 @@ TEST_F(BrokerRouting, WorkerKilledMidRequestIsDroppedAndTheRequestRetriedElsewhe
   EXPECT_EQ(replies[0].id, id);
   ASSERT_TRUE(replies[0].ok()) << replies[0].status.message();
   EXPECT_EQ(replies[0].body, "survivor:x");
-  EXPECT_GE(replies[0].attempts, 2);
-  EXPECT_NE(read_text_file(broker_.log_path).find("dropped"), std::string::npos)
-      << read_text_file(broker_.log_path);
+  EXPECT_EQ(replies[0].attempts, 1);  // the broker redelivered it; the client sent it once
+  const auto log = read_text_file(broker_.log_path);
+  EXPECT_NE(log.find("go to another worker"), std::string::npos) << log;  // found silent or unreachable
+}
+
+TEST_F(BrokerRouting, ARequestThatKillsEveryWorkerFailsAfterTheRedeliveryLimit) {
+  BrokerProcess strict = start_broker(dir_.file("strict.log"), with_fast_heartbeat({"--max-redeliveries", "1"}));
+  auto first = start_echo_worker(strict.endpoint, "a", dir_.file("a.log"), with_fast_heartbeat({"--delay-ms", "5000"}));
+  Client requester(context_, ClientOptions{strict.endpoint, {2000ms, 2}});
+  const auto id = requester.send("echo", "poison");
+  EXPECT_TRUE(requester.poll(200ms).empty());
+  first.signal(SIGKILL);
+  ASSERT_TRUE(first.wait(1s).has_value());
+  auto second = start_echo_worker(strict.endpoint, "b", dir_.file("b.log"), with_fast_heartbeat({"--delay-ms", "5000"}));
+  std::this_thread::sleep_for(700ms);  // the first is found silent, the request given to the second
+  second.signal(SIGKILL);
+  ASSERT_TRUE(second.wait(1s).has_value());
+  const auto replies = requester.poll(3000ms);
+  ASSERT_EQ(replies.size(), 1u);
+  EXPECT_EQ(replies[0].id, id);
+  EXPECT_EQ(replies[0].status.code(), travel::v1::STATUS_CODE_UNAVAILABLE);
+  EXPECT_NE(replies[0].status.message().find("lost 2 times"), std::string::npos) << replies[0].status.message();
 }
 
 TEST_F(BrokerRouting, WorkerReconnectsAfterTheBrokerRestarts) {

@@ -9,14 +9,10 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wdeprecated-enum-enum-conversion"  // OpenCV 4.6's headers
-#include <opencv2/core.hpp>
-#include <opencv2/imgcodecs.hpp>
-#pragma GCC diagnostic pop
 
 #include <nlohmann/json.hpp>
 
+#include "tests/support/demo_panoramas.hpp"
 #include "tests/support/service_processes.hpp"
 #include "tests/support/stand_in_model_server.hpp"
 
@@ -29,23 +25,6 @@ std::string system_prompt(const nlohmann::json& body) {
   for (const auto& m : body["messages"])
     if (m["role"] == "system") return m["content"].is_string() ? m["content"].get<std::string>() : m["content"].dump();
   return {};
-}
-
-// One tiny equirectangular JPEG per viewpoint of every scan under `data_root`.
-void write_panoramas(const std::filesystem::path& data_root, const std::filesystem::path& image_root) {
-  for (const auto& entry : std::filesystem::directory_iterator(data_root / "mp3d" / "connectivity")) {
-    const std::string name = entry.path().filename().string();
-    const std::string suffix = "_connectivity.json";
-    if (!name.ends_with(suffix)) continue;
-    const std::string scan = name.substr(0, name.size() - suffix.size());
-    std::filesystem::create_directories(image_root / scan);
-    int i = 0;
-    for (const auto& node : read_json(entry.path())) {
-      const int shade = i++ % 6;
-      cv::imwrite((image_root / scan / (node["image_id"].get<std::string>() + ".jpg")).string(),
-                  cv::Mat(16, 32, CV_8UC3, cv::Scalar(40 * shade, 90, 200 - 30 * shade)));
-    }
-  }
 }
 
 // The stand-in answers the landmark prompt with two landmarks, each grounding prompt with one

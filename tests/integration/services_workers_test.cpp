@@ -88,8 +88,8 @@ TEST_F(ServicesWorkers, TextOnlyServicesNeverLoadTheImageCodecs) {
   ASSERT_EQ(services.stop(), 0) << read_text_file(services.launcher_log);
 }
 
-TEST_F(ServicesWorkers, StalledWorkersRequestsAreRetriedElsewhere) {
-  // The broker keeps a silent worker for 2 s; a request it holds times out after 1.5 s.
+TEST_F(ServicesWorkers, FrozenWorkersRequestsAreRedeliveredElsewhere) {
+  // The broker keeps a silent worker for 2 s, then gives what it held to the other worker.
   ServicesSetup c{.data_root = world_, .heartbeat_ms = 500, .liveness = 4, .request_timeout_ms = 1500};
   auto services = launch_services(dir_, write_services_config(dir_, c), {"--log-level", "debug"});
   // "started" is printed before the worker's READY reaches the broker: wait for both to register.
@@ -105,8 +105,8 @@ TEST_F(ServicesWorkers, StalledWorkersRequestsAreRetriedElsewhere) {
   ::kill(*stalled, SIGCONT);
   EXPECT_EQ(result.status, 0) << result.stderr;
   EXPECT_NE(result.stdout.find("15 episodes (0 errors)"), std::string::npos) << result.stdout;
-  EXPECT_NE(services.log("coordinator").find("timed out"), std::string::npos) << "no request was retried";
   EXPECT_NE(services.log("broker").find("silent for"), std::string::npos) << "the stalled worker was not dropped";
+  EXPECT_NE(services.log("broker").find("go to another worker"), std::string::npos) << "nothing was redelivered";
   ASSERT_EQ(services.stop(), 0);
   EXPECT_GT(requests_served(services.log("grounding-1")).value_or(0), 0);
 }

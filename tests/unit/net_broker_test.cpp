@@ -71,6 +71,14 @@ class NetBroker : public ::testing::Test {
 
 std::string echo(std::string_view body) { return "echo:" + std::string(body); }
 
+BatchHandler recording_echo_ignored() {
+  return [](const std::vector<std::string_view>& bodies) {
+    std::vector<HandlerOutcome> out;
+    for (auto body : bodies) out.push_back({std::nullopt, echo(body)});
+    return out;
+  };
+}
+
 TEST_F(NetBroker, RequestReachesTheWorkerAndTheReplyComesBack) {
   start_broker();
   start_worker("echo", echo);
@@ -138,18 +146,193 @@ TEST_F(NetBroker, FullQueueRefusesTheNextRequestAtOnce) {
   EXPECT_NE(replies[0].status.message().find("full"), std::string::npos);
 }
 
-TEST_F(NetBroker, QueuedRequestPastItsDeadlineFailsWithDeadlineExceeded) {
+TEST_F(NetBroker, QueuedRequestWaitsForAWorkerPastItsTimeoutWithoutBeingSentAgain) {
   start_broker();
-  auto client = make_client({150ms, 2});
+  auto client = make_client({100ms, 2});  // the broker's heartbeats (50 ms) keep naming it
+  const RequestId id = client.send("late", "x");
+  EXPECT_TRUE(client.poll(600ms).empty());
+  start_worker("late", echo);
+  const auto replies = client.poll(3000ms);
+  ASSERT_EQ(replies.size(), 1u);
+  EXPECT_EQ(replies[0].id, id);
+  ASSERT_TRUE(replies[0].ok()) << replies[0].status.message();
+  EXPECT_EQ(replies[0].attempts, 1);
+  EXPECT_EQ(broker_->counters().requests_received, 1u);
+}
+
+TEST_F(NetBroker, RequestPastItsEndToEndDeadlineFailsWithDeadlineExceeded) {
+  start_broker();
+  RetryPolicy policy{1000ms, 2};
+  policy.deadline = 150ms;
+  auto client = make_client(policy);
   auto started = std::chrono::steady_clock::now();
   auto reply = client.request("nobody", "x");
   auto took = std::chrono::steady_clock::now() - started;
   EXPECT_EQ(reply.status.code(), travel::v1::STATUS_CODE_DEADLINE_EXCEEDED);
-  EXPECT_EQ(reply.attempts, 2);
+  EXPECT_NE(reply.status.message().find("deadline"), std::string::npos) << reply.status.message();
+  EXPECT_EQ(reply.attempts, 1);
+  EXPECT_GE(took, 150ms);
   EXPECT_LT(took, 1000ms);
-  // Give the broker a moment to log its side, then check it expired the queued attempts itself.
-  std::this_thread::sleep_for(50ms);
-  EXPECT_GE(broker_->counters().requests_rejected, 1u);
+}
+
+TEST_F(NetBroker, RequestOfAServiceWithoutWorkersFailsWithUnavailableAfterTheUnservedTimeout) {
+  BrokerOptions options;
+  options.unserved_timeout = 200ms;
+  start_broker(options);
+  auto client = make_client({100ms, 2});
+  auto started = std::chrono::steady_clock::now();
+  auto reply = client.request("nobody", "x");
+  EXPECT_EQ(reply.status.code(), travel::v1::STATUS_CODE_UNAVAILABLE);
+  EXPECT_NE(reply.status.message().find("no worker of service 'nobody'"), std::string::npos) << reply.status.message();
+  EXPECT_EQ(reply.attempts, 1);
+  EXPECT_GE(std::chrono::steady_clock::now() - started, 200ms);
+  EXPECT_EQ(broker_->counters().requests_rejected, 1u);
+}
+
+TEST_F(NetBroker, ABusyWorkersRequestIsNeitherResentNorAnsweredTwice) {
+  start_broker();
+  std::atomic<int> calls{0};
+  start_worker("slow", [&](std::string_view body) {
+    ++calls;
+    std::this_thread::sleep_for(400ms);
+    return echo(body);
+  });
+  start_worker("slow", [&](std::string_view body) {
+    ++calls;
+    std::this_thread::sleep_for(400ms);
+    return echo(body);
+  });
+  auto client = make_client({100ms, 2});  // shorter than the work: the heartbeats say it is held
+  auto reply = client.request("slow", "x");
+  ASSERT_TRUE(reply.ok()) << reply.status.message();
+  EXPECT_EQ(reply.attempts, 1);
+  EXPECT_EQ(calls.load(), 1);
+  EXPECT_EQ(client.late_replies_dropped(), 0u);
+}
+
+TEST_F(NetBroker, ARequestSentAgainIsReplacedWhileQueuedAndLeftWithTheWorkerThatHoldsIt) {
+  start_broker();
+  zmq::socket_t peer(context_, zmq::socket_type::dealer);
+  peer.set(zmq::sockopt::linger, 0);
+  peer.connect(broker_->endpoint());
+  auto request = [&](const std::string& id, const std::string& body) {
+    Frames message;
+    for (std::string_view frame : {std::string_view(""), mdp::kClientHeader}) message.push_back(make_frame(frame));
+    message.push_back(make_command_frame(static_cast<std::uint8_t>(mdp::ClientCommand::kRequest)));
+    for (const auto& frame : {std::string("held"), id, std::string("0"), body}) message.push_back(make_frame(frame));
+    ASSERT_TRUE(try_send(peer, message));
+  };
+  // Queued (no worker yet): the second copy replaces the first.
+  request("7", "first");
+  request("7", "second");
+  auto deadline = std::chrono::steady_clock::now() + 5s;
+  while (broker_->counters().requests_received < 2 && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(5ms);
+  std::mutex mutex;
+  std::vector<std::string> handled;
+  start_worker("held", [&](std::string_view body) {
+    {
+      std::lock_guard lock(mutex);
+      handled.emplace_back(body);
+    }
+    std::this_thread::sleep_for(300ms);
+    return echo(body);
+  });
+  deadline = std::chrono::steady_clock::now() + 5s;
+  while (broker_->counters().requests_dispatched < 1 && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(5ms);
+  // Held by the worker: a third copy is dropped, not handed to the worker again.
+  request("7", "third");
+  std::vector<std::string> replies;
+  deadline = std::chrono::steady_clock::now() + 5s;
+  while (replies.empty() && std::chrono::steady_clock::now() < deadline) {
+    zmq::pollitem_t items[] = {{peer.handle(), 0, ZMQ_POLLIN, 0}};
+    zmq::poll(items, 1, 50ms);
+    while (auto frames = try_receive(peer))
+      if (command_byte((*frames)[2]) == static_cast<std::uint8_t>(mdp::ClientCommand::kReply))
+        replies.emplace_back(frame_view((*frames)[5]));
+  }
+  EXPECT_EQ(replies, (std::vector<std::string>{"echo:second"}));
+  std::lock_guard lock(mutex);
+  EXPECT_EQ(handled, (std::vector<std::string>{"second"}));
+  EXPECT_EQ(broker_->counters().duplicates_dropped, 1u);
+}
+
+TEST_F(NetBroker, AConcurrentWorkerHoldsSeveralRequestsAtOnceAndAnswersEachWhenDone) {
+  start_broker();
+  std::atomic<int> running{0}, most{0};
+  WorkerOptions options{broker_->endpoint(), "wide", kFastHeartbeat, 20ms};
+  options.concurrency = 4;
+  workers_.push_back(std::make_unique<Worker>(context_, options, RequestHandler([&](std::string_view body) {
+    const int now = ++running;
+    for (int seen = most; now > seen && !most.compare_exchange_weak(seen, now);) {
+    }
+    std::this_thread::sleep_for(body == "slow" ? 600ms : 150ms);
+    --running;
+    return echo(body);
+  })));
+  Worker& worker = *workers_.back();
+  worker_threads_.emplace_back([&worker] { worker.run(); });
+  auto client = make_client();
+  const RequestId slow = client.send("wide", "slow");
+  std::map<RequestId, std::string> bodies;
+  for (int i = 0; i < 6; ++i) bodies[client.send("wide", "n" + std::to_string(i))] = "n" + std::to_string(i);
+  std::vector<RequestId> order;
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while (order.size() < 7 && std::chrono::steady_clock::now() < deadline)
+    for (const auto& reply : client.poll(100ms)) {
+      ASSERT_TRUE(reply.ok()) << reply.status.message();
+      order.push_back(reply.id);
+    }
+  ASSERT_EQ(order.size(), 7u);
+  EXPECT_EQ(most.load(), 4);
+  EXPECT_EQ(order.back(), slow);  // the others did not wait for it
+}
+
+TEST_F(NetBroker, AStalledWorkersRequestsGoToAnotherWorker) {
+  BrokerOptions options;
+  options.stall_timeout = 1000ms;
+  start_broker(options);
+  // Outlives the test body: the stuck handler may still be running when it returns.
+  auto release = std::make_shared<std::atomic<bool>>(false);
+  WorkerOptions stuck{broker_->endpoint(), "work", kFastHeartbeat, 20ms};
+  stuck.progress = [] { return std::uint64_t{42}; };  // never moves
+  workers_.push_back(std::make_unique<Worker>(context_, stuck, RequestHandler([release](std::string_view body) {
+    while (!*release) std::this_thread::sleep_for(10ms);
+    return "stuck:" + std::string(body);
+  })));
+  Worker& first = *workers_.back();
+  worker_threads_.emplace_back([&first] { first.run(); });
+  auto client = make_client({2000ms, 2});
+  const RequestId id = client.send("work", "x");
+  const auto deadline = std::chrono::steady_clock::now() + 10s;
+  while (broker_->counters().requests_dispatched < 1 && std::chrono::steady_clock::now() < deadline) client.poll(10ms);
+  start_worker("work", echo);
+  auto probe = make_client();
+  while (probe.request(std::string(mdp::kServiceCapacity), "work").body.rfind("2 ", 0) != 0 &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(10ms);
+  std::vector<Reply> replies;
+  while (replies.empty() && std::chrono::steady_clock::now() < deadline) replies = client.poll(100ms);
+  *release = true;
+  ASSERT_EQ(replies.size(), 1u);
+  EXPECT_EQ(replies[0].id, id);
+  EXPECT_EQ(replies[0].body, "echo:x");
+  EXPECT_EQ(replies[0].attempts, 1);
+  EXPECT_EQ(broker_->counters().workers_stalled, 1u);
+  EXPECT_EQ(broker_->counters().requests_redelivered, 1u);
+}
+
+TEST_F(NetBroker, CapacityTellsWhatTheServicesWorkersTakeAtOnce) {
+  BrokerOptions options;
+  options.max_queued_requests = 100;
+  start_broker(options);
+  start_batch_worker("echo", recording_echo_ignored(), 16);
+  auto client = make_client();
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  std::string answer;
+  while (answer != "16 100" && std::chrono::steady_clock::now() < deadline)
+    answer = client.request(std::string(mdp::kServiceCapacity), "echo").body;
+  EXPECT_EQ(answer, "16 100");
+  EXPECT_EQ(client.request(std::string(mdp::kServiceCapacity), "missing").body, "0 100");
 }
 
 TEST_F(NetBroker, ServiceDiscoveryTellsRegisteredFromUnknownServices) {
@@ -167,29 +350,6 @@ TEST_F(NetBroker, ClientRefusesABodyOverTheSizeLimitWithoutSendingIt) {
   auto reply = client.request("echo", std::string(2048, 'x'));
   EXPECT_EQ(reply.status.code(), travel::v1::STATUS_CODE_RESOURCE_EXHAUSTED);
   EXPECT_EQ(reply.attempts, 0);
-}
-
-TEST_F(NetBroker, LateReplyAfterARetryIsDroppedAsADuplicate) {
-  start_broker();
-  std::atomic<int> calls{0};
-  start_worker("slow-once", [&](std::string_view) -> std::string {
-    if (calls.fetch_add(1) == 0) std::this_thread::sleep_for(300ms);
-    return "done";
-  });
-  start_worker("slow-once", [&](std::string_view) -> std::string {
-    if (calls.fetch_add(1) == 0) std::this_thread::sleep_for(300ms);
-    return "done";
-  });
-  auto client = make_client({100ms, 3});
-  auto reply = client.request("slow-once", "x");
-  ASSERT_TRUE(reply.ok()) << reply.status.message();
-  EXPECT_EQ(reply.attempts, 2);
-  auto deadline = std::chrono::steady_clock::now() + 1s;
-  while (client.late_replies_dropped() == 0 && std::chrono::steady_clock::now() < deadline) {
-    client.send("slow-once", "keep-polling");
-    client.poll(100ms);
-  }
-  EXPECT_GE(client.late_replies_dropped(), 1u);
 }
 
 TEST_F(NetBroker, StopReturnsFromRunPromptly) {

@@ -44,6 +44,21 @@ void add_run_options(CLI::App& command, RunArguments& args) {
 
 namespace {
 
+// Episodes run at once in-process: the config's threads, else one per core, or, where a stage
+// asks a model server, the services' window: those episodes wait on the model, not on a core.
+int in_process_threads(const Config& config) {
+  if (config.threads > 0) return config.threads;
+  const auto asks_a_server = [](const BackendConfig& b) {
+    if (b.kind == "embedding") return b.options.IsMap() && b.options["base_url"].IsDefined();  // else tables on disk
+    return b.kind != "embedded" && b.kind != "none";
+  };
+  const bool rating = config.method.ranking == Ranking::kRating;
+  if (asks_a_server(config.landmarks) || asks_a_server(config.retrieval) ||
+      (rating ? asks_a_server(config.rating) : asks_a_server(config.grounding)))
+    return config.services.window;
+  return 0;
+}
+
 std::optional<std::filesystem::path> report_dir(const RunArguments& args) {
   if (args.report) return args.report;
   if (args.report_by_default) return args.out / "report";
@@ -206,7 +221,7 @@ int run_command(const RunArguments& args) {
   std::vector<double> latency_seconds;
   const auto processing_start = std::chrono::steady_clock::now();
   const auto results = run_episodes(
-      pipeline, episodes, config.threads, [&](size_t done, size_t total) { progress.update(done); (void)total; },
+      pipeline, episodes, in_process_threads(config), [&](size_t done, size_t total) { progress.update(done); (void)total; },
       &latency_seconds);
   const double processing_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - processing_start).count();
