@@ -14,7 +14,8 @@
 # embedded), then prints a Markdown table from each summary.json. The chosen paths must not
 # depend on the worker count: every run's episodes.jsonl is compared with the first one's.
 # Environment: MAX_CONCURRENCY (default 8, the VLM requests one grounding worker keeps in
-# flight), BATCH_NODES (default 8, services.grounding_batch_nodes), WINDOW (default 64),
+# flight), BATCH_NODES (default 8, services.grounding_batch_nodes), WINDOW (default: the
+# config's services.window),
 # LAZY (default true, method.lazy_grounding), CONFIG (default configs/paper.yaml),
 # DATA (default ../shared/data).
 set -euo pipefail
@@ -54,9 +55,10 @@ c["backends"]["grounding"] = {
 c["services"] = {"broker": f"ipc://{out}/broker-{workers}", "coordinator": f"ipc://{out}/coordinator-{workers}",
                  "evaluator": f"ipc://{out}/evaluator-{workers}",
                  "workers": {"landmarks": 1, "retrieval": 1, "paths": 1, "grounding": int(workers), "alignment": 1},
-                 "window": int(os.environ.get("WINDOW", "64")),
                  "grounding_batch_nodes": int(os.environ.get("BATCH_NODES", "8")),
-                 "request_timeout_ms": 60000, "log_dir": f"{out}/logs-{workers}"}
+                 "log_dir": f"{out}/logs-{workers}"}
+if os.environ.get("WINDOW"):
+    c["services"]["window"] = int(os.environ["WINDOW"])
 yaml.safe_dump(c, open(target, "w"))
 PY
   before=$(curl -s "http://127.0.0.1:$port/requests")

@@ -58,6 +58,12 @@ std::string ModelEndpoint::chat(const Conversation& conversation, const AcceptRe
     }
     return chat(conversation, accept);
   }
+  // The one who asked before may have stored its answer between our look-up and joining.
+  if (auto cached = cache_->find(key); cached && accept(*cached)) {
+    counters_->add(&CallCounters::cache_hits);
+    finish_asking(question, mine, *cached);
+    return *cached;
+  }
   counters_->add(&CallCounters::cache_misses);
   std::string reply;
   try {

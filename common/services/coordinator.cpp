@@ -160,8 +160,9 @@ class Coordinator::Impl {
     size_t limit = kInitialOutstandingLimit;
     std::deque<Outgoing> waiting;
   };
-  static constexpr size_t kInitialOutstandingLimit = 64;
+  static constexpr size_t kInitialOutstandingLimit = 256;  // until the broker has answered
   static constexpr size_t kOutstandingPerCapacity = 8;
+  static constexpr size_t kMinimumOutstandingLimit = 64;
 
   // ---- clients -------------------------------------------------------------------------
   void drain_frontend() {
@@ -369,7 +370,9 @@ class Coordinator::Impl {
       const auto run = f == flights_.end() ? runs_.end() : runs_.find(f->second.run_id);
       if (run != runs_.end()) run->second.stage_requests++;
     }
-    ServiceLoad& load = load_[service];
+    auto [found, first_use] = load_.try_emplace(service);
+    ServiceLoad& load = found->second;
+    if (first_use) ask_capacity(service);
     Outgoing outgoing{Task{stage, flight, offset, std::move(run_id), service}, std::move(body), options_.retry};
     if (load.outstanding < load.limit && load.waiting.empty()) return transmit(load, std::move(outgoing));
     load.waiting.push_back(std::move(outgoing));
@@ -393,12 +396,13 @@ class Coordinator::Impl {
     const auto now = std::chrono::steady_clock::now();
     if (now < next_capacity_query_) return;
     next_capacity_query_ = now + std::chrono::milliseconds(1000);
-    for (const auto& [service, load] : load_) {
-      if (asking_capacity_.count(service)) continue;
-      asking_capacity_.insert(service);
-      const net::RequestId id = client_.send(std::string(net::mdp::kServiceCapacity), service, options_.retry);
-      tasks_[id] = Task{Stage::kCapacity, 0, 0, service, {}};
-    }
+    for (const auto& [service, load] : load_) ask_capacity(service);
+  }
+
+  void ask_capacity(const std::string& service) {
+    if (!asking_capacity_.insert(service).second) return;
+    const net::RequestId id = client_.send(std::string(net::mdp::kServiceCapacity), service, options_.retry);
+    tasks_[id] = Task{Stage::kCapacity, 0, 0, service, {}};
   }
 
   // "<capacity> <queue limit>": the limit follows the capacity, within the broker's queue.
@@ -409,7 +413,7 @@ class Coordinator::Impl {
     if (!reply.ok() || !(text >> capacity >> queue_limit)) return;
     ServiceLoad& load = load_[service];
     const size_t ceiling = std::max<size_t>(1, queue_limit / 2);
-    load.limit = std::min(ceiling, std::max(kInitialOutstandingLimit, kOutstandingPerCapacity * capacity));
+    load.limit = std::min(ceiling, std::max(kMinimumOutstandingLimit, kOutstandingPerCapacity * capacity));
     release_waiting(load);
   }
 

@@ -18,6 +18,8 @@ namespace travel::services {
 
 namespace {
 
+constexpr std::size_t kRequestsPerModelCall = 4;
+
 // The backend's max_concurrency as its factory reads it (the server options' default when unset).
 int backend_max_concurrency(const BackendConfig& backend) {
   const int fallback = model::ServerOptions{}.max_concurrency;
@@ -83,14 +85,16 @@ int stage_worker_main(int argc, char** argv, const std::string& service, StageSe
     options.heartbeat.liveness = context.config.services.liveness;
     options.security = std::move(curve);
     options.reconnect_delay = std::min(options.reconnect_delay, options.heartbeat.interval);
-    // A model-backed stage holds as many requests as its backend keeps calls in flight, each on
+    // A model-backed stage holds several requests per call its backend keeps in flight, each on
     // its own thread and answered when done (the backend's max_concurrency bounds the calls over
     // all of them), and reports the model's activity so that a slow model is not taken for a
     // stalled worker. An embedded stage takes batches, one at a time: messages are its cost.
     const bool model_backed = backend && backend->kind != "embedded";
     options.max_batch = model_backed ? 1 : static_cast<std::size_t>(context.config.services.worker_batch);
     if (model_backed) {
-      options.concurrency = static_cast<std::size_t>(backend_max_concurrency(*backend));
+      // More requests than calls, so that requests waiting out a Retry-After or a backoff do
+      // not leave the model idle; the backend's semaphore still bounds the calls.
+      options.concurrency = kRequestsPerModelCall * static_cast<std::size_t>(backend_max_concurrency(*backend));
       options.progress = [] { return model::model_activity(); };
     }
 

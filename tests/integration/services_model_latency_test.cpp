@@ -49,7 +49,8 @@ class ServicesAtModelLatency : public ::testing::Test {
   // The paper's procedure with an LLM for the landmarks and a VLM grounding; every services
   // setting but the endpoints and the worker counts is the shipped default. Each config has its
   // own reply cache, so that a run asks the server everything once.
-  std::filesystem::path config(const std::string& name, int grounding_workers, const std::string& server_extra = "") {
+  std::filesystem::path config(const std::string& name, int grounding_workers, const std::string& server_extra = "",
+                               const std::string& services_extra = "") {
     const std::string server = "base_url: " + server_->base_url() + ", model: stand-in, max_concurrency: 8, cache: " +
                                dir_.file(name + "-replies.sqlite") + server_extra;
     const std::string yaml =
@@ -61,7 +62,7 @@ class ServicesAtModelLatency : public ::testing::Test {
         "  grounding: {kind: vlm, " + server + ", image_root: " + dir_.file("images") + ", image_max_side: 32}\n"
         "services:\n  broker: tcp://127.0.0.1:*\n  coordinator: tcp://127.0.0.1:*\n"
         "  workers: {landmarks: 1, retrieval: 1, paths: 1, grounding: " + std::to_string(grounding_workers) +
-        ", alignment: 1}\n  log_dir: " + dir_.file(name + "-logs") + "\n";
+        ", alignment: 1}\n  log_dir: " + dir_.file(name + "-logs") + "\n" + services_extra;
     return dir_.write(name + ".yaml", yaml);
   }
 
@@ -182,6 +183,22 @@ TEST_F(ServicesAtModelLatency, AModelServerGoneForGoodEndsTheEpisodesAsErrorsTha
   }
   EXPECT_GT(unreachable, 0);
   ASSERT_EQ(services.stop(), 0);
+}
+
+TEST_F(ServicesAtModelLatency, AnEndToEndDeadlineIsAnExplicitSettingAndAnEpisodeThatHitsItSaysSo) {
+  const auto run = run_travel({"run", "--mode", "services", "--config",
+                               config("services", 1, "", "  request_deadline_ms: 50\n").string(), "--out",
+                               dir_.file("services")},
+                              dir_.file("services.stderr"));
+  EXPECT_EQ(run.status, 1) << run.output();
+  const auto lines = read_lines(dir_.path() / "services" / "episodes.jsonl");
+  ASSERT_EQ(lines.size(), 15u);
+  for (const auto& line : lines) {
+    const auto episode = nlohmann::json::parse(line);
+    ASSERT_TRUE(episode["error"].is_string()) << line;  // no model call answers within 50 ms
+    EXPECT_NE(episode["error"].get<std::string>().find("DEADLINE_EXCEEDED"), std::string::npos) << line;
+    EXPECT_NE(episode["error"].get<std::string>().find("deadline"), std::string::npos) << line;
+  }
 }
 
 }  // namespace
