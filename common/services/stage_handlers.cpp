@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "common/core/error.hpp"
+#include "common/model/model_errors.hpp"
 #include "common/net/service_error.hpp"
 #include "common/pipeline/episode_usage.hpp"
 #include "common/services/codec.hpp"
@@ -24,7 +25,8 @@ MethodOptions with_repeats(MethodOptions options, int requested, const std::stri
   return options;
 }
 
-// Runs the stage and turns the domain's travel::Error into an INVALID_ARGUMENT reply.
+// Runs the stage and turns the domain's travel::Error into an INVALID_ARGUMENT reply, or, when a
+// model server could not be reached or kept refusing, UNAVAILABLE: the request was fine.
 template <typename Request, typename Reply, typename Work>
 net::RequestHandler handler(Work work) {
   return [work](std::string_view body) -> std::string {
@@ -38,6 +40,8 @@ net::RequestHandler handler(Work work) {
       EpisodeMeter meter;
       work(request, reply);
       if constexpr (requires { reply.mutable_usage(); }) to_proto(meter.usage(), reply.mutable_usage());
+    } catch (const model::ServerError& e) {
+      throw net::ServiceError(v1::STATUS_CODE_UNAVAILABLE, e.what());
     } catch (const Error& e) {
       throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT, e.what());
     }
