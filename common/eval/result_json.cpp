@@ -38,17 +38,16 @@ nlohmann::json result_to_json(const EpisodeResult& r) {
   j["scores"] = r.scores;
   j["chosen_per_repeat"] = r.chosen;
   j["reference"] = r.episode.reference;
-  if (r.ok()) {
-    j["chosen"] = r.chosen_path(0);
-    j["metrics"] = r.repeat_metrics.empty() ? nlohmann::json() : metrics_json(r.repeat_metrics.front());
+  // A failed episode has no chosen path; its metrics, when its scan could be read, are those of
+  // the agent that never moved (score_failure).
+  j["chosen"] = r.ok() ? nlohmann::json(r.chosen_path(0)) : nlohmann::json();
+  j["metrics"] = r.repeat_metrics.empty() ? nlohmann::json() : metrics_json(r.repeat_metrics.front());
+  if (r.ok() || !r.repeat_metrics.empty()) {
     nlohmann::json repeats = nlohmann::json::array();
     for (const auto& m : r.repeat_metrics) repeats.push_back(metrics_json(m));
     j["metrics_per_repeat"] = repeats;
     j["hypothesis_close"] = r.any_hypothesis_close;
     j["reference_on_map"] = r.reference_on_map;
-  } else {
-    j["chosen"] = nullptr;
-    j["metrics"] = nullptr;
   }
   j["note"] = r.note.empty() ? nlohmann::json() : nlohmann::json(r.note);
   j["error"] = r.ok() ? nlohmann::json() : nlohmann::json(r.error);

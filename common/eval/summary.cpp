@@ -139,19 +139,22 @@ Summary summarize(const std::vector<EpisodeResult>& results, int repeats, double
   Summary s;
   s.episodes = static_cast<int>(results.size());
   s.repeats = repeats;
-  std::vector<const EpisodeResult*> all;
+  std::vector<const EpisodeResult*> all, completed;
   std::map<std::string, std::vector<const EpisodeResult*>> by_scan;
   for (const auto& r : results) {
     add_usage(s.usage, r);
     add_usage(s.usage_per_scan[r.episode.scan], r);
-    if (!r.ok()) {
-      ++s.errors;
+    if (!r.ok()) ++s.errors;
+    if (r.repeat_metrics.empty()) {
+      s.unscored += !r.ok();
       continue;
     }
     all.push_back(&r);
+    if (r.ok()) completed.push_back(&r);
     by_scan[r.episode.scan].push_back(&r);
   }
   s.overall = summarize_group(all, repeats, success_ndtw);
+  s.overall_completed = summarize_group(completed, repeats, success_ndtw);
   for (const auto& [scan, group] : by_scan) s.per_scan[scan] = summarize_group(group, repeats, success_ndtw);
   return s;
 }
@@ -160,8 +163,11 @@ nlohmann::json summary_to_json(const Summary& s) {
   nlohmann::json j;
   j["episodes"] = s.episodes;
   j["errors"] = s.errors;
+  j["completed"] = s.episodes - s.errors;
+  if (s.unscored > 0) j["unscored"] = s.unscored;
   j["repeats"] = s.repeats;
   j["overall"] = metric_json(s.overall);
+  j["overall_completed"] = metric_json(s.overall_completed);
   add_grounding_counts(j["overall"], s.usage);
   j["per_scan"] = nlohmann::json::object();
   for (const auto& [scan, m] : s.per_scan) {
@@ -177,6 +183,7 @@ nlohmann::json summary_to_json(const Summary& s) {
 
 std::string summary_to_markdown(const Summary& s) {
   std::string md = "# TRAVEL evaluation\n\n";
+  if (s.errors > 0) md += "**" + failures_line(s) + "**\n\n";
   md += std::to_string(s.episodes) + " episodes submitted, " + std::to_string(s.errors) + " errors, " +
         std::to_string(s.repeats) + " tie-break repeats (mean ± std over repeats).\n\n";
   md += "## Table 2 layout (percent)\n\n";
@@ -188,6 +195,7 @@ std::string summary_to_markdown(const Summary& s) {
   md += "| scan | NE (m) | SR | OSR | SPL | nDTW | SDTW | CLS | TL (m) |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [scan, m] : s.per_scan) md += r2r_row(scan, m);
   md += r2r_row("**overall**", s.overall);
+  if (s.errors > 0) md += r2r_row("completed episodes only", s.overall_completed);
   md += "\n## Model calls\n\n";
   md += "Grounding cells the paper's procedure asks for (hypotheses' path nodes x landmarks) against the grounding "
         "calls made (cache hits excluded; with the embedded grounder, one per node grounded), then every model call "
@@ -197,6 +205,16 @@ std::string summary_to_markdown(const Summary& s) {
   for (const auto& [scan, u] : s.usage_per_scan) md += usage_row(scan, u);
   md += usage_row("**overall**", s.usage);
   return md;
+}
+
+std::string failures_line(const Summary& s) {
+  std::string line = std::to_string(s.errors) + " of " + std::to_string(s.episodes) +
+                     " episodes failed; they count as the agent that never moved";
+  if (s.unscored > 0) line += " (" + std::to_string(s.unscored) + " could not be scored at all)";
+  char sr[64];
+  std::snprintf(sr, sizeof sr, "; SR %.1f over all, %.1f over the %d completed", 100 * s.overall.sr,
+                100 * s.overall_completed.sr, s.episodes - s.errors);
+  return line + sr;
 }
 
 }  // namespace travel

@@ -12,7 +12,7 @@
 namespace travel {
 
 struct MetricSummary {
-  int episodes = 0;     // evaluated (errors excluded)
+  int episodes = 0;     // scored: completed, and failed ones as the agent that never moved
   int unreachable = 0;  // reference path not wholly on the planning map
   double hypothesis_accuracy = 0;
   double ndtw = 0, ndtw_std = 0;          // mean over repeats of the episode mean; std over repeats
@@ -34,9 +34,13 @@ struct UsageSummary {
 struct Summary {
   int episodes = 0;  // submitted
   int errors = 0;
+  int unscored = 0;  // failed, and their scan or path could not be read to score them
   int repeats = 0;
+  // Over every submitted episode, a failed one scored as the agent that never moved: the
+  // field's reading, which a broken run cannot flatter.
   MetricSummary overall;
   std::map<std::string, MetricSummary> per_scan;
+  MetricSummary overall_completed;  // over the episodes without error only
   UsageSummary usage;
   std::map<std::string, UsageSummary> usage_per_scan;
 };
@@ -49,5 +53,8 @@ Summary summarize(const std::vector<EpisodeResult>& results, int repeats, double
 nlohmann::json summary_to_json(const Summary& summary);
 // The paper's Table 2 layout (per scan and average, percent), then the standard R2R metrics.
 std::string summary_to_markdown(const Summary& summary);
+
+// "N of M episodes failed; ...", what a run says first when any episode failed.
+std::string failures_line(const Summary& summary);
 
 }  // namespace travel

@@ -41,7 +41,9 @@ EpisodeResult InProcessPipeline::run(const Episode& episode) const {
     }
     evaluate_episode(*scene, options_, result);
   } catch (const std::exception& e) {
-    return failed_result(episode, e.what());
+    EpisodeResult failed = failed_result(episode, e.what());
+    score_failure(world_, options_, failed);
+    return failed;
   }
   return result;
 }

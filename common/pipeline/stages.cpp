@@ -223,6 +223,16 @@ void validate_episode(const Scene& scene, const Episode& episode) {
                   episode.scan);
 }
 
+namespace {
+
+bool on_planning_map(const Scene& scene, const Path& path) {
+  for (const auto& vp : path)
+    if (!scene.planning_map().contains(vp)) return false;
+  return true;
+}
+
+}  // namespace
+
 void evaluate_episode(const Scene& scene, const MethodOptions& options, EpisodeResult& result) {
   const NavGraph& g = scene.full_graph();
   const Path& reference = result.episode.reference;
@@ -232,9 +242,21 @@ void evaluate_episode(const Scene& scene, const MethodOptions& options, EpisodeR
   result.any_hypothesis_close = false;
   for (const auto& h : result.hypotheses)
     if (metrics::ndtw(g, h.path, reference) > options.success_ndtw) result.any_hypothesis_close = true;
-  result.reference_on_map = true;
-  for (const auto& vp : reference)
-    if (!scene.planning_map().contains(vp)) result.reference_on_map = false;
+  result.reference_on_map = on_planning_map(scene, reference);
+}
+
+void score_failure(const World& world, const MethodOptions& options, EpisodeResult& result) {
+  try {
+    const auto scene = world.scene(result.episode.scan);
+    validate_episode(*scene, result.episode);
+    const Path never_moved{result.episode.reference.front()};
+    const auto metrics = metrics::evaluate_path(scene->full_graph(), never_moved, result.episode.reference);
+    result.repeat_metrics.assign(static_cast<size_t>(std::max(1, options.repeats)), metrics);
+    result.any_hypothesis_close = false;
+    result.reference_on_map = on_planning_map(*scene, result.episode.reference);
+  } catch (const std::exception&) {
+    result.repeat_metrics.clear();  // its scan or path cannot be read: nothing to score it on
+  }
 }
 
 }  // namespace travel

@@ -9,6 +9,7 @@
 
 #include "common/env/data_root.hpp"
 #include "common/env/scene.hpp"
+#include "common/env/world.hpp"
 #include "common/method/combined_ranking.hpp"
 #include "common/method/hypotheses.hpp"
 #include "common/method/hypothesis_table.hpp"
@@ -121,5 +122,11 @@ void validate_episode(const Scene& scene, const Episode& episode);
 
 // Metrics of every repeat's chosen path and of the hypotheses, on the full graph.
 void evaluate_episode(const Scene& scene, const MethodOptions& options, EpisodeResult& result);
+
+// A failed episode scored as the agent that never moved, as the field scores a missing
+// prediction: every repeat's path is [start] (SR 0, NE the start's distance to the goal, TL 0),
+// no hypothesis close. Its error stays. Left unscored (no metrics) when its scan or path cannot
+// be read.
+void score_failure(const World& world, const MethodOptions& options, EpisodeResult& result);
 
 }  // namespace travel

@@ -36,6 +36,7 @@ std::string scan_link(const std::string& scan) {
 }
 
 const char* kStyle = R"CSS(
+.failed-banner{background:#fde8e8;border:1px solid #e0a0a0;padding:.5em .8em;border-radius:4px}
 body{font-family:system-ui,-apple-system,"Segoe UI",Roboto,sans-serif;margin:24px;color:#222;background:#fff}
 h1{font-size:1.5em;margin-bottom:4px}h2{font-size:1.2em;margin-top:28px;border-bottom:1px solid #ddd;padding-bottom:4px}
 .meta{color:#555;font-size:.9em}.meta code{background:#f3f3f3;padding:0 3px}
@@ -218,6 +219,14 @@ std::string render_html_report(const HtmlReportInput& input) {
        std::to_string(static_cast<int>(number(s, "repeats"))) + " tie-break repeats (mean &plusmn; std over repeats)";
   if (s.contains("wall_seconds")) h += ", " + fmt("%.1f", number(s, "wall_seconds")) + " s";
   h += "</div>\n";
+  if (const int errors = static_cast<int>(number(s, "errors")); errors > 0) {
+    const auto sr_of = [&s](const char* key) { return s.contains(key) ? number(s[key], "sr") : 0.0; };
+    h += "<p class=\"failed-banner\"><strong>" + std::to_string(errors) + " of " +
+         std::to_string(static_cast<int>(number(s, "episodes"))) +
+         " episodes failed</strong>: the tables count them as the agent that never moved (SR " +
+         fmt("%.1f", 100 * sr_of("overall")) + " over all, " + fmt("%.1f", 100 * sr_of("overall_completed")) +
+         " over the completed ones).</p>\n";
+  }
   h += summary_tables(s);
   h += outcome_table(input.episodes);
 

@@ -74,16 +74,22 @@ nlohmann::json Evaluator::report_fields(const Config& config) {
 EpisodeResult Evaluator::evaluate(EpisodeResult result) const {
   // The checks the in-process pipeline makes before its first stage come first here too, so an
   // episode that fails them reads the same in both modes.
+  const auto failure = [&](std::string why) {
+    EpisodeResult failed = failed_result(result.episode, std::move(why));
+    failed.usage = result.usage;  // what its calls cost, as in-process
+    score_failure(world_, method_, failed);
+    return failed;
+  };
   try {
     const auto scene = world_.scene(result.episode.scan);
     validate_episode(*scene, result.episode);
-    if (!result.ok()) return failed_result(result.episode, result.error);
+    if (!result.ok()) return failure(result.error);
     if (const std::string problem = inconsistency(result); !problem.empty())
-      return failed_result(result.episode, "the result sent to the evaluator " + problem);
+      return failure("the result sent to the evaluator " + problem);
     evaluate_episode(*scene, method_, result);
     return result;
   } catch (const std::exception& e) {
-    return failed_result(result.episode, e.what());
+    return failure(e.what());
   }
 }
 

@@ -230,5 +230,63 @@ TEST_F(ServicesModelBackends, ServerThatKeepsFailingPastTheRetryBudgetLeavesExpl
   EXPECT_EQ(grounding_requests.load(), 0);
 }
 
+// Episodes that fail (a panorama missing) count as the agent that never moved, in both modes
+// alike: `overall` is the mean over all 15 lines' repeats, `overall_completed` over the others,
+// and the independent check agrees.
+TEST_F(ServicesModelBackends, FailedEpisodesCountAsNeverMovedInBothModes) {
+  std::filesystem::remove(images() / "demo_house" / "bed_1.jpg");  // the start of some episodes
+  const auto config = this->config();
+  const auto a = run(config, "in-process");
+  const auto b = run(config, "services");
+  // The same records but for the error's wording (the services name the stage that failed) and
+  // a failed episode's usage (which of its calls were made before the failure stopped it
+  // depends on timing).
+  const auto without_error = [](const std::vector<std::string>& lines) {
+    std::vector<std::string> out;
+    for (const auto& line : lines) {
+      auto e = nlohmann::json::parse(line);
+      if (e["error"].is_string()) e.erase("usage");
+      e["error"] = e["error"].is_string();
+      out.push_back(e.dump());
+    }
+    return out;
+  };
+  const auto la = without_error(read_lines(dir.path() / "in-process" / "episodes.jsonl"));
+  const auto lb = without_error(read_lines(dir.path() / "services" / "episodes.jsonl"));
+  ASSERT_EQ(la.size(), lb.size());
+  for (size_t i = 0; i < la.size(); ++i) EXPECT_EQ(la[i], lb[i]) << "episodes.jsonl line " << i + 1;
+  for (const std::string mode : {"in-process", "services"}) {
+    const auto summary = read_json(dir.path() / mode / "summary.json");
+    const int errors = summary["errors"];
+    ASSERT_GT(errors, 0) << mode;
+    ASSERT_LT(errors, 15) << mode;
+    EXPECT_EQ(summary["completed"], 15 - errors);
+    double sr = 0, sr_completed = 0;
+    int samples = 0, samples_completed = 0;
+    for (const auto& line : read_lines(dir.path() / mode / "episodes.jsonl")) {
+      const auto e = nlohmann::json::parse(line);
+      ASSERT_TRUE(e["metrics"].is_object()) << line;  // failed ones too: never moved
+      if (e["error"].is_string()) {
+        EXPECT_TRUE(e["chosen"].is_null());
+        EXPECT_DOUBLE_EQ(e["metrics"]["tl"].get<double>(), 0.0) << line;
+      }
+      for (const auto& m : e["metrics_per_repeat"]) {
+        sr += m["sr"].get<bool>();
+        ++samples;
+        if (e["error"].is_null()) sr_completed += m["sr"].get<bool>(), ++samples_completed;
+      }
+    }
+    EXPECT_EQ(summary["overall"]["episodes"], 15);
+    EXPECT_NEAR(summary["overall"]["sr"].get<double>(), sr / samples, 1e-12) << mode;
+    EXPECT_NEAR(summary["overall_completed"]["sr"].get<double>(), sr_completed / samples_completed, 1e-12) << mode;
+    const auto& out = mode == "services" ? b : a;
+    EXPECT_NE(out.output().find(std::to_string(errors) + " of 15 episodes failed"), std::string::npos) << out.output();
+    const std::string check = "python3 '" + std::string(TRAVEL_SOURCE_DIR) + "/tools/verify_metrics/verify_metrics.py' '" +
+                              (dir.path() / mode).string() + "' '" + world.string() + "' > '" + dir.file(mode + ".verify") +
+                              "' 2>&1";
+    EXPECT_EQ(std::system(check.c_str()), 0) << read_text_file(dir.file(mode + ".verify"));
+  }
+}
+
 }  // namespace
 }  // namespace travel::testing

@@ -21,6 +21,10 @@ namespace {
 
 using namespace std::chrono_literals;
 
+// A lost worker's calls that another worker makes again: those it had sent (max_concurrency, 8)
+// plus those answered but not yet in the cache when it went; seen: 5 to 11.
+constexpr int kCallsAskedAgainAtMost = 16;
+
 // episodes.jsonl without the model counts, which retries and cache hits change.
 std::vector<std::string> results_of(const std::filesystem::path& out) {
   std::vector<std::string> lines;
@@ -124,10 +128,11 @@ TEST_F(ServicesAtModelLatency, AFrozenGroundingWorkersRequestsGoToTheOtherAndNot
   EXPECT_EQ(result.status, 0) << result.output();
   EXPECT_NE(result.stdout.find("15 episodes (0 errors)"), std::string::npos) << result.stdout;
   EXPECT_EQ(results_of(dir_.path() / "services"), expected);
-  // Only calls already at the server when it froze can be asked again, by the other worker.
+  // Only calls the frozen worker had made and not yet stored (at the server, or answered and
+  // waiting for the cache) can be asked again by the other worker: a few of `max_concurrency`.
   const int twice = model_.prompts_answered_twice();
   RecordProperty("prompts_answered_twice", twice);
-  EXPECT_LE(twice, 8);
+  EXPECT_LE(twice, kCallsAskedAgainAtMost);
   EXPECT_NE(services.log("broker").find("go to another worker"), std::string::npos) << services.log("broker");
   ASSERT_EQ(services.stop(), 0);
 }
@@ -143,7 +148,7 @@ TEST_F(ServicesAtModelLatency, AKilledGroundingWorkersRequestsGoToTheOtherAndNot
   EXPECT_EQ(result.status, 0) << result.output();
   EXPECT_NE(result.stdout.find("15 episodes (0 errors)"), std::string::npos) << result.stdout;
   EXPECT_EQ(results_of(dir_.path() / "services"), expected);
-  EXPECT_LE(model_.prompts_answered_twice(), 8);
+  EXPECT_LE(model_.prompts_answered_twice(), kCallsAskedAgainAtMost);
   ASSERT_EQ(services.stop(), 0);
 }
 

@@ -239,6 +239,7 @@ int run_command(const RunArguments& args) {
   extra["timing"]["startup_seconds"] = seconds - processing_seconds;  // world, backends
   extra["timing"]["run_seconds"] = processing_seconds;
   write_report(args.out, results, summary, extra);
+  if (summary.errors > 0) spdlog::warn("{}", failures_line(summary));
   spdlog::info("{} episodes ({} errors) in {:.2f} s: nDTW {:.1f}, accuracy {:.1f}, SR {:.1f}, SPL {:.1f} -> {}",
                summary.episodes, summary.errors, seconds, 100 * summary.overall.ndtw, 100 * summary.overall.accuracy,
                100 * summary.overall.sr, 100 * summary.overall.spl, args.out.string());

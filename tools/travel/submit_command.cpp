@@ -351,17 +351,23 @@ nlohmann::json submission_timing(const SubmitResult& result, double wall_seconds
   return timing;
 }
 
+// The summary line; when any episode failed, the line that says so and what it did to SR first.
 std::string describe(const SubmitResult& result) {
-  std::string metrics;
+  std::string metrics, failures;
   try {
     const auto summary = nlohmann::json::parse(result.summary_json);
     const auto& o = summary.at("overall");
     metrics = fmt::format(": nDTW {:.1f}, accuracy {:.1f}, SR {:.1f}, SPL {:.1f}", 100 * o.value("ndtw", 0.0),
                           100 * o.value("accuracy", 0.0), 100 * o.value("sr", 0.0), 100 * o.value("spl", 0.0));
+    if (result.errors > 0 && summary.contains("overall_completed"))
+      failures = fmt::format("{} of {} episodes failed; they count as the agent that never moved; SR {:.1f} over all, "
+                             "{:.1f} over the {} completed\n",
+                             result.errors, result.episodes, 100 * o.value("sr", 0.0),
+                             100 * summary["overall_completed"].value("sr", 0.0), result.episodes - result.errors);
   } catch (const std::exception&) {
     metrics = " (no summary)";
   }
-  return fmt::format("{} episodes ({} errors){} -> {}", result.episodes, result.errors, metrics, result.out_dir);
+  return failures + fmt::format("{} episodes ({} errors){} -> {}", result.episodes, result.errors, metrics, result.out_dir);
 }
 
 int report_submission(const SubmitResult& result, size_t submitted) {

@@ -76,11 +76,14 @@ def main(out_dir, data_root):
     with open(os.path.join(out_dir, "episodes.jsonl")) as f:
         episodes = [json.loads(line) for line in f]
     for e in episodes:
-        if e["error"] is not None:
+        # A failed episode is scored as the agent that never moved (its path: the start alone),
+        # unless its scan or path could not be read (then it has no metrics and is not scored).
+        if e["error"] is not None and e["metrics"] is None:
             continue
         if e["scan"] not in graphs:
             graphs[e["scan"]] = Distances(*load_graph(data_root, e["scan"]))
-        mine = metrics(graphs[e["scan"]], e["chosen"], e["reference"])
+        path = e["chosen"] if e["error"] is None else e["reference"][:1]
+        mine = metrics(graphs[e["scan"]], path, e["reference"])
         for key, value in mine.items():
             theirs = e["metrics"][key]
             if abs(float(theirs) - float(value)) > 1e-9:
