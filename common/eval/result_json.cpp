@@ -27,6 +27,7 @@ nlohmann::json result_to_json(const EpisodeResult& r) {
   j["id"] = r.episode.id;
   j["scan"] = r.episode.scan;
   j["instruction"] = r.episode.instruction;
+  j["heading"] = r.episode.heading;
   j["landmarks"] = r.landmarks;
   nlohmann::json goals = nlohmann::json::array();
   for (const auto& g : r.goals) goals.push_back({{"id", g.id}, {"score", g.score}});

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "common/core/error.hpp"
+#include "common/eval/predictions.hpp"
 #include "common/eval/report_writer.hpp"
 #include "common/eval/result_json.hpp"
 #include "common/eval/summary.hpp"
@@ -256,6 +257,7 @@ Summary Evaluator::write_run_report(const std::string& run_id, const Run& run) c
   }
   std::filesystem::rename(partial, out_dir / "episodes.jsonl", ec);
   if (ec) throw Error("could not move " + partial.string() + " to episodes.jsonl: " + ec.message());
+  write_predictions(out_dir, world_);
   const Summary summary = summarize(summarized, method_.repeats, method_.success_ndtw);
   nlohmann::json fields = report_fields_;
   if (!run.split.empty()) fields["split"] = run.split;

@@ -255,6 +255,18 @@ TEST_F(ServicesModelBackends, FailedEpisodesCountAsNeverMovedInBothModes) {
   const auto lb = without_error(read_lines(dir.path() / "services" / "episodes.jsonl"));
   ASSERT_EQ(la.size(), lb.size());
   for (size_t i = 0; i < la.size(); ++i) EXPECT_EQ(la[i], lb[i]) << "episodes.jsonl line " << i + 1;
+  // predictions.json, the R2R results format: the same in both modes, a failed episode at its start.
+  const auto predictions = read_json(dir.path() / "in-process" / "predictions.json");
+  EXPECT_EQ(predictions, read_json(dir.path() / "services" / "predictions.json"));
+  ASSERT_EQ(predictions.size(), 15u);
+  for (size_t i = 0; i < predictions.size(); ++i) {
+    const auto e = nlohmann::json::parse(read_lines(dir.path() / "in-process" / "episodes.jsonl")[i]);
+    EXPECT_EQ(predictions[i]["instr_id"], e["id"]);
+    const auto& trajectory = predictions[i]["trajectory"];
+    EXPECT_EQ(trajectory[0][0], e["reference"][0]);
+    EXPECT_EQ(trajectory[0][1], e["heading"]);
+    EXPECT_EQ(trajectory.size(), e["chosen"].is_null() ? 1u : e["chosen"].size());
+  }
   for (const std::string mode : {"in-process", "services"}) {
     const auto summary = read_json(dir.path() / mode / "summary.json");
     const int errors = summary["errors"];

@@ -12,6 +12,7 @@
 #include "common/core/error.hpp"
 #include "common/core/progress.hpp"
 #include "common/data/episode.hpp"
+#include "common/eval/predictions.hpp"
 #include "common/eval/report_writer.hpp"
 #include "common/eval/summary.hpp"
 #include "common/eval/timing.hpp"
@@ -239,6 +240,7 @@ int run_command(const RunArguments& args) {
   extra["timing"]["startup_seconds"] = seconds - processing_seconds;  // world, backends
   extra["timing"]["run_seconds"] = processing_seconds;
   write_report(args.out, results, summary, extra);
+  write_predictions(args.out, world);
   if (summary.errors > 0) spdlog::warn("{}", failures_line(summary));
   spdlog::info("{} episodes ({} errors) in {:.2f} s: nDTW {:.1f}, accuracy {:.1f}, SR {:.1f}, SPL {:.1f} -> {}",
                summary.episodes, summary.errors, seconds, 100 * summary.overall.ndtw, 100 * summary.overall.accuracy,

@@ -1,0 +1,69 @@
+#include "common/eval/predictions.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <numbers>
+
+#include "common/core/error.hpp"
+
+namespace travel {
+
+namespace {
+
+double heading_between(const Eigen::Vector3d& from, const Eigen::Vector3d& to, double otherwise) {
+  const Eigen::Vector3d step = to - from;
+  if (step.x() == 0 && step.y() == 0) return otherwise;  // straight up or down: keep facing
+  double heading = std::atan2(step.x(), step.y());
+  if (heading < 0) heading += 2 * std::numbers::pi;
+  return heading;
+}
+
+}  // namespace
+
+nlohmann::json prediction_of(const NavGraph& graph, const std::string& instr_id, const Path& path, double start_heading) {
+  nlohmann::json trajectory = nlohmann::json::array();
+  double heading = start_heading;
+  for (size_t i = 0; i < path.size(); ++i) {
+    if (i > 0) heading = heading_between(graph.position(graph.require_index(path[i - 1])),
+                                         graph.position(graph.require_index(path[i])), heading);
+    trajectory.push_back(nlohmann::json::array({path[i], heading, 0.0}));
+  }
+  return {{"instr_id", instr_id}, {"trajectory", trajectory}};
+}
+
+void write_predictions(const std::filesystem::path& out_dir, const World& world) {
+  const auto episodes_file = out_dir / "episodes.jsonl";
+  std::ifstream in(episodes_file);
+  if (!in) throw Error("could not read " + episodes_file.string() + " to write predictions.json");
+  const auto partial = out_dir / "predictions.json.partial";
+  std::ofstream out(partial, std::ios::trunc);
+  if (!out) throw Error("could not write " + partial.string() + ": is the output directory writable?");
+  out << "[";
+  size_t number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++number;
+    try {
+      const auto record = nlohmann::json::parse(line);
+      const std::string id = record.at("id");
+      const double heading = record.value("heading", 0.0);
+      const Path path = record.at("chosen").is_null() ? Path{record.at("reference").at(0).get<std::string>()}
+                                                      : record.at("chosen").get<Path>();
+      // A path of one point needs no graph (a failed episode's scan may not even be readable).
+      const nlohmann::json entry =
+          path.size() == 1
+              ? nlohmann::json{{"instr_id", id}, {"trajectory", {nlohmann::json::array({path[0], heading, 0.0})}}}
+              : prediction_of(world.scene(record.at("scan").get<std::string>())->full_graph(), id, path, heading);
+      out << (number > 1 ? ",\n " : "\n ") << entry.dump();
+    } catch (const std::exception& e) {
+      throw Error(episodes_file.string() + " line " + std::to_string(number) + ": no prediction: " + e.what());
+    }
+  }
+  out << "\n]\n";
+  out.flush();
+  if (!out) throw Error("could not write " + partial.string() + ": disk full?");
+  std::error_code ec;
+  std::filesystem::rename(partial, out_dir / "predictions.json", ec);
+  if (ec) throw Error("could not move " + partial.string() + " to predictions.json: " + ec.message());
+}
+
+}  // namespace travel

@@ -1,0 +1,25 @@
+#pragma once
+// The R2R results format that the R2R evaluation and the leaderboards take:
+//   [{"instr_id": "<path_id>_<k>", "trajectory": [[viewpoint_id, heading, elevation], ...]}, ...]
+// one entry per episode, its chosen path of the first repeat, one point per viewpoint. A point's
+// heading is the direction of travel into that viewpoint in the simulator's frame (radians in
+// [0, 2 pi), 0 towards +y, clockwise towards +x); the start keeps the episode's heading;
+// elevation 0. A failed episode is its start alone.
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "common/core/types.hpp"
+#include "common/env/nav_graph.hpp"
+#include "common/env/world.hpp"
+
+namespace travel {
+
+nlohmann::json prediction_of(const NavGraph& graph, const std::string& instr_id, const Path& path, double start_heading);
+
+// OUT/predictions.json from OUT/episodes.jsonl (read one line at a time), on the world's full
+// graphs. Throws travel::Error naming the file and line at fault.
+void write_predictions(const std::filesystem::path& out_dir, const World& world);
+
+}  // namespace travel
