@@ -1,4 +1,4 @@
-// travel: the command-line front door (run, demo, submit, report, retrieve, keygen).
+// travel: the command-line front door (run, demo, submit, eval, report, retrieve, keygen).
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -6,6 +6,7 @@
 
 #include "common/config/config.hpp"
 #include "common/core/error.hpp"
+#include "eval_command.hpp"
 #include "report_command.hpp"
 #include "retrieve_command.hpp"
 #include "keygen_command.hpp"
@@ -33,6 +34,10 @@ int main(int argc, char** argv) {
   CLI::App* submit = app.add_subcommand("submit", "stream R2R episodes to a running coordinator (see travel-launch)");
   add_submit_options(*submit, submit_args);
 
+  EvalArguments eval_args;
+  CLI::App* eval = app.add_subcommand("eval", "score any agent's trajectories (R2R results format or episodes.jsonl) on a split");
+  add_eval_options(*eval, eval_args);
+
   ReportArguments report_args;
   CLI::App* report = app.add_subcommand("report", "write the HTML report and bird's-eye-view plots of an existing run");
   add_report_options(*report, report_args);
@@ -53,6 +58,7 @@ int main(int argc, char** argv) {
     if (run->parsed()) return run_command(run_args);
     if (demo->parsed()) return run_command(demo_args);
     if (submit->parsed()) return submit_command(submit_args);
+    if (eval->parsed()) return eval_command(eval_args);
     if (report->parsed()) return report_command(report_args);
     if (retrieve->parsed()) return retrieve_command(retrieve_args);
     if (keygen->parsed()) return keygen_command(keygen_args);

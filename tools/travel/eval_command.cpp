@@ -1,0 +1,63 @@
+#include "eval_command.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <set>
+
+#include "common/core/error.hpp"
+#include "common/eval/predictions.hpp"
+#include "common/eval/report_writer.hpp"
+#include "common/eval/summary.hpp"
+#include "common/eval/trajectory_scoring.hpp"
+
+namespace travel::cli {
+
+void add_eval_options(CLI::App& command, EvalArguments& args) {
+  command.add_option("--predictions", args.predictions,
+                     "results file: the R2R format ([{\"instr_id\", \"trajectory\": [[viewpoint, heading, elevation], ...]}]) "
+                     "or a run's episodes.jsonl")
+      ->required();
+  command.add_option("--data", args.data, "data root (mp3d/connectivity/, r2r/R2R_<split>.json)")->capture_default_str();
+  command.add_option("--split", args.split, "reads r2r/R2R_<split>.json")->capture_default_str();
+  command.add_option("--scans", args.scans, "only these scans (comma separated)")->delimiter(',');
+  command.add_option("--out", args.out, "where episodes.jsonl, summary.json, summary.md and predictions.json go")->required();
+  command.add_option("--report", args.report, "also write the HTML report here");
+  add_plot_options(command, args.report_selection);
+  command.add_flag("--ignore-unknown", args.ignore_unknown, "score the file even when it names instr_ids the split lacks");
+}
+
+int eval_command(const EvalArguments& args) {
+  const DataRoot root(args.data);
+  const std::set<std::string> scans(args.scans.begin(), args.scans.end());
+  const auto episodes = load_r2r_episodes(root.split(args.split), scans);
+  if (episodes.empty()) throw Error("no episodes in " + root.split(args.split).string() + " for the selected scans");
+  const auto trajectories = read_trajectories(args.predictions);
+  const World world(root, MapKind::kConnectivity);
+  MethodOptions options;
+  const ScoredTrajectories scored = score_trajectories(world, episodes, trajectories, options);
+  if (!scored.unknown.empty() && !args.ignore_unknown) {
+    spdlog::error("{} names {} instr_id(s) that are no episode of {}{}: {}{} (--ignore-unknown scores it anyway)",
+                  args.predictions.string(), scored.unknown.size(), args.split, scans.empty() ? "" : " on those scans",
+                  scored.unknown.front(), scored.unknown.size() > 1 ? ", ..." : "");
+    return 2;
+  }
+  const Summary summary = summarize(scored.results, 1, options.success_ndtw);
+  nlohmann::json extra{{"mode", "eval"},
+                       {"split", args.split},
+                       {"predictions", std::filesystem::absolute(args.predictions).string()},
+                       {"data_root", std::filesystem::absolute(args.data).string()},
+                       {"missing", scored.missing},
+                       {"unknown", scored.unknown}};
+  write_report(args.out, scored.results, summary, extra);
+  write_predictions(args.out, world);
+  if (summary.errors > 0) spdlog::warn("{}", failures_line(summary));
+  spdlog::info("{} episodes ({} errors, {} without a trajectory): nDTW {:.1f}, SR {:.1f}, SPL {:.1f} -> {}",
+               summary.episodes, summary.errors, scored.missing.size(), 100 * summary.overall.ndtw,
+               100 * summary.overall.sr, 100 * summary.overall.spl, args.out.string());
+  for (const auto& r : scored.results)
+    if (!r.ok()) spdlog::warn("episode {}: {}", r.episode.id, r.error);
+  if (args.report) write_report_for_run(args.out, *args.report, args.data, args.report_selection);
+  return scored.missing.empty() ? 0 : 1;
+}
+
+}  // namespace travel::cli
