@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <thread>
 
 #include "common/core/error.hpp"
 
@@ -51,12 +52,22 @@ ReplyCache::ReplyCache(const std::filesystem::path& file) : file_(file) {
       "  backend TEXT NOT NULL, model TEXT NOT NULL, prompt TEXT NOT NULL, image_hash TEXT NOT NULL,"
       "  reply TEXT NOT NULL, stored_at INTEGER NOT NULL,"
       "  PRIMARY KEY (backend, model, prompt, image_hash));";
-  char* message = nullptr;
-  if (sqlite3_exec(db_, schema, nullptr, nullptr, &message) != SQLITE_OK) {
+  // Processes that open a new file at the same moment (the workers of a fresh host) can be told
+  // "database is locked" at once while one of them switches it to WAL, whatever the busy
+  // timeout: they try again until the timeout has passed.
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::milliseconds(kBusyTimeoutMs);
+  for (;;) {
+    char* message = nullptr;
+    const int code = sqlite3_exec(db_, schema, nullptr, nullptr, &message);
+    if (code == SQLITE_OK) break;
     const std::string why = message ? message : "unknown error";
     sqlite3_free(message);
-    sqlite3_close(db_);
-    throw Error("could not prepare the model cache " + file.string() + ": " + why);
+    const bool contended = (code & 0xff) == SQLITE_BUSY || (code & 0xff) == SQLITE_LOCKED;
+    if (!contended || std::chrono::steady_clock::now() >= give_up) {
+      sqlite3_close(db_);
+      throw Error("could not prepare the model cache " + file.string() + ": " + why);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
 }
 

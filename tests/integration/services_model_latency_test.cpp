@@ -107,7 +107,7 @@ TEST_F(ServicesAtModelLatency, DefaultSettingsAndOneWorkerFinishEveryEpisodeAndA
   const auto run = run_travel({"run", "--mode", "services", "--config", config("services", 1).string(), "--out",
                                dir_.file("services")},
                               dir_.file("services.stderr"));
-  ASSERT_EQ(run.status, 0) << run.output();
+  ASSERT_EQ(run.status, 0) << run.output() << read_text_file(dir_.file("services/logs/launcher.log"));
   EXPECT_NE(run.stdout.find("15 episodes (0 errors)"), std::string::npos) << run.stdout;
   EXPECT_GT(model_.faults(), 0);  // 429s, 503s and replies that do not parse were met
   EXPECT_EQ(model_.prompts_answered_twice(), 0);
