@@ -6,6 +6,7 @@
 
 #include "common/config/config.hpp"
 #include "common/core/error.hpp"
+#include "data_command.hpp"
 #include "eval_command.hpp"
 #include "report_command.hpp"
 #include "retrieve_command.hpp"
@@ -38,6 +39,13 @@ int main(int argc, char** argv) {
   CLI::App* eval = app.add_subcommand("eval", "score any agent's trajectories (R2R results format or episodes.jsonl) on a split");
   add_eval_options(*eval, eval_args);
 
+  CLI::App* data = app.add_subcommand("data", "tools that build a data root");
+  data->require_subcommand(1);
+  ImportReverieArguments import_reverie_args;
+  CLI::App* import_reverie = data->add_subcommand(
+      "import-reverie", "regroup REVERIE's BBox annotations into observations/objects/<scan>.json");
+  add_import_reverie_options(*import_reverie, import_reverie_args);
+
   ReportArguments report_args;
   CLI::App* report = app.add_subcommand("report", "write the HTML report and bird's-eye-view plots of an existing run");
   add_report_options(*report, report_args);
@@ -59,6 +67,7 @@ int main(int argc, char** argv) {
     if (demo->parsed()) return run_command(demo_args);
     if (submit->parsed()) return submit_command(submit_args);
     if (eval->parsed()) return eval_command(eval_args);
+    if (import_reverie->parsed()) return import_reverie_command(import_reverie_args);
     if (report->parsed()) return report_command(report_args);
     if (retrieve->parsed()) return retrieve_command(retrieve_args);
     if (keygen->parsed()) return keygen_command(keygen_args);
