@@ -89,7 +89,7 @@ class Client {
     RetryPolicy policy;
     int attempt = 0;
     mdp::Clock::time_point attempt_deadline{};  // the broker's last word about it + timeout
-    std::optional<mdp::Clock::time_point> deadline;  // end to end
+    std::optional<mdp::Clock::time_point> deadline{};  // end to end
   };
 
   // Starts an attempt: the request waits in the outbox for the next flush().
