@@ -40,7 +40,7 @@ nlohmann::json result_to_json(const EpisodeResult& r) {
   j["chosen_per_repeat"] = r.chosen;
   j["reference"] = r.episode.reference;
   // A failed episode has no chosen path; its metrics, when its scan could be read, are those of
-  // the agent that never moved (score_failure).
+  // the agent that never moved (failed_as_never_moved).
   j["chosen"] = r.ok() ? nlohmann::json(r.chosen_path(0)) : nlohmann::json();
   j["metrics"] = r.repeat_metrics.empty() ? nlohmann::json() : metrics_json(r.repeat_metrics.front());
   if (r.ok() || !r.repeat_metrics.empty()) {

@@ -208,13 +208,17 @@ std::string summary_to_markdown(const Summary& s) {
 }
 
 std::string failures_line(const Summary& s) {
-  std::string line = std::to_string(s.errors) + " of " + std::to_string(s.episodes) +
+  return failures_line(s.errors, s.episodes, s.unscored, s.overall.sr, s.overall_completed.sr);
+}
+
+std::string failures_line(int errors, int episodes, int unscored, double sr, double sr_completed) {
+  std::string line = std::to_string(errors) + " of " + std::to_string(episodes) +
                      " episodes failed; they count as the agent that never moved";
-  if (s.unscored > 0) line += " (" + std::to_string(s.unscored) + " could not be scored at all)";
-  char sr[64];
-  std::snprintf(sr, sizeof sr, "; SR %.1f over all, %.1f over the %d completed", 100 * s.overall.sr,
-                100 * s.overall_completed.sr, s.episodes - s.errors);
-  return line + sr;
+  if (unscored > 0) line += " (" + std::to_string(unscored) + " could not be scored at all)";
+  char rates[96];
+  std::snprintf(rates, sizeof rates, "; SR %.1f over all, %.1f over the %d completed", 100 * sr, 100 * sr_completed,
+                episodes - errors);
+  return line + rates;
 }
 
 }  // namespace travel

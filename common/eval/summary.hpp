@@ -54,7 +54,9 @@ nlohmann::json summary_to_json(const Summary& summary);
 // The paper's Table 2 layout (per scan and average, percent), then the standard R2R metrics.
 std::string summary_to_markdown(const Summary& summary);
 
-// "N of M episodes failed; ...", what a run says first when any episode failed.
+// "N of M episodes failed; ...", what a run says first when any episode failed; the second from
+// a summary.json's numbers.
 std::string failures_line(const Summary& summary);
+std::string failures_line(int errors, int episodes, int unscored, double sr, double sr_completed);
 
 }  // namespace travel

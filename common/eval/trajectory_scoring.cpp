@@ -117,9 +117,7 @@ ScoredTrajectories score_trajectories(const World& world, const std::vector<Epis
     in_split[episode.id] = true;
     const auto found = by_id.find(episode.id);
     const auto failure = [&](const std::string& why) {
-      EpisodeResult failed = failed_result(episode, why);
-      score_failure(world, one_repeat, failed);
-      scored.results.push_back(std::move(failed));
+      scored.results.push_back(failed_as_never_moved(world, one_repeat, episode, why));
     };
     if (found == by_id.end()) {
       scored.missing.push_back(episode.id);

@@ -41,9 +41,7 @@ EpisodeResult InProcessPipeline::run(const Episode& episode) const {
     }
     evaluate_episode(*scene, options_, result);
   } catch (const std::exception& e) {
-    EpisodeResult failed = failed_result(episode, e.what());
-    score_failure(world_, options_, failed);
-    return failed;
+    return failed_as_never_moved(world_, options_, episode, e.what());
   }
   return result;
 }

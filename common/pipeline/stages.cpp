@@ -245,7 +245,9 @@ void evaluate_episode(const Scene& scene, const MethodOptions& options, EpisodeR
   result.reference_on_map = on_planning_map(scene, reference);
 }
 
-void score_failure(const World& world, const MethodOptions& options, EpisodeResult& result) {
+EpisodeResult failed_as_never_moved(const World& world, const MethodOptions& options, const Episode& episode,
+                                    std::string error) {
+  EpisodeResult result = failed_result(episode, std::move(error));
   try {
     const auto scene = world.scene(result.episode.scan);
     validate_episode(*scene, result.episode);
@@ -257,6 +259,7 @@ void score_failure(const World& world, const MethodOptions& options, EpisodeResu
   } catch (const std::exception&) {
     result.repeat_metrics.clear();  // its scan or path cannot be read: nothing to score it on
   }
+  return result;
 }
 
 }  // namespace travel

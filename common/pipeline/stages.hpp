@@ -123,10 +123,10 @@ void validate_episode(const Scene& scene, const Episode& episode);
 // Metrics of every repeat's chosen path and of the hypotheses, on the full graph.
 void evaluate_episode(const Scene& scene, const MethodOptions& options, EpisodeResult& result);
 
-// A failed episode scored as the agent that never moved, as the field scores a missing
-// prediction: every repeat's path is [start] (SR 0, NE the start's distance to the goal, TL 0),
-// no hypothesis close. Its error stays. Left unscored (no metrics) when its scan or path cannot
-// be read.
-void score_failure(const World& world, const MethodOptions& options, EpisodeResult& result);
+// The failed episode (failed_result) scored as the agent that never moved, as the field scores a
+// missing prediction: every repeat's path is [start] (SR 0, NE the start's distance to the goal,
+// TL 0), no hypothesis close. Left unscored (no metrics) when its scan or path cannot be read.
+EpisodeResult failed_as_never_moved(const World& world, const MethodOptions& options, const Episode& episode,
+                                    std::string error);
 
 }  // namespace travel

@@ -76,9 +76,8 @@ EpisodeResult Evaluator::evaluate(EpisodeResult result) const {
   // The checks the in-process pipeline makes before its first stage come first here too, so an
   // episode that fails them reads the same in both modes.
   const auto failure = [&](std::string why) {
-    EpisodeResult failed = failed_result(result.episode, std::move(why));
+    EpisodeResult failed = failed_as_never_moved(world_, method_, result.episode, std::move(why));
     failed.usage = result.usage;  // what its calls cost, as in-process
-    score_failure(world_, method_, failed);
     return failed;
   };
   try {

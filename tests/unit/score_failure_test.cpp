@@ -16,13 +16,14 @@ class ScoreFailure : public ::testing::Test {
   void SetUp() override {
     dir_.write("data/mp3d/connectivity/line_connectivity.json", testing::line_connectivity_json({"a", "b", "c", "d", "e"}));
   }
-  EpisodeResult failed(Path reference) const {
-    Episode episode;
-    episode.id = "7_0";
-    episode.scan = "line";
-    episode.reference = std::move(reference);
-    return failed_result(episode, "grounding service failed: the model server is unreachable");
+  static Episode episode(Path reference, std::string scan = "line") {
+    Episode e;
+    e.id = "7_0";
+    e.scan = std::move(scan);
+    e.reference = std::move(reference);
+    return e;
   }
+  static constexpr const char* kWhy = "grounding service failed: the model server is unreachable";
   testing::TempDir dir_;
 };
 
@@ -30,8 +31,7 @@ TEST_F(ScoreFailure, EveryRepeatIsThePathOfTheStartAlone) {
   World world(DataRoot(dir_.path() / "data"), MapKind::kConnectivity);
   MethodOptions options;
   options.repeats = 3;
-  EpisodeResult result = failed({"a", "b", "c", "d", "e"});
-  score_failure(world, options, result);
+  const EpisodeResult result = failed_as_never_moved(world, options, episode({"a", "b", "c", "d", "e"}), kWhy);
   EXPECT_FALSE(result.ok());  // the error stays
   ASSERT_EQ(result.repeat_metrics.size(), 3u);
   const auto& m = result.repeat_metrics[1];
@@ -51,12 +51,9 @@ TEST_F(ScoreFailure, EveryRepeatIsThePathOfTheStartAlone) {
 
 TEST_F(ScoreFailure, AnEpisodeWhoseScanCannotBeReadStaysUnscored) {
   World world(DataRoot(dir_.path() / "data"), MapKind::kConnectivity);
-  EpisodeResult result = failed({"a", "b"});
-  result.episode.scan = "missing";
-  score_failure(world, MethodOptions{}, result);
+  const EpisodeResult result = failed_as_never_moved(world, MethodOptions{}, episode({"a", "b"}, "missing"), kWhy);
   EXPECT_TRUE(result.repeat_metrics.empty());
-  EpisodeResult off_graph = failed({"a", "z"});
-  score_failure(world, MethodOptions{}, off_graph);
+  const EpisodeResult off_graph = failed_as_never_moved(world, MethodOptions{}, episode({"a", "z"}), kWhy);
   EXPECT_TRUE(off_graph.repeat_metrics.empty());
 }
 

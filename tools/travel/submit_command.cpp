@@ -17,6 +17,7 @@
 #include "common/core/error.hpp"
 #include "common/core/progress.hpp"
 #include "common/env/data_root.hpp"
+#include "common/eval/summary.hpp"
 #include "common/eval/timing.hpp"
 #include "common/net/mdp.hpp"
 #include "common/services/codec.hpp"
@@ -360,10 +361,10 @@ std::string describe(const SubmitResult& result) {
     metrics = fmt::format(": nDTW {:.1f}, accuracy {:.1f}, SR {:.1f}, SPL {:.1f}", 100 * o.value("ndtw", 0.0),
                           100 * o.value("accuracy", 0.0), 100 * o.value("sr", 0.0), 100 * o.value("spl", 0.0));
     if (result.errors > 0 && summary.contains("overall_completed"))
-      failures = fmt::format("{} of {} episodes failed; they count as the agent that never moved; SR {:.1f} over all, "
-                             "{:.1f} over the {} completed\n",
-                             result.errors, result.episodes, 100 * o.value("sr", 0.0),
-                             100 * summary["overall_completed"].value("sr", 0.0), result.episodes - result.errors);
+      failures = failures_line(static_cast<int>(result.errors), static_cast<int>(result.episodes),
+                               summary.value("unscored", 0), o.value("sr", 0.0),
+                               summary["overall_completed"].value("sr", 0.0)) +
+                 "\n";
   } catch (const std::exception&) {
     metrics = " (no summary)";
   }
