@@ -175,6 +175,7 @@ nlohmann::json summary_to_json(const Summary& s) {
     if (const auto it = s.usage_per_scan.find(scan); it != s.usage_per_scan.end())
       add_grounding_counts(j["per_scan"][scan], it->second);
   }
+  j["observations_missing"] = s.observations_missing;
   j["usage"] = usage_json(s.usage);
   j["usage"]["per_scan"] = nlohmann::json::object();
   for (const auto& [scan, u] : s.usage_per_scan) j["usage"]["per_scan"][scan] = usage_json(u);
@@ -184,6 +185,7 @@ nlohmann::json summary_to_json(const Summary& s) {
 std::string summary_to_markdown(const Summary& s) {
   std::string md = "# TRAVEL evaluation\n\n";
   if (s.errors > 0) md += "**" + failures_line(s) + "**\n\n";
+  if (!s.observations_missing.empty()) md += "**Observations missing: " + observations_missing_line(s.observations_missing) + ".**\n\n";
   md += std::to_string(s.episodes) + " episodes submitted, " + std::to_string(s.errors) + " errors, " +
         std::to_string(s.repeats) + " tie-break repeats (mean ± std over repeats).\n\n";
   md += "## Table 2 layout (percent)\n\n";
@@ -205,6 +207,16 @@ std::string summary_to_markdown(const Summary& s) {
   for (const auto& [scan, u] : s.usage_per_scan) md += usage_row(scan, u);
   md += usage_row("**overall**", s.usage);
   return md;
+}
+
+std::string observations_missing_line(const std::map<std::string, std::vector<std::string>>& missing) {
+  std::string line;
+  for (const auto& [scan, gaps] : missing) {
+    if (gaps.empty()) continue;
+    line += (line.empty() ? "scan " : "; scan ") + scan + " lacks ";
+    for (size_t i = 0; i < gaps.size(); ++i) line += (i ? " and " : "") + gaps[i];
+  }
+  return line;
 }
 
 std::string failures_line(const Summary& s) {

@@ -43,6 +43,9 @@ struct Summary {
   MetricSummary overall_completed;  // over the episodes without error only
   UsageSummary usage;
   std::map<std::string, UsageSummary> usage_per_scan;
+  // What each scan's observations lack (ObservationCoverage::gaps); set by the run, not by
+  // summarize(), from the data root.
+  std::map<std::string, std::vector<std::string>> observations_missing;
 };
 
 Summary summarize(const std::vector<EpisodeResult>& results, int repeats, double success_ndtw);
@@ -53,6 +56,9 @@ Summary summarize(const std::vector<EpisodeResult>& results, int repeats, double
 nlohmann::json summary_to_json(const Summary& summary);
 // The paper's Table 2 layout (per scan and average, percent), then the standard R2R metrics.
 std::string summary_to_markdown(const Summary& summary);
+
+// "scan X lacks captions; scan Y lacks objects at 3 of 117 viewpoints": empty when nothing is missing.
+std::string observations_missing_line(const std::map<std::string, std::vector<std::string>>& missing);
 
 // "N of M episodes failed; ...", what a run says first when any episode failed; the second from
 // a summary.json's numbers.

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <map>
 
+#include "common/eval/observations_missing.hpp"
+#include "common/eval/summary.hpp"
 #include "common/report/html_escape.hpp"
 
 namespace travel::report {
@@ -49,7 +51,7 @@ tr.total td{font-weight:bold;background:#fafafa}
 .controls{margin:8px 0 12px}.controls label{margin-right:14px}
 table.grounding td,table.grounding th{padding:1px 4px;font-size:.8em;border-color:#eee}
 .lm{display:inline-block;background:#f1e6f0;border-radius:3px;padding:0 4px;margin:1px}
-.goals{font-size:.8em;color:#444;white-space:nowrap}.error{color:#8e44ad}.note{color:#666;font-size:.85em}
+.goals{font-size:.8em;color:#444;white-space:nowrap}.error{color:#8e44ad}.note{color:#666;font-size:.85em}.lacks{color:#b03a2e;font-size:.85em}
 img.plot{width:420px;max-width:420px;border:1px solid #ddd}
 )CSS";
 
@@ -109,7 +111,16 @@ std::string summary_tables(const nlohmann::json& summary) {
            cell(percent_std(m, "accuracy", "accuracy_std"), "num") +
            cell(std::to_string(static_cast<int>(number(m, "unreachable_on_map"))), "num") + "</tr>\n";
   };
-  for (const auto& [scan, m] : per_scan.items()) h += table2_row(scan_link(scan), m, false);
+  const nlohmann::json missing = summary.value("observations_missing", nlohmann::json::object());
+  for (const auto& [scan, m] : per_scan.items()) {
+    std::string name = scan_link(scan);
+    if (const auto gaps = missing.find(scan); gaps != missing.end() && gaps->is_array()) {
+      std::string lacks;
+      for (const auto& gap : *gaps) lacks += (lacks.empty() ? "" : ", ") + gap.get<std::string>();
+      name += " <span class=\"lacks\">lacks " + html_escape(lacks) + "</span>";
+    }
+    h += table2_row(name, m, false);
+  }
   h += table2_row("average", overall, true);
   h += "</tbody></table>\n";
   h += "<h2 id=\"r2r\">Standard R2R metrics</h2>\n<table id=\"r2r-table\"><thead><tr><th>scan</th><th>NE (m)</th><th>SR</th>"
@@ -227,6 +238,9 @@ std::string render_html_report(const HtmlReportInput& input) {
          fmt("%.1f", 100 * sr_of("overall")) + " over all, " + fmt("%.1f", 100 * sr_of("overall_completed")) +
          " over the completed ones).</p>\n";
   }
+  if (const auto missing = s.value("observations_missing", ObservationsMissing{}); !missing.empty())
+    h += "<p class=\"failed-banner\"><strong>Observations missing</strong>: " +
+         html_escape(observations_missing_line(missing)) + ".</p>\n";
   h += summary_tables(s);
   h += outcome_table(input.episodes);
 

@@ -4,8 +4,10 @@
 
 #include <algorithm>
 #include <fstream>
+#include <set>
 
 #include "common/core/error.hpp"
+#include "common/eval/observations_missing.hpp"
 #include "common/eval/predictions.hpp"
 #include "common/eval/report_writer.hpp"
 #include "common/eval/result_json.hpp"
@@ -257,7 +259,10 @@ Summary Evaluator::write_run_report(const std::string& run_id, const Run& run) c
   std::filesystem::rename(partial, out_dir / "episodes.jsonl", ec);
   if (ec) throw Error("could not move " + partial.string() + " to episodes.jsonl: " + ec.message());
   write_predictions(out_dir, world_);
-  const Summary summary = summarize(summarized, method_.repeats, method_.success_ndtw);
+  Summary summary = summarize(summarized, method_.repeats, method_.success_ndtw);
+  std::set<std::string> scans;
+  for (const auto& result : summarized) scans.insert(result.episode.scan);
+  summary.observations_missing = find_observations_missing(world_, scans);
   nlohmann::json fields = report_fields_;
   if (!run.split.empty()) fields["split"] = run.split;
   fields["mode"] = "services";

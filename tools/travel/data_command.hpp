@@ -1,7 +1,9 @@
 #pragma once
-// `travel data`: tools that build a data root. `import-reverie` regroups REVERIE's object
-// annotations into observations/objects/<scan>.json (common/data/reverie_import.hpp).
+// `travel data`: tools that build and check a data root. `import-reverie` regroups REVERIE's
+// object annotations into observations/objects/<scan>.json (common/data/reverie_import.hpp);
+// `check` says which parts a run would find (common/data/data_check.hpp).
 #include <filesystem>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -14,5 +16,14 @@ struct ImportReverieArguments {
 
 void add_import_reverie_options(CLI::App& command, ImportReverieArguments& args);
 int import_reverie_command(const ImportReverieArguments& args);
+
+struct DataCheckArguments {
+  std::filesystem::path data;
+  std::string split = "val_seen";
+};
+
+void add_data_check_options(CLI::App& command, DataCheckArguments& args);
+// One line per part to stdout; 0 when every part is found, 1 otherwise.
+int data_check_command(const DataCheckArguments& args);
 
 }  // namespace travel::cli

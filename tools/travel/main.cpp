@@ -39,12 +39,16 @@ int main(int argc, char** argv) {
   CLI::App* eval = app.add_subcommand("eval", "score any agent's trajectories (R2R results format or episodes.jsonl) on a split");
   add_eval_options(*eval, eval_args);
 
-  CLI::App* data = app.add_subcommand("data", "tools that build a data root");
+  CLI::App* data = app.add_subcommand("data", "tools that build and check a data root");
   data->require_subcommand(1);
   ImportReverieArguments import_reverie_args;
   CLI::App* import_reverie = data->add_subcommand(
       "import-reverie", "regroup REVERIE's BBox annotations into observations/objects/<scan>.json");
   add_import_reverie_options(*import_reverie, import_reverie_args);
+  DataCheckArguments data_check_args;
+  CLI::App* data_check = data->add_subcommand(
+      "check", "check that a data root has every part a run on a split reads (exit 0 only then)");
+  add_data_check_options(*data_check, data_check_args);
 
   ReportArguments report_args;
   CLI::App* report = app.add_subcommand("report", "write the HTML report and bird's-eye-view plots of an existing run");
@@ -68,6 +72,7 @@ int main(int argc, char** argv) {
     if (submit->parsed()) return submit_command(submit_args);
     if (eval->parsed()) return eval_command(eval_args);
     if (import_reverie->parsed()) return import_reverie_command(import_reverie_args);
+    if (data_check->parsed()) return data_check_command(data_check_args);
     if (report->parsed()) return report_command(report_args);
     if (retrieve->parsed()) return retrieve_command(retrieve_args);
     if (keygen->parsed()) return keygen_command(keygen_args);

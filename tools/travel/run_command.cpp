@@ -12,6 +12,7 @@
 #include "common/core/error.hpp"
 #include "common/core/progress.hpp"
 #include "common/data/episode.hpp"
+#include "common/eval/observations_missing.hpp"
 #include "common/eval/predictions.hpp"
 #include "common/eval/report_writer.hpp"
 #include "common/eval/summary.hpp"
@@ -218,6 +219,9 @@ int run_command(const RunArguments& args) {
   MethodOptions method = config.method;
   prepare_method(method, root);
   const InProcessPipeline pipeline(world, backends.view(), method);
+  std::set<std::string> episode_scans;
+  for (const auto& episode : episodes) episode_scans.insert(episode.scan);
+  const ObservationsMissing observations_missing = find_observations_missing(world, episode_scans);
   Progress progress("travel run", episodes.size());
   std::vector<double> latency_seconds;
   const auto processing_start = std::chrono::steady_clock::now();
@@ -229,7 +233,8 @@ int run_command(const RunArguments& args) {
   progress.finish();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
-  const Summary summary = summarize(results, config.method.repeats, config.method.success_ndtw);
+  Summary summary = summarize(results, config.method.repeats, config.method.success_ndtw);
+  summary.observations_missing = observations_missing;
   nlohmann::json extra{{"mode", args.mode}, {"split", config.split}, {"map", config.map},
                        {"seed", config.method.seed}, {"top_k", config.method.top_k},
                        {"hypotheses", to_string(config.method.hypotheses)}, {"ranking", to_string(config.method.ranking)},

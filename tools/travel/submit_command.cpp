@@ -17,6 +17,7 @@
 #include "common/core/error.hpp"
 #include "common/core/progress.hpp"
 #include "common/env/data_root.hpp"
+#include "common/eval/observations_missing.hpp"
 #include "common/eval/summary.hpp"
 #include "common/eval/timing.hpp"
 #include "common/net/mdp.hpp"
@@ -365,6 +366,8 @@ std::string describe(const SubmitResult& result) {
                                summary.value("unscored", 0), o.value("sr", 0.0),
                                summary["overall_completed"].value("sr", 0.0)) +
                  "\n";
+    if (const auto missing = summary.value("observations_missing", ObservationsMissing{}); !missing.empty())
+      failures += "observations missing: " + observations_missing_line(missing) + "\n";
   } catch (const std::exception&) {
     metrics = " (no summary)";
   }

@@ -1,0 +1,34 @@
+#include "common/eval/observations_missing.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include "common/env/observation_coverage.hpp"
+
+namespace travel {
+
+ObservationsMissing find_observations_missing(const World& world, const std::set<std::string>& scans) {
+  ObservationsMissing missing;
+  for (const auto& scan : scans) {
+    std::shared_ptr<const Scene> scene;
+    try {
+      scene = world.scene(scan);
+    } catch (const std::exception&) {
+      continue;
+    }
+    std::vector<std::string> gaps;
+    try {
+      gaps = observation_coverage(world.data_root(), scene->full_graph()).gaps();
+    } catch (const std::exception& e) {
+      gaps = {std::string("readable observations (") + e.what() + ")"};
+    }
+    if (gaps.empty()) continue;
+    std::string what;
+    for (const auto& gap : gaps) what += (what.empty() ? "" : " and ") + gap;
+    spdlog::warn("scan {} lacks {} (under {}): its episodes are grounded on what there is", scan, what,
+                 (world.data_root().root() / "observations").string());
+    missing[scan] = std::move(gaps);
+  }
+  return missing;
+}
+
+}  // namespace travel
