@@ -11,6 +11,7 @@ method:
   top_k: 3
   repeats: 3
   ranking: alignment
+  hypotheses: top_k       # the paper's one hypothesis per retrieved goal
 
 backends:
   landmarks:

@@ -16,6 +16,7 @@ method:
   seed: 0
   success_ndtw: 0.87
   ranking: alignment
+  hypotheses: top_k       # the paper's one hypothesis per retrieved goal
 
 backends:
   landmarks:

@@ -15,6 +15,7 @@ method:
   seed: 0
   success_ndtw: 0.87
   ranking: alignment       # Approach I; `rating` is Approach II (backends.rating)
+  hypotheses: top_k       # the paper's one hypothesis per retrieved goal
 
 backends:
   landmarks:

@@ -22,10 +22,10 @@ namespace travel {
 struct RankingWeights {
   double goal = 1.0;
   double alignment = 2.0;
-  double length_prior = 0.5;
+  double length_prior = 0.25;
   double direction = 0.3;
-  double floor = 1.0;
-  double penultimate = 0.0;
+  double floor = 0.5;
+  double penultimate = 0.25;
 };
 
 // Thresholds of the geometric cues.

@@ -33,14 +33,16 @@ enum class HypothesisMode { kTopK, kAllNodes };
 HypothesisMode parse_hypothesis_mode(const std::string& text);  // "top_k" | "all_nodes"
 std::string to_string(HypothesisMode mode);
 
+// The defaults are those of configs/local.yaml (which documents them); configs/paper.yaml states
+// what the paper does differently.
 struct MethodOptions {
   int top_k = 3;        // goals retrieved for the last landmark
   int repeats = 3;      // tie-break repeats (the paper: 3)
   uint64_t seed = 0;    // seeds every tie break
   double success_ndtw = 0.87;  // the paper's "accuracy" threshold on nDTW
-  Ranking ranking = Ranking::kAlignment;
-  HypothesisMode hypotheses = HypothesisMode::kTopK;
-  int max_hops = 9;          // all_nodes: goals at most this many steps away
+  Ranking ranking = Ranking::kCombined;
+  HypothesisMode hypotheses = HypothesisMode::kAllNodes;
+  int max_hops = 7;          // all_nodes: goals at most this many steps away
   int keep_hypotheses = 3;   // all_nodes: hypotheses kept in the result (the best ones)
   RankingWeights weights;    // combined ranking
   // combined ranking: P(hops | words) from the training split (load_length_prior).
@@ -48,7 +50,7 @@ struct MethodOptions {
   // Ground lazily (common/pipeline/grounding_schedule.hpp): stop grounding hypotheses that can
   // no longer matter. The choice, its tie breaks and the kept hypotheses stay the same.
   bool lazy_grounding = true;
-  int lazy_round_nodes = 1;  // a lazy round grounds hypotheses best-first until this many nodes
+  int lazy_round_nodes = 8;  // a lazy round grounds hypotheses best-first until this many nodes
 };
 
 // Fits the length prior on `split` of the data root when the ranking needs one; throws

@@ -54,6 +54,11 @@ class Coordinator::Impl {
     net::secure_server_socket(frontend_, options_.security, options_.bind, "coordinator");
     if (options_.security.enabled()) zap_.emplace(context, options_.security.allow_list, "coordinator");
     frontend_.bind(options_.bind);
+    for (const char* stage : {kLandmarksService, kRetrievalService, kPathsService, kGroundingService, kAlignmentService,
+                              kRatingService}) {
+      const OptionEntries entries = stage_options(options_.run_options, stage);
+      stage_options_[stage] = {options_digest(entries), {entries.begin(), entries.end()}};
+    }
   }
 
   std::string endpoint() const { return frontend_.get(zmq::sockopt::last_endpoint); }
@@ -245,12 +250,14 @@ class Coordinator::Impl {
     }
     for (const auto& f : run.journal->finished()) mark_done(run, f.sequence, f.error);
     run.resumed = run.finished;
+    // What the evaluator writes into summary.json: this coordinator's options are the run's.
+    run.options.mutable_method_options()->insert(options_.run_options.begin(), options_.run_options.end());
     if (run.journal->resumed())
       spdlog::info("run {} resumed from {}: {} episodes finished ({} in error)", id, run.journal->file().string(),
                    run.finished, run.errors);
-    runs_[id] = std::move(run);
     v1::EvaluatorMessage open;
-    *open.mutable_open_run() = options;
+    *open.mutable_open_run() = run.options;
+    runs_[id] = std::move(run);
     send(Stage::kOpenRun, 0, kEvaluatorService, open.SerializeAsString(), id);
     spdlog::info("run {} opened by client {}", id, hex(client));
   }
@@ -361,6 +368,10 @@ class Coordinator::Impl {
     header->set_request_id(std::to_string(flight) + "/" + what + "/" + std::to_string(next_request_++));
     header->set_episode_id(flights_.at(flight).result.episode.id);
     if (options_.retry.deadline.count() > 0) header->set_deadline_unix_ms(unix_ms_now() + options_.retry.deadline.count());
+    if (const auto stage = stage_options_.find(what); stage != stage_options_.end()) {
+      header->set_options_digest(stage->second.digest);
+      *header->mutable_options() = stage->second.entries;
+    }
   }
 
   void send(Stage stage, uint64_t flight, const std::string& service, std::string body, std::string run_id = {},
@@ -819,6 +830,12 @@ class Coordinator::Impl {
   }
 
   CoordinatorOptions options_;
+  // Per stage service: the run's options it reads, as every request of it carries them.
+  struct StageOptions {
+    std::string digest;
+    google::protobuf::Map<std::string, std::string> entries;
+  };
+  std::map<std::string, StageOptions> stage_options_;
   std::optional<net::ZapAuthenticator> zap_;  // declared first: it outlives the socket it authenticates
   zmq::socket_t frontend_;
   net::Client client_;

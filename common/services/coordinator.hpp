@@ -26,6 +26,7 @@
 #include <zmq.hpp>
 
 #include "common/net/client.hpp"
+#include "common/config/run_options.hpp"
 #include "common/pipeline/stages.hpp"
 
 namespace travel::services {
@@ -41,6 +42,9 @@ struct CoordinatorOptions {
   std::chrono::milliseconds status_interval{5000};  // a "load:" log line this often while busy
   net::RetryPolicy retry;
   MethodOptions method;
+  // The run's method and backend options (run_options(config)): every stage request carries
+  // its stage's, and the evaluator records them.
+  OptionEntries run_options;
   // One key pair for both sides: CURVE server to the clients (allow_list) and CURVE client of
   // the broker (server_public_key); plain (loopback only) when not enabled.
   net::CurveSecurity security;

@@ -8,6 +8,7 @@
 
 #include "common/core/error.hpp"
 #include "common/eval/observations_missing.hpp"
+#include "common/services/options_check.hpp"
 #include "common/eval/predictions.hpp"
 #include "common/eval/report_writer.hpp"
 #include "common/eval/result_json.hpp"
@@ -138,6 +139,15 @@ std::string Evaluator::handle_locked(std::string_view body, std::string* unsynce
       Run run;
       run.out_dir = options.out_dir();
       run.split = options.split();
+      run.options = OptionEntries(options.method_options().begin(), options.method_options().end());
+      if (!own_options_.empty() && !run.options.empty()) {
+        try {
+          const OptionEntries wanted = stage_options(run.options, "evaluator");
+          require_same_options(options_digest(wanted), wanted, stage_options(own_options_, "evaluator"), who_);
+        } catch (const net::ServiceError& e) {
+          return error_reply(e.code(), e.what()).SerializeAsString();
+        }
+      }
       try {
         run.results = std::make_unique<ResultSpool>(run.out_dir, options.run_id());
       } catch (const std::exception& e) {
@@ -264,6 +274,7 @@ Summary Evaluator::write_run_report(const std::string& run_id, const Run& run) c
   for (const auto& result : summarized) scans.insert(result.episode.scan);
   summary.observations_missing = find_observations_missing(world_, scans);
   nlohmann::json fields = report_fields_;
+  if (!run.options.empty()) fields.update(options_summary_fields(run.options));
   if (!run.split.empty()) fields["split"] = run.split;
   fields["mode"] = "services";
   fields["run_id"] = run_id;

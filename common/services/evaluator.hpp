@@ -22,6 +22,7 @@
 #include "common/env/world.hpp"
 #include "common/eval/summary.hpp"
 #include "common/pipeline/episode_result.hpp"
+#include "common/config/run_options.hpp"
 #include "common/pipeline/stages.hpp"
 #include "common/services/result_spool.hpp"
 
@@ -38,6 +39,13 @@ class Evaluator {
 
   // The fields above for a service config.
   static nlohmann::json report_fields(const Config& config);
+  // A run whose options (RunOptions.method_options) disagree with these on what the evaluator
+  // reads (stage_options(.., "evaluator")) is refused with FAILED_PRECONDITION; `who` names
+  // this evaluator in the refusal. Unset: not checked.
+  void check_options(OptionEntries own, std::string who) {
+    own_options_ = std::move(own);
+    who_ = std::move(who);
+  }
 
   // One travel.v1.EvaluatorMessage in, one travel.v1.EvaluatorReply out.
   std::string handle(std::string_view body);
@@ -54,6 +62,7 @@ class Evaluator {
   struct Run {
     std::string out_dir;
     std::string split;
+    OptionEntries options;  // the run's, as the coordinator sent them
     std::unique_ptr<ResultSpool> results;
     // Every result's, by sequence, while `keeping`; cleared for good once over the budget.
     std::map<uint64_t, KeptResult> kept;
@@ -76,6 +85,8 @@ class Evaluator {
   MethodOptions method_;
   nlohmann::json report_fields_;
   size_t kept_budget_;
+  OptionEntries own_options_;
+  std::string who_;
   std::mutex mutex_;
   std::map<std::string, Run> runs_;
   void forget_closed(const std::string& run_id);

@@ -2,6 +2,7 @@
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
 #include <atomic>
@@ -12,6 +13,7 @@
 #include "common/model/server_options.hpp"
 #include "common/net/termination_signal.hpp"
 #include "common/core/option_text.hpp"
+#include "common/services/options_check.hpp"
 #include "common/services/security_flags.hpp"
 
 namespace travel::services {
@@ -98,9 +100,17 @@ int stage_worker_main(int argc, char** argv, const std::string& service, StageSe
       options.progress = [] { return model::model_activity(); };
     }
 
+    StageHandler handler = make_handler(context);
+    if (auto* each = std::get_if<net::RequestHandler>(&handler)) {
+      char host[256] = "?";
+      gethostname(host, sizeof host - 1);
+      const std::string who = "travel-" + service + " on " + host + " (pid " + std::to_string(getpid()) + ", config " +
+                              context.config.source.string() + ")";
+      *each = checking_options(std::move(*each), stage_options(run_options(context.config), service), who);
+    }
     zmq::context_t zmq_context;
     net::Worker worker = std::visit(
-        [&](auto handler) { return net::Worker(zmq_context, options, std::move(handler)); }, make_handler(context));
+        [&](auto handler) { return net::Worker(zmq_context, options, std::move(handler)); }, std::move(handler));
     serving = &worker;
     if (stop_requested) worker.stop();
     spdlog::info("serving {} through {}", service, options.broker_endpoint);

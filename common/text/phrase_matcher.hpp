@@ -29,12 +29,12 @@ struct EmbeddedTextOptions {
   double threshold = 0.6;
   // Grounding: graded cells max(0, (similarity - graded_floor) / (1 - graded_floor)) instead of
   // the binary similarity >= threshold.
-  bool graded = false;
-  double graded_floor = 0.5;
+  bool graded = true;
+  double graded_floor = 0.6;
   // Retrieval: score = similarity + support_weight * (share of the viewpoint's sources whose
   // similarity reaches `threshold`), so a landmark seen in many captions ranks above a stray
   // mention.
-  double support_weight = 0.5;
+  double support_weight = 1.0;
   // Which observations count.
   bool use_captions = true;
   bool use_objects = true;

@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
     options.retry.max_attempts = config.services.request_retries;
     options.retry.deadline = std::chrono::milliseconds(config.services.request_deadline_ms);
     options.method = config.method;
+    options.run_options = travel::run_options(config);
     // Lazy grounding bounds the combined score, which needs the length prior.
     if (options.method.lazy_grounding) travel::prepare_method(options.method, travel::DataRoot(data.value_or(config.data_root.string())));
     options.security = travel::services::resolve_security(config.services.security, security, role);

@@ -11,6 +11,8 @@ int main(int argc, char** argv) {
   return stage_worker_main(argc, argv, kEvaluatorService, {.landmarks = false, .retrieval = false, .grounding = false},
                            [&evaluator](const StageContext& c) -> travel::net::BatchHandler {
                              evaluator = std::make_shared<Evaluator>(*c.world, c.config.method, Evaluator::report_fields(c.config));
+                             evaluator->check_options(travel::run_options(c.config),
+                                                      "travel-evaluator (config " + c.config.source.string() + ")");
                              return [evaluator](const std::vector<std::string_view>& bodies) {
                                return evaluator->handle_batch(bodies);
                              };

@@ -58,7 +58,7 @@ std::filesystem::path write_config(const TempDir& dir, const std::filesystem::pa
   const std::string yaml =
       "data_root: " + data_root.string() +
       "\nsplit: val_seen\nmap: connectivity\n"
-      "method: {top_k: 3, repeats: 3, seed: 0, success_ndtw: 0.87, ranking: " + ranking + "}\n"
+      "method: {hypotheses: top_k, top_k: 3, repeats: 3, seed: 0, success_ndtw: 0.87, ranking: " + ranking + "}\n"
       "backends:\n"
       "  landmarks: {kind: llm, " + server + "}\n"
       "  retrieval: {kind: embedded}\n"

@@ -246,7 +246,8 @@ TEST(ServicesRobustness, LauncherRefusesBadArgumentsAndReportsProcessesThatCanno
 
   // A worker that fails at start-up (here: a grounding backend no factory knows) is reported,
   // not restarted forever, and the launcher stops the others and exits non-zero.
-  const auto broken = write_services_config(dir, {.data_root = dir.path(), .grounding_backend = "{kind: nonsense}"});
+  // (On a real data root: the coordinator reads its train split for the default ranking.)
+  const auto broken = write_services_config(dir, {.data_root = make_demo_world(dir), .grounding_backend = "{kind: nonsense}"});
   auto failing = ChildProcess::spawn(bin_path("travel-launch"),
                                      {"--config", broken.string(), "--log-dir", dir.file("logs"), "--bin-dir", TRAVEL_BIN_DIR},
                                      {dir.file("failing.log")});

@@ -53,10 +53,10 @@ TEST(Config, WrongTypeAndBadValuesAreNamed) {
 
 TEST(Config, LazyGroundingIsOnByDefaultAndItsRoundSizeIsChecked) {
   EXPECT_TRUE(parse_config("", "").method.lazy_grounding);
-  EXPECT_EQ(parse_config("", "").method.lazy_round_nodes, 1);
-  const Config c = parse_config("method: {lazy_grounding: false, lazy_round_nodes: 8}", "c.yaml");
+  EXPECT_EQ(parse_config("", "").method.lazy_round_nodes, 8);
+  const Config c = parse_config("method: {lazy_grounding: false, lazy_round_nodes: 2}", "c.yaml");
   EXPECT_FALSE(c.method.lazy_grounding);
-  EXPECT_EQ(c.method.lazy_round_nodes, 8);
+  EXPECT_EQ(c.method.lazy_round_nodes, 2);
   try {
     parse_config("method: {lazy_round_nodes: 0}", "c.yaml");
     FAIL();

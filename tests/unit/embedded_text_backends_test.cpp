@@ -25,6 +25,8 @@ class EmbeddedTextBackends : public ::testing::Test {
     scene_ = testing::tiny_text_scene();
     EmbeddedTextOptions options;
     options.word_vectors = vectors_path_;
+    options.support_weight = 0.5;  // the scores below: similarity + half the support
+    options.graded = false;        // binary cells, the paper's grounding
     matcher_ = std::make_shared<const PhraseMatcher>(options);
   }
 

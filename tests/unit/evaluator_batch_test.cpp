@@ -6,7 +6,9 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
+#include "common/config/run_options.hpp"
 #include "common/services/evaluator.hpp"
 #include "tests/support/temp_dir.hpp"
 #include "travel/v1/run.pb.h"
@@ -83,6 +85,44 @@ TEST(EvaluatorBatch, EachMessageGetsItsOwnAnswerAndTheResultsAreJournaledBeforeT
   ASSERT_EQ(reply.status().code(), v1::STATUS_CODE_OK) << reply.status().message();
   EXPECT_EQ(lines_of(out.path() / "episodes.jsonl"), 5u);
   EXPECT_EQ(reply.errors(), 5u);
+}
+
+// The run's options come with its opening: the evaluator refuses a run whose map, repeats or
+// success threshold it does not share, and writes the run's options into summary.json.
+TEST(EvaluatorBatch, ARunWhoseEvaluatorOptionsDifferIsRefusedAndTheRunsOptionsAreWritten) {
+  const fs::path demo = fs::path(TRAVEL_SOURCE_DIR) / "data" / "demo";
+  if (!fs::exists(demo)) GTEST_SKIP() << "no demo world at " << demo << " (python3 tools/demo_world/make_demo_world.py data/demo)";
+  const World world(DataRoot(demo), MapKind::kConnectivity);
+  services::Evaluator evaluator(world, MethodOptions{});
+  evaluator.check_options(run_options(parse_config("", "")), "travel-evaluator (test)");
+  testing::TempDir out;
+  const auto open_with = [&](const std::string& run_id, const std::string& yaml) {
+    v1::EvaluatorMessage m;
+    m.mutable_open_run()->set_run_id(run_id);
+    m.mutable_open_run()->set_out_dir((out.path() / run_id).string());
+    for (const auto& [key, value] : run_options(parse_config(yaml, "run.yaml")))
+      (*m.mutable_open_run()->mutable_method_options())[key] = value;
+    v1::EvaluatorReply reply;
+    EXPECT_TRUE(reply.ParseFromString(evaluator.handle(m.SerializeAsString())));
+    return reply.status();
+  };
+  const auto refused = open_with("other", "method: {success_ndtw: 0.9}");
+  EXPECT_EQ(refused.code(), v1::STATUS_CODE_FAILED_PRECONDITION);
+  EXPECT_NE(refused.message().find("travel-evaluator (test) was started with other options than the run: "
+                                   "method.success_ndtw is 0.87 here, 0.9 in the run"),
+            std::string::npos)
+      << refused.message();
+  // A grounding threshold is no business of the evaluator's.
+  ASSERT_EQ(open_with("same", "backends: {grounding: {threshold: 0.5}}").code(), v1::STATUS_CODE_OK);
+  v1::EvaluatorMessage close;
+  close.mutable_close_run()->set_run_id("same");
+  v1::EvaluatorReply closed;
+  ASSERT_TRUE(closed.ParseFromString(evaluator.handle(close.SerializeAsString())));
+  ASSERT_EQ(closed.status().code(), v1::STATUS_CODE_OK) << closed.status().message();
+  std::ifstream in(out.path() / "same" / "summary.json");
+  const auto summary = nlohmann::json::parse(in);
+  EXPECT_EQ(summary["options"]["backends.grounding.threshold"], "0.5");
+  EXPECT_EQ(summary["options_digest"], options_digest(run_options(parse_config("backends: {grounding: {threshold: 0.5}}", ""))));
 }
 
 }  // namespace

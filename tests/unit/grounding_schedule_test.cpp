@@ -10,6 +10,7 @@
 #include <random>
 #include <set>
 
+#include "tests/support/paper_method.hpp"
 #include "common/config/config.hpp"
 #include "common/core/cache_file.hpp"
 #include "common/core/error.hpp"
@@ -133,7 +134,7 @@ void expect_same_outcome(const MethodOptions& options, const char* instruction, 
 }
 
 TEST(GroundingSchedule, PanoToLandChoosesAsFullGroundingDoesOnRandomTrees) {
-  MethodOptions options;
+  MethodOptions options = testing::paper_method();
   size_t lazy = 0, full = 0;
   expect_same_outcome(options, "", 7, false, lazy, full);
   expect_same_outcome(options, "", 8, true, lazy, full);
@@ -141,7 +142,7 @@ TEST(GroundingSchedule, PanoToLandChoosesAsFullGroundingDoesOnRandomTrees) {
 }
 
 TEST(GroundingSchedule, CombinedRankingChoosesAndKeepsAsFullGroundingDoes) {
-  MethodOptions options;
+  MethodOptions options = testing::paper_method();
   options.ranking = Ranking::kCombined;
   options.hypotheses = HypothesisMode::kAllNodes;
   options.keep_hypotheses = 3;
@@ -169,7 +170,7 @@ TEST(GroundingSchedule, RoundsAnsweredInPartsEndAsFullGroundingDoes) {
   std::mt19937_64 rng(11);
   for (int trial = 0; trial < 300; ++trial) {
     const RandomEpisode e = random_episode(rng, trial % 2 == 1);
-    MethodOptions options;
+    MethodOptions options = testing::paper_method();
     options.lazy_round_nodes = 1 + trial % 5;
     GroundingSchedule schedule(e.hypotheses, e.landmarks, "", options);
     for (auto round = schedule.next_round(); !round.empty(); round = schedule.next_round()) {
@@ -192,7 +193,7 @@ TEST(GroundingSchedule, RoundsAnsweredInPartsEndAsFullGroundingDoes) {
 TEST(GroundingSchedule, AHypothesisThatCouldTieIsGroundedOneThatCannotIsNot) {
   const std::vector<Hypothesis> hypotheses{{"a", 0.9, {"s", "a"}}, {"b", 0.8, {"s", "b"}}, {"c", 0.7, {"s", "b", "c"}}};
   const Answers answers{{"s", {1, 0}}, {"a", {0, 1}}, {"b", {0, 0}}, {"c", {1, 1}}};
-  MethodOptions options;
+  MethodOptions options = testing::paper_method();
   GroundingSchedule schedule(hypotheses, 2, "", options);
   EXPECT_TRUE(schedule.lazy());
   EXPECT_EQ(schedule.next_round(), (std::vector<ViewpointId>{"s", "a"}));  // all bounds 1: the first
@@ -230,21 +231,21 @@ TEST(GroundingSchedule, FromATableGroundsThePathNodesOnly) {
   const std::vector<Hypothesis> hypotheses{{"a", 0.9, {"s", "a"}}, {"x", 0.8, {"s", "b"}}};
   HypothesisTable table = HypothesisTable::of(hypotheses);
   ASSERT_EQ(table.nodes, (std::vector<ViewpointId>{"s", "a", "b", "x"}));
-  MethodOptions everything;
+  MethodOptions everything = testing::paper_method();
   everything.lazy_grounding = false;
   GroundingSchedule full(table, 1, "", everything);
   EXPECT_EQ(full.next_round(), (std::vector<ViewpointId>{"s", "a", "b"}));
   full.record({"s", "a", "b"}, {{1, 1, 0}});
   EXPECT_TRUE(full.next_round().empty());
   EXPECT_EQ(full.hypotheses().size(), 2u);
-  GroundingSchedule lazy(std::move(table), 1, "", MethodOptions{});
+  GroundingSchedule lazy(std::move(table), 1, "", testing::paper_method());
   const Answers answers{{"s", {1}}, {"a", {1}}, {"b", {0}}};
   ground_all_rounds(lazy, answers, 1);
   for (const auto& node : lazy.grounded()) EXPECT_NE(node, "x");
 }
 
 TEST(GroundingSchedule, ANegativeAlignmentWeightGroundsEverything) {
-  MethodOptions options;
+  MethodOptions options = testing::paper_method();
   options.ranking = Ranking::kCombined;
   options.weights.alignment = -1.0;
   GroundingSchedule schedule({{"a", 0.9, {"s", "a"}}}, 1, "", options);

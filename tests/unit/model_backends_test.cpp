@@ -110,7 +110,7 @@ class ModelBackends : public ::testing::Test {
                                "backoff_initial_ms: 1, backoff_max_ms: 2, cache: " + (dir_.path() / "cache.sqlite").string();
     const std::string images = "image_root: " + (dir_.path() / "images").string() + ", image_max_side: 100";
     return "data_root: " + (dir_.path() / "data").string() + "\n" +
-           "method: {top_k: " + std::to_string(top_k) + ", ranking: " + ranking + "}\n"
+           "method: {hypotheses: top_k, top_k: " + std::to_string(top_k) + ", ranking: " + ranking + "}\n"
            "backends:\n"
            "  landmarks: {kind: llm, " + server + "}\n"
            "  retrieval: {kind: embedding, node_embeddings: " + (dir_.path() / "embeddings").string() +

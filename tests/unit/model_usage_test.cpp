@@ -6,6 +6,7 @@
 
 #include <thread>
 
+#include "tests/support/paper_method.hpp"
 #include "common/core/error.hpp"
 #include "common/eval/result_json.hpp"
 #include "common/eval/summary.hpp"
@@ -126,7 +127,7 @@ class GroundingCounts : public ::testing::Test {
 
   std::vector<EpisodeResult> run(const Grounder& grounder, int episode_count, int top_k = 3) const {
     World world(DataRoot(dir_.path() / "data"), MapKind::kConnectivity);
-    MethodOptions options;
+    MethodOptions options = testing::paper_method();
     options.top_k = top_k;
     options.lazy_grounding = false;  // every distinct node (grounding_schedule_test covers lazy rounds)
     const InProcessPipeline pipeline(world, {&landmarks_, &goals_, &grounder, nullptr}, options);

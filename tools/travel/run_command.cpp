@@ -9,6 +9,7 @@
 #include <set>
 
 #include "common/config/config.hpp"
+#include "common/config/run_options.hpp"
 #include "common/core/error.hpp"
 #include "common/core/progress.hpp"
 #include "common/data/episode.hpp"
@@ -235,11 +236,9 @@ int run_command(const RunArguments& args) {
 
   Summary summary = summarize(results, config.method.repeats, config.method.success_ndtw);
   summary.observations_missing = observations_missing;
-  nlohmann::json extra{{"mode", args.mode}, {"split", config.split}, {"map", config.map},
-                       {"seed", config.method.seed}, {"top_k", config.method.top_k},
-                       {"hypotheses", to_string(config.method.hypotheses)}, {"ranking", to_string(config.method.ranking)},
-                       {"wall_seconds", seconds},
-                       {"data_root", std::filesystem::absolute(config.data_root).string()}};
+  nlohmann::json extra = options_summary_fields(run_options(config));
+  extra.update(nlohmann::json{{"mode", args.mode}, {"split", config.split}, {"wall_seconds", seconds},
+                              {"data_root", std::filesystem::absolute(config.data_root).string()}});
   extra["model_calls"] = backends.model_calls_json();  // run-wide, by stage; {} with embedded backends only
   extra["timing"] = timing_json(seconds, results.size(), latency_seconds);
   extra["timing"]["startup_seconds"] = seconds - processing_seconds;  // world, backends
