@@ -1,7 +1,11 @@
 #!/usr/bin/env python3
-"""Recomputes every episode's metrics from `chosen` and `reference` in episodes.jsonl, with an
-implementation of its own (Dijkstra over the connectivity JSON, the R2R / r4r definitions),
-and the overall means of summary.json; exits 1 on any disagreement.
+"""Recomputes everything a run reports, with an implementation of its own (Dijkstra over the
+connectivity JSON, the R2R / r4r definitions), sharing no code with the binary: every repeat's
+metrics of every episode from its hypotheses and `chosen_per_repeat`, `hypothesis_close`,
+whether the reference is on the planning map, and summary.json's `overall`,
+`overall_completed` and every `per_scan` entry (nDTW and accuracy as the mean and population
+std over repeats, hypothesis accuracy, SR, SPL, NE, OSR, SDTW, CLS, TL, unreachable on map);
+exits 1 on any disagreement.
 
     python3 tools/verify_metrics/verify_metrics.py OUT_DIR DATA_ROOT
 """
@@ -71,8 +75,62 @@ def metrics(d, pred, ref):
     return {"ndtw": ndtw, "sdtw": ndtw if sr else 0.0, "ne": ne, "sr": sr, "spl": spl, "tl": tl, "cls": cls, "osr": osr}
 
 
+def train_map(data_root):
+    """The paper's map: per scan, the viewpoints of its R2R train paths."""
+    with open(os.path.join(data_root, "r2r", "R2R_train.json")) as f:
+        paths = json.load(f)
+    viewpoints = {}
+    for p in paths:
+        viewpoints.setdefault(p["scan"], set()).update(p["path"])
+    return viewpoints
+
+
+def mean(values):
+    return sum(values) / len(values) if values else 0.0
+
+
+def population_std(values):
+    if len(values) < 2:
+        return 0.0
+    m = mean(values)
+    return math.sqrt(sum((v - m) ** 2 for v in values) / len(values))
+
+
+def group_summary(group, repeats, success_ndtw):
+    """What summary.json says of a group of scored episodes, from the recomputed metrics."""
+    if not group:
+        return {"episodes": 0}
+    n = len(group)
+    ndtw_k = [mean([e["mine"][k]["ndtw"] for e in group]) for k in range(repeats)]
+    accuracy_k = [mean([float(e["mine"][k]["ndtw"] > success_ndtw) for e in group]) for k in range(repeats)]
+    out = {
+        "episodes": n,
+        "unreachable_on_map": sum(not e["on_map"] for e in group),
+        "hypothesis_accuracy": mean([float(e["close"]) for e in group]),
+        "ndtw": mean(ndtw_k), "ndtw_std": population_std(ndtw_k),
+        "accuracy": mean(accuracy_k), "accuracy_std": population_std(accuracy_k),
+    }
+    for key in ("sr", "spl", "ne", "osr", "sdtw", "cls", "tl"):
+        out[key] = mean([float(e["mine"][k][key]) for e in group for k in range(repeats)])
+    return out
+
+
+def compare_group(name, theirs, mine, problems):
+    for key, value in mine.items():
+        if key not in theirs:
+            problems.append(f"summary.json {name} has no {key}")
+        elif abs(float(theirs[key]) - float(value)) > 1e-9:
+            problems.append(f"summary.json {name}.{key} is {theirs[key]}, recomputed {value}")
+
+
 def main(out_dir, data_root):
-    graphs, problems, sums, count = {}, [], {}, 0
+    with open(os.path.join(out_dir, "summary.json")) as f:
+        summary = json.load(f)
+    options = summary.get("options", {})
+    repeats = int(summary.get("repeats", 1))
+    success_ndtw = float(options.get("method.success_ndtw", 0.87))
+    on_map = train_map(data_root) if summary.get("map") == "train_trajectories" else None
+    graphs, problems, scored = {}, [], []
     with open(os.path.join(out_dir, "episodes.jsonl")) as f:
         episodes = [json.loads(line) for line in f]
     for e in episodes:
@@ -82,25 +140,52 @@ def main(out_dir, data_root):
             continue
         if e["scan"] not in graphs:
             graphs[e["scan"]] = Distances(*load_graph(data_root, e["scan"]))
-        path = e["chosen"] if e["error"] is None else e["reference"][:1]
-        mine = metrics(graphs[e["scan"]], path, e["reference"])
-        for key, value in mine.items():
-            theirs = e["metrics"][key]
-            if abs(float(theirs) - float(value)) > 1e-9:
-                problems.append(f"{e['id']}: {key} is {theirs} in episodes.jsonl, recomputed {value}")
-        for k, per_repeat in enumerate(e["metrics_per_repeat"]):
-            for key in ("ndtw", "sr", "spl", "ne"):
-                sums.setdefault(key, 0.0)
-                sums[key] += float(per_repeat[key])
-        count += len(e["metrics_per_repeat"])
-    with open(os.path.join(out_dir, "summary.json")) as f:
-        overall = json.load(f)["overall"]
-    for key, total in sums.items():
-        if count and abs(total / count - overall[key]) > 1e-9:
-            problems.append(f"summary.json overall.{key} is {overall[key]}, recomputed {total / count}")
+        d, ref = graphs[e["scan"]], e["reference"]
+        hypotheses = e.get("hypotheses") or []
+        chosen = e.get("chosen_per_repeat") or []
+        if len(e["metrics_per_repeat"]) != repeats:
+            problems.append(f"{e['id']}: {len(e['metrics_per_repeat'])} repeats' metrics, the run has {repeats}")
+            continue
+        mine = []
+        for k in range(repeats):
+            if e["error"] is None and k < len(chosen) and chosen[k] >= 0:
+                path = hypotheses[chosen[k]]
+            else:
+                path = ref[:1]
+            mine.append(metrics(d, path, ref))
+            for key, value in mine[k].items():
+                theirs = e["metrics_per_repeat"][k][key]
+                if abs(float(theirs) - float(value)) > 1e-9:
+                    problems.append(f"{e['id']}: repeat {k} {key} is {theirs} in episodes.jsonl, recomputed {value}")
+        for key, value in mine[0].items():
+            if abs(float(e["metrics"][key]) - float(value)) > 1e-9:
+                problems.append(f"{e['id']}: {key} is {e['metrics'][key]} in episodes.jsonl, recomputed {value}")
+        if e["error"] is None and e["chosen"] != (hypotheses[chosen[0]] if chosen and chosen[0] >= 0 else ref[:1]):
+            problems.append(f"{e['id']}: chosen is not hypotheses[chosen_per_repeat[0]]")
+        close = e["error"] is None and any(metrics(d, h, ref)["ndtw"] > success_ndtw for h in hypotheses)
+        if bool(e.get("hypothesis_close")) != close:
+            problems.append(f"{e['id']}: hypothesis_close is {e.get('hypothesis_close')}, recomputed {close}")
+        reachable = all(v in on_map.get(e["scan"], set()) for v in ref) if on_map is not None else all(v in d.pos for v in ref)
+        scored.append({"scan": e["scan"], "ok": e["error"] is None, "mine": mine, "close": close, "on_map": reachable})
+
+    compare_group("overall", summary["overall"], group_summary(scored, repeats, success_ndtw), problems)
+    if "overall_completed" in summary:
+        completed = [e for e in scored if e["ok"]]
+        compare_group("overall_completed", summary["overall_completed"], group_summary(completed, repeats, success_ndtw),
+                      problems)
+    scans = sorted({e["scan"] for e in scored})
+    if sorted(summary.get("per_scan", {})) != scans:
+        problems.append(f"summary.json per_scan has scans {sorted(summary.get('per_scan', {}))}, the episodes {scans}")
+    for scan in scans:
+        if scan in summary.get("per_scan", {}):
+            compare_group(f"per_scan.{scan}", summary["per_scan"][scan],
+                          group_summary([e for e in scored if e["scan"] == scan], repeats, success_ndtw), problems)
+    if summary.get("episodes") != len(episodes) or summary.get("errors") != sum(e["error"] is not None for e in episodes):
+        problems.append(f"summary.json counts {summary.get('episodes')} episodes and {summary.get('errors')} errors, "
+                        f"episodes.jsonl {len(episodes)} and {sum(e['error'] is not None for e in episodes)}")
     for p in problems[:20]:
         print(p)
-    print(f"verified {len(episodes)} episodes: {len(problems)} disagreements")
+    print(f"verified {len(episodes)} episodes, {repeats} repeats each, {len(scans)} scans: {len(problems)} disagreements")
     return 1 if problems else 0
 
 

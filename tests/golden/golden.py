@@ -1,0 +1,195 @@
+#!/usr/bin/env python3
+"""Golden results: the numbers the README and BENCHMARKS.md quote, pinned.
+
+For each case (configs/paper.yaml and configs/local.yaml, on the paper's five scans and on all
+of val seen) this runs `travel run` (in-process; the five-scan cases through the services too),
+checks every reported number with tools/verify_metrics/verify_metrics.py (an implementation of
+its own), and compares the summary numbers and a hash of every episode's chosen paths with
+tests/golden/<case>.json. Any difference fails, printing the old and the new value.
+
+    python3 tests/golden/golden.py --travel build/bin/travel [--data ../shared/data] [--update]
+
+--update (after a deliberate change) rewrites the golden files, the README's results rows and
+BENCHMARKS.md's "Golden results" section, so that all three change in one commit. Exits 77
+(skipped) where the R2R data is absent.
+"""
+import argparse
+import datetime
+import hashlib
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+SOURCE = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+GOLDEN_DIR = os.path.join(SOURCE, "tests", "golden")
+FIVE = "8WUmhLawc2A,JeFG25nYj2p,mJXqzFtmKg4,r1Q1Z4BcV1o,sT4fr6TAbpF"
+CASES = [
+    # name, config, scans (None: all of val seen), modes, README label
+    ("paper-five", "configs/paper.yaml", FIVE, ["in-process", "services"], "`configs/paper.yaml`: the paper's procedure"),
+    ("paper-valseen", "configs/paper.yaml", None, ["in-process"], "`configs/paper.yaml`"),
+    ("local-five", "configs/local.yaml", FIVE, ["in-process", "services"],
+     "`configs/local.yaml` (default): all-node hypotheses, combined ranking"),
+    ("local-valseen", "configs/local.yaml", None, ["in-process"], "`configs/local.yaml` (default)"),
+]
+METRICS = ["hypothesis_accuracy", "ndtw", "ndtw_std", "accuracy", "accuracy_std", "sr", "spl", "ne", "osr", "sdtw",
+           "cls", "tl", "unreachable_on_map"]
+README_BEGIN, README_END = "<!-- golden results: begin -->", "<!-- golden results: end -->"
+BENCH_BEGIN, BENCH_END = "<!-- golden tables: begin -->", "<!-- golden tables: end -->"
+
+
+def run(travel, data, config, scans, mode, out):
+    command = [travel, "run", "--mode", mode, "--config", os.path.join(SOURCE, config), "--data", data,
+               "--split", "val_seen", "--out", out]
+    if scans:
+        command += ["--scans", scans]
+    done = subprocess.run(command, capture_output=True, text=True)
+    if done.returncode != 0:
+        raise SystemExit(f"{' '.join(command)} exited {done.returncode}:\n{done.stdout[-3000:]}{done.stderr[-3000:]}")
+
+
+def chosen_paths_hash(out):
+    """sha256 of every episode's chosen path per repeat, in id order."""
+    lines = []
+    with open(os.path.join(out, "episodes.jsonl")) as f:
+        for line in f:
+            e = json.loads(line)
+            hypotheses = e.get("hypotheses") or []
+            paths = [hypotheses[k] if k >= 0 else None for k in (e.get("chosen_per_repeat") or [])]
+            lines.append(e["id"] + "\t" + json.dumps(paths, separators=(",", ":")))
+    return hashlib.sha256("\n".join(sorted(lines)).encode()).hexdigest()
+
+
+def rounded(value):
+    return float(f"{value:.12g}") if isinstance(value, float) else value
+
+
+def record(out, config, scans):
+    with open(os.path.join(out, "summary.json")) as f:
+        s = json.load(f)
+    return {
+        "config": config, "split": "val_seen", "scans": scans.split(",") if scans else "all",
+        "episodes": s["episodes"], "errors": s["errors"], "options_digest": s["options_digest"],
+        "overall": {k: rounded(s["overall"][k]) for k in METRICS},
+        "per_scan": {scan: {k: rounded(m[k]) for k in ("episodes", "hypothesis_accuracy", "ndtw", "ndtw_std",
+                                                         "accuracy", "accuracy_std", "sr", "spl", "ne", "osr", "tl")}
+                     for scan, m in sorted(s["per_scan"].items())},
+        "chosen_paths_sha256": chosen_paths_hash(out),
+    }
+
+
+def differences(old, new, where=""):
+    if isinstance(old, dict) and isinstance(new, dict):
+        out = []
+        for key in sorted(set(old) | set(new)):
+            out += differences(old.get(key), new.get(key), f"{where}.{key}" if where else key)
+        return out
+    if isinstance(old, float) and isinstance(new, float) and abs(old - new) <= 1e-9 * max(1.0, abs(old)):
+        return []
+    return [] if old == new else [f"{where}: golden {old}, now {new}"]
+
+
+def pct(x):
+    return f"{100 * x:.1f}"
+
+
+def readme_rows(records):
+    rows = []
+    for name, _, scans, _, label in CASES:
+        r, o = records[name], records[name]["overall"]
+        slice_ = f"five scans ({r['episodes']})" if scans else f"all ({r['episodes']:,})"
+        rows.append(f"| {label} | {slice_} | {pct(o['hypothesis_accuracy'])} | {pct(o['ndtw'])} ± {pct(o['ndtw_std'])} | "
+                    f"{pct(o['accuracy'])} ± {pct(o['accuracy_std'])} | {pct(o['sr'])} | {pct(o['spl'])} |")
+    return "\n".join(rows)
+
+
+def bench_tables(records):
+    today = datetime.date.today().isoformat()
+    text = [f"Written by `python3 tests/golden/golden.py --travel build/bin/travel --update` on {today}; "
+            "`ctest` (cli.golden_results) fails on any difference. Percent, mean ± std over 3 repeats; NE, TL in metres.",
+            "", "| case | episodes | hypothesis accuracy | nDTW | accuracy | NE | SR | OSR | SPL | SDTW | CLS | TL |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for name, config, scans, modes, _ in CASES:
+        r, o = records[name], records[name]["overall"]
+        text.append(f"| {name} (`{config}`, {' and '.join(modes)}) | {r['episodes']} | {pct(o['hypothesis_accuracy'])} | "
+                    f"{pct(o['ndtw'])} ± {pct(o['ndtw_std'])} | {pct(o['accuracy'])} ± {pct(o['accuracy_std'])} | "
+                    f"{o['ne']:.2f} | {pct(o['sr'])} | {pct(o['osr'])} | {pct(o['spl'])} | {pct(o['sdtw'])} | "
+                    f"{pct(o['cls'])} | {o['tl']:.2f} |")
+    for name in ("paper-five", "local-five"):
+        text += ["", f"Per scan, {name}:", "", "| scan | hypothesis accuracy | nDTW | accuracy | SR | SPL |",
+                 "|---|---|---|---|---|---|"]
+        for scan, m in records[name]["per_scan"].items():
+            text.append(f"| {scan} | {pct(m['hypothesis_accuracy'])} | {pct(m['ndtw'])} ± {pct(m['ndtw_std'])} | "
+                        f"{pct(m['accuracy'])} ± {pct(m['accuracy_std'])} | {pct(m['sr'])} | {pct(m['spl'])} |")
+    return "\n".join(text)
+
+
+def replace_between(path, begin, end, body):
+    with open(path) as f:
+        text = f.read()
+    pattern = re.compile(re.escape(begin) + r"\n.*?" + re.escape(end), re.S)
+    if not pattern.search(text):
+        raise SystemExit(f"{path} has no {begin} ... {end} block")
+    with open(path, "w") as f:
+        f.write(pattern.sub(lambda _: begin + "\n" + body + "\n" + end, text))
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--travel", required=True)
+    parser.add_argument("--data", default=os.environ.get("TRAVEL_DATA_ROOT", os.path.join(SOURCE, "..", "shared", "data")))
+    parser.add_argument("--update", action="store_true")
+    parser.add_argument("--cases", default=",".join(c[0] for c in CASES), help="a subset, comma-separated")
+    args = parser.parse_args()
+    if not os.path.isfile(os.path.join(args.data, "r2r", "R2R_val_seen.json")):
+        print(f"skipped: no R2R data at {args.data}")
+        return 77
+    failures, records = [], {}
+    with tempfile.TemporaryDirectory() as tmp:
+        for name, config, scans, modes, _ in CASES:
+            if name not in args.cases.split(","):
+                continue
+            outputs = []
+            for mode in modes:
+                out = os.path.join(tmp, f"{name}-{mode}")
+                run(args.travel, args.data, config, scans, mode, out)
+                check = subprocess.run([sys.executable, os.path.join(SOURCE, "tools", "verify_metrics", "verify_metrics.py"),
+                                        out, args.data], capture_output=True, text=True)
+                if check.returncode != 0:
+                    failures.append(f"{name} ({mode}): the independent check disagrees:\n{check.stdout}")
+                outputs.append(record(out, config, scans))
+            for mode, other in zip(modes[1:], outputs[1:]):
+                failures += [f"{name}: {mode} differs from in-process: {d}" for d in differences(outputs[0], other)]
+            records[name] = outputs[0]
+            golden_file = os.path.join(GOLDEN_DIR, f"{name}.json")
+            if args.update:
+                with open(golden_file, "w") as f:
+                    json.dump(records[name], f, indent=1, sort_keys=True)
+                    f.write("\n")
+                continue
+            if not os.path.exists(golden_file):
+                failures.append(f"{name}: no {golden_file} (python3 tests/golden/golden.py --update writes it)")
+                continue
+            with open(golden_file) as f:
+                found = differences(json.load(f), records[name])
+            failures += [f"{name}: {d}" for d in found]
+            print(f"{name}: {'as golden' if not found else f'{len(found)} differences'} "
+                  f"(SR {pct(records[name]['overall']['sr'])}, nDTW {pct(records[name]['overall']['ndtw'])})")
+    if args.update:
+        if len(records) != len(CASES):
+            raise SystemExit("--update needs every case (no --cases)")
+        replace_between(os.path.join(SOURCE, "README.md"), README_BEGIN, README_END, readme_rows(records))
+        replace_between(os.path.join(SOURCE, "BENCHMARKS.md"), BENCH_BEGIN, BENCH_END, bench_tables(records))
+        print("updated tests/golden/*.json, README.md and BENCHMARKS.md")
+    for f in failures:
+        print(f)
+    if failures:
+        print("a deliberate change: python3 tests/golden/golden.py --travel build/bin/travel --update, "
+              "and commit the golden files, README.md and BENCHMARKS.md together")
+    return 1 if failures else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
