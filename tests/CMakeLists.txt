@@ -43,6 +43,10 @@ foreach(script demo_end_to_end paper_scans bad_input report_chromium)
   set_tests_properties(cli.${script} PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 300)
 endforeach()
 
+# The README's results, pinned (tests/golden): rerun, independently checked, compared.
+add_test(NAME cli.golden_results COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/golden/golden.py --travel $<TARGET_FILE:travel>)
+set_tests_properties(cli.golden_results PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 600)
+
 # Across hosts: network namespaces as hosts, CURVE over the veth addresses (root only; skips otherwise).
 add_test(NAME cli.multi_host COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/multi_host.sh $<TARGET_FILE:travel> ${CMAKE_SOURCE_DIR})
 set_tests_properties(cli.multi_host PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 300)

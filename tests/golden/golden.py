@@ -96,12 +96,14 @@ def pct(x):
 
 
 def readme_rows(records):
-    rows = []
+    rows = ["| configuration | episodes | hypothesis accuracy | nDTW | accuracy | SR | SPL |",
+            "|---|---|---|---|---|---|---|"]
     for name, _, scans, _, label in CASES:
         r, o = records[name], records[name]["overall"]
         slice_ = f"five scans ({r['episodes']})" if scans else f"all ({r['episodes']:,})"
         rows.append(f"| {label} | {slice_} | {pct(o['hypothesis_accuracy'])} | {pct(o['ndtw'])} ± {pct(o['ndtw_std'])} | "
                     f"{pct(o['accuracy'])} ± {pct(o['accuracy_std'])} | {pct(o['sr'])} | {pct(o['spl'])} |")
+    rows.append("| paper, SigLIP + GPT-4o (its Table 2) | five scans (105) | 65.7 | 88.9 | 57.5 | – | – |")
     return "\n".join(rows)
 
 
