@@ -34,7 +34,9 @@ assert len(re.findall(r'<tr data-id="[^"]*" data-scan="demo_house" data-outcome=
     "expected 15 episode rows"
 loaded = re.search(r'<span id="plots-loaded">(\d+)</span> of <span id="plots-total">(\d+)</span>', dom)
 assert loaded, "the page's script did not run (no plots-loaded count)"
-assert int(loaded.group(1)) >= 1, "no plot image loaded: %s of %s" % loaded.groups()
+# The window is tall enough for every lazily loaded plot: each of the 15 must load.
+assert int(loaded.group(2)) == 15, "expected 15 plot images in the page, found %s" % loaded.group(2)
+assert int(loaded.group(1)) == 15, "only %s of %s plot images loaded" % loaded.groups()
 png = open(sys.argv[2], "rb").read()
 assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 10000, "the screenshot is not a real PNG"
 print("rendered: %s of %s plots loaded, screenshot %d bytes" % (loaded.group(1), loaded.group(2), len(png)))

@@ -7,6 +7,8 @@
 // record at the evaluator; none of it stops a run.
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <fstream>
 #include <thread>
 #include <nlohmann/json.hpp>
@@ -112,14 +114,26 @@ TEST(ServicesRobustness, FramesOverTheLimitsCostTheSenderNotTheRun) {
   auto services = launch_services(dir, write_services_config(dir, {.data_root = world, .window = 2}));
   zmq::context_t context;
 
-  // A frame one byte over ZMQ_MAXMSGSIZE: ZeroMQ drops that sender's connection.
+  // A frame one byte over ZMQ_MAXMSGSIZE: the coordinator's ZeroMQ drops that sender's
+  // connection (seen from the sender: its socket monitor reports the disconnect) rather than
+  // reading the frame into memory.
   zmq::socket_t big(context, zmq::socket_type::dealer);
   big.set(zmq::sockopt::linger, 0);
+  ASSERT_EQ(zmq_socket_monitor(big.handle(), "inproc://oversized-sender", ZMQ_EVENT_DISCONNECTED), 0);
+  zmq::socket_t monitor(context, zmq::socket_type::pair);
+  monitor.connect("inproc://oversized-sender");
   big.connect(services.coordinator);
   std::string oversized(static_cast<size_t>(net::mdp::kDefaultMaxMessageSize) + 1, 'x');
   ASSERT_TRUE(big.send(zmq::buffer(oversized), zmq::send_flags::none));
   oversized.clear();
   oversized.shrink_to_fit();
+  zmq::pollitem_t disconnected{monitor.handle(), 0, ZMQ_POLLIN, 0};
+  ASSERT_EQ(zmq::poll(&disconnected, 1, 20s), 1) << "the coordinator kept the connection of an oversized frame's sender";
+  zmq::message_t event;
+  ASSERT_TRUE(monitor.recv(event));
+  uint16_t event_id = 0;
+  std::memcpy(&event_id, event.data(), sizeof event_id);
+  EXPECT_EQ(event_id, ZMQ_EVENT_DISCONNECTED);
 
   // A client that sends more than its window of unfinished episodes is told so, the rest dropped.
   zmq::socket_t greedy(context, zmq::socket_type::dealer);

@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 
 #include "common/data/episode.hpp"
+#include "common/eval/result_json.hpp"
+#include "common/eval/summary.hpp"
 #include "common/pipeline/in_process_pipeline.hpp"
 #include "common/services/codec.hpp"
 #include "common/services/evaluator.hpp"
@@ -75,6 +77,23 @@ TEST(EvaluatorReport, KeptLinesAndTheJournalWriteTheSameReport) {
   }
   ASSERT_FALSE(reports[0].first.empty());
   EXPECT_EQ(reports[0].first.find("a first attempt that failed"), std::string::npos);
+  // One line per episode, in submission order, each the in-process record of that episode;
+  // the summary is the in-process summary of them.
+  std::vector<EpisodeResult> in_process;
+  for (const auto& episode : episodes) in_process.push_back(pipeline.run(episode));
+  std::istringstream lines(reports[0].first);
+  size_t n = 0;
+  for (std::string line; std::getline(lines, line); ++n) {
+    ASSERT_LT(n, in_process.size());
+    EXPECT_EQ(nlohmann::json::parse(line), result_to_json(in_process[n])) << "line " << n + 1;
+  }
+  EXPECT_EQ(n, episodes.size());
+  const auto summary = nlohmann::json::parse(reports[0].second);
+  const auto expected = summary_to_json(summarize(in_process, method.repeats, method.success_ndtw));
+  EXPECT_EQ(summary["episodes"], episodes.size());
+  EXPECT_EQ(summary["errors"], 0);
+  EXPECT_EQ(summary["overall"], expected["overall"]);
+  EXPECT_EQ(summary["per_scan"], expected["per_scan"]);
   for (size_t r = 1; r < reports.size(); ++r) {
     EXPECT_EQ(reports[r].first, reports[0].first) << "budget case " << r;
     EXPECT_EQ(reports[r].second, reports[0].second) << "budget case " << r;

@@ -1,5 +1,7 @@
 #include "common/method/hypotheses.hpp"
 
+#include <cmath>
+#include <map>
 #include <gtest/gtest.h>
 
 #include "common/core/error.hpp"
@@ -113,20 +115,28 @@ TEST(AllNodeHypotheses, NodeScoresInMapOrder) {
   EXPECT_DOUBLE_EQ(scores[g.index_of("c")], 0.0);
 }
 
-// The table's geometry is each hypothesis's describe_geometry, to the bit.
+// The table's geometry, against values worked out by hand: the first step's bearing (0 towards
+// +y, clockwise) less the start heading, and the goal's height above the start; and each
+// hypothesis's own describe_geometry agrees with it to the bit.
 TEST(AllNodeHypotheses, TheTableHasEachHypothesisGeometry) {
   NavGraph g("s", {"a", "b", "c", "d"}, {{0, 0, 0}, {1, 0, 0}, {0, 1, 3}, {1, 2, -1}}, {{0, 1}, {0, 2}, {2, 3}});
   auto plan = plan_all_hypotheses(g, "a", std::vector<double>(4, 0.0), 3);
+  const double heading_deg = 0.3 * 180.0 / M_PI;  // 17.19 degrees clockwise of +y
   describe_geometry(g, 0.3, plan.table);
   std::vector<Hypothesis> hypotheses = plan.table.hypotheses();
   ASSERT_EQ(hypotheses.size(), 3u);
+  // a -> b is due +x (bearing 90); a -> c, and d by way of c, due +y (bearing 0).
+  const std::map<std::string, std::pair<double, double>> by_hand{
+      {"b", {90.0 - heading_deg, 0.0}}, {"c", {-heading_deg, 3.0}}, {"d", {-heading_deg, -1.0}}};
   for (size_t h = 0; h < hypotheses.size(); ++h) {
+    const auto& [turn, rise] = by_hand.at(hypotheses[h].goal);
+    EXPECT_NEAR(plan.table.first_turn_deg[h], turn, 1e-9) << hypotheses[h].goal;
+    EXPECT_NEAR(plan.table.rise[h], rise, 1e-12) << hypotheses[h].goal;
     Hypothesis one = hypotheses[h];
     describe_geometry(g, 0.3, one);
     EXPECT_EQ(plan.table.first_turn_deg[h], one.first_turn_deg) << one.goal;
     EXPECT_EQ(plan.table.rise[h], one.rise) << one.goal;
   }
-  EXPECT_EQ(plan.table.rise[2], -1.0);  // d, by way of c
 }
 
 TEST(Geometry, FirstTurnAndRise) {

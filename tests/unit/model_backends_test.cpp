@@ -336,6 +336,7 @@ TEST_F(ModelBackends, ABodyThatIsNotJsonCountsAsMalformedForLandmarks) {
   const Config config = parse_config(config_yaml(), "test.yaml");
   const BackendSet backends = make_backends(config, {.landmarks = true, .retrieval = false, .grounding = false});
   EXPECT_FALSE(backends.landmarks->extract("Walk into the kitchen.").empty());
+  EXPECT_EQ(backends.model_calls_json()["landmarks"]["malformed_replies"], 2);  // asked twice, garbled twice
   EXPECT_EQ(backends.model_calls_json()["landmarks"]["fallbacks"], 1);
 }
 
@@ -487,7 +488,16 @@ TEST(ModelConfigs, ShippedModelServerConfigsBuildTheirBackends) {
     EXPECT_NE(set.rater, nullptr) << name;
     if (c.retrieval.options["text_embeddings"]) {
       // Every option is known; only the (absent here) precomputed table stops it.
-      EXPECT_THROW(make_backends(c, {.landmarks = false, .retrieval = true, .grounding = false, .rating = false}), Error);
+      const std::string table = std::filesystem::path(c.retrieval.options["text_embeddings"].as<std::string>()).filename();
+      try {
+        make_backends(c, {.landmarks = false, .retrieval = true, .grounding = false, .rating = false});
+        ADD_FAILURE() << name << ": built without its embedding table";
+      } catch (const Error& e) {
+        const std::string why = e.what();
+        EXPECT_NE(why.find(table), std::string::npos) << name << ": " << why;
+        EXPECT_EQ(why.find("is not an option"), std::string::npos) << name << ": " << why;
+        EXPECT_EQ(why.find("wrong type"), std::string::npos) << name << ": " << why;
+      }
     } else {
       EXPECT_NO_THROW(make_backends(c, {.landmarks = false, .retrieval = true, .grounding = false, .rating = false})) << name;
     }

@@ -111,12 +111,18 @@ TEST(CurveKeys, BadKeyFilesAndAllowListLinesAreNamed) {
   }
   write_text(dir.path() / "allow", "# servers\n" + good + "  # broker\n\n");
   EXPECT_EQ(read_curve_allow_list(dir.path() / "allow"), std::set<std::string>{good});
-  // Z85 uses '#': a key that starts with or holds one is a key, not a comment.
-  const std::string hashed = "#" + good.substr(1);
-  if (is_z85_key(hashed)) {
-    write_text(dir.path() / "allow", hashed + "\n#comment\n");
-    EXPECT_EQ(read_curve_allow_list(dir.path() / "allow"), std::set<std::string>{hashed});
+  // Z85 uses '#' (never first: the first digit of a 32-bit group is at most 82 of 85): a key
+  // that holds one is a key, and what follows its '#' is no comment.
+  std::string hashed;
+  for (int tries = 0; tries < 1000 && hashed.find('#') == std::string::npos; ++tries) {
+    char public_key[41], secret_key[41];
+    ASSERT_EQ(zmq_curve_keypair(public_key, secret_key), 0);
+    hashed = public_key;
   }
+  ASSERT_NE(hashed.find('#'), std::string::npos) << "no key with a '#' in 1000";
+  ASSERT_NE(hashed.front(), '#');
+  write_text(dir.path() / "allow", hashed + "\n#comment\n" + good + " # with a comment\n");
+  EXPECT_EQ(read_curve_allow_list(dir.path() / "allow"), (std::set<std::string>{hashed, good}));
   EXPECT_THROW(load_curve_security({.secret_key = {}, .server_public_key = dir.path() / "x.pub", .allow_list = {}}), Error);
 }
 
