@@ -47,6 +47,18 @@ class BrokerRouting : public ::testing::Test {
     }
     FAIL() << "no worker of '" << service << "' registered";
   }
+  // Until `log` holds `text` `times` times (a broker's "ready for 'echo' (2 registered", ...).
+  static void wait_for_log(const std::string& log, const std::string& text, int times = 1) {
+    const auto count = [&] {
+      const std::string content = read_text_file(log);
+      int n = 0;
+      for (size_t at = content.find(text); at != std::string::npos; at = content.find(text, at + 1)) ++n;
+      return n;
+    };
+    const auto deadline = std::chrono::steady_clock::now() + 5s;
+    while (count() < times && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(10ms);
+    ASSERT_GE(count(), times) << "'" << text << "' not in " << log << ":\n" << read_text_file(log);
+  }
 
   TempDir dir_;
   zmq::context_t context_;
@@ -96,7 +108,7 @@ TEST_F(BrokerRouting, StalledWorkersRequestGoesToAnotherWorkerWithoutTheClientSe
   auto stalled = worker("stalled", {"--delay-ms", "5000", "--report-progress"});
   wait_until_registered();
   auto healthy = worker("healthy");
-  std::this_thread::sleep_for(200ms);  // the stalled worker stays first in line (LRU)
+  wait_for_log(broker_.log_path, "ready for 'echo' (2 registered");  // the stalled one stays first in line (LRU)
   auto reply = client({300ms, 3}).request("echo", "x");
   ASSERT_TRUE(reply.ok()) << reply.status.message();
   EXPECT_EQ(reply.body, "healthy:x");
@@ -109,7 +121,7 @@ TEST_F(BrokerRouting, SlowWorkerThatHeartbeatsKeepsItsRequestPastTheClientTimeou
   auto slow = worker("slow", {"--delay-ms", "1200"});  // no progress reports: judged by heartbeats
   wait_until_registered();
   auto other = worker("other");
-  std::this_thread::sleep_for(200ms);
+  wait_for_log(broker_.log_path, "ready for 'echo' (2 registered");
   auto reply = client({300ms, 2}).request("echo", "x");
   ASSERT_TRUE(reply.ok()) << reply.status.message();
   EXPECT_EQ(reply.body, "slow:x");
@@ -144,7 +156,9 @@ TEST_F(BrokerRouting, ARequestThatKillsEveryWorkerFailsAfterTheRedeliveryLimit) 
   first.signal(SIGKILL);
   ASSERT_TRUE(first.wait(1s).has_value());
   auto second = start_echo_worker(strict.endpoint, "b", dir_.file("b.log"), with_fast_heartbeat({"--delay-ms", "5000"}));
-  std::this_thread::sleep_for(700ms);  // the first is found silent, the request given to the second
+  // The first is found silent and the request goes to the second once it has registered.
+  wait_for_log(dir_.file("strict.log"), "go to another worker");
+  wait_for_log(dir_.file("strict.log"), "ready for 'echo' (", 2);
   second.signal(SIGKILL);
   ASSERT_TRUE(second.wait(1s).has_value());
   const auto replies = requester.poll(3000ms);

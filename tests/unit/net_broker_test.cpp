@@ -9,6 +9,8 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+
+#include <future>
 #include <zmq.hpp>
 
 #include "common/net/broker.hpp"
@@ -339,7 +341,15 @@ TEST_F(NetBroker, ServiceDiscoveryTellsRegisteredFromUnknownServices) {
   start_broker();
   start_worker("echo", echo);
   auto client = make_client();
-  std::this_thread::sleep_for(100ms);  // READY is asynchronous
+  // READY is asynchronous: "404" until the broker has it, then "200" for good.
+  std::string answer;
+  const auto deadline = std::chrono::steady_clock::now() + 3s;
+  while ((answer = client.request(std::string(mdp::kServiceDiscovery), "echo").body) != "200" &&
+         std::chrono::steady_clock::now() < deadline) {
+    EXPECT_EQ(answer, "404");
+    std::this_thread::sleep_for(5ms);
+  }
+  EXPECT_EQ(answer, "200");
   EXPECT_EQ(client.request(std::string(mdp::kServiceDiscovery), "echo").body, "200");
   EXPECT_EQ(client.request(std::string(mdp::kServiceDiscovery), "missing").body, "404");
 }
@@ -506,13 +516,25 @@ TEST(NetShutdown, ContextShutdownEndsBrokerAndWorkerRuns) {
   zmq::context_t context;
   Broker broker(context, BrokerOptions{"tcp://127.0.0.1:*", kFastHeartbeat});
   Worker worker(context, WorkerOptions{broker.endpoint(), "echo", kFastHeartbeat}, echo);
-  std::thread broker_thread([&] { broker.run(); });
-  std::thread worker_thread([&] { worker.run(); });
-  std::this_thread::sleep_for(100ms);
+  std::promise<void> broker_ended, worker_ended;
+  std::thread broker_thread([&] { broker.run(); broker_ended.set_value(); });
+  std::thread worker_thread([&] { worker.run(); worker_ended.set_value(); });
+  // Both running, the worker registered: the shutdown ends real loops, not ones yet to start.
+  Client client(context, ClientOptions{broker.endpoint(), {500ms, 1}});
+  const auto deadline = std::chrono::steady_clock::now() + 3s;
+  while (client.request(std::string(mdp::kServiceDiscovery), "echo").body != "200" &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(5ms);
+  ASSERT_EQ(client.request("echo", "up").body, "echo:up");
   context.shutdown();
+  const bool ended = broker_ended.get_future().wait_for(5s) == std::future_status::ready &&
+                     worker_ended.get_future().wait_for(5s) == std::future_status::ready;
+  if (!ended) {
+    ADD_FAILURE() << "a run() did not return within 5 s of the context's shutdown";
+    std::_Exit(1);  // the threads cannot be joined; ending here beats hanging until ctest's timeout
+  }
   broker_thread.join();
   worker_thread.join();
-  SUCCEED();
 }
 
 }  // namespace
