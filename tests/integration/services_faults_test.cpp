@@ -45,12 +45,16 @@ class ServicesFaults : public ::testing::TestWithParam<std::string> {
     const auto baseline =
         run_travel({"run", "--config", config.string(), "--out", suite_dir_->file("baseline")}, suite_dir_->file("baseline.stderr"));
     ASSERT_EQ(baseline.status, 0) << baseline.output();
+    // The drills drive the method users run by default.
+    const auto summary = nlohmann::json::parse(read_text_file(suite_dir_->file("baseline/summary.json")));
+    ASSERT_EQ(summary["hypotheses"], "all_nodes");
+    ASSERT_EQ(summary["ranking"], "combined");
     baseline_ = read_lines(suite_dir_->path() / "baseline" / "episodes.jsonl");
   }
   static void TearDownTestSuite() { suite_dir_.reset(); }
 
   // Quick heartbeats, a small window (so that the run lasts) and retries enough to outlast a
-  // restart on a loaded 2-core machine.
+  // restart on a loaded 2-core machine; the built-in default method.
   static ServicesSetup setup() {
     return ServicesSetup{.data_root = world_, .request_timeout_ms = 1500, .request_retries = 8, .window = 3};
   }

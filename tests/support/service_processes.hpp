@@ -52,6 +52,10 @@ struct ServicesSetup {
   int request_retries = 3;
   int window = 8;
   std::string grounding_backend = "{kind: embedded, threshold: 0.6}";
+  // The built-in default method (all_nodes hypotheses, combined ranking, graded grounding):
+  // what the fault tests drive through the services. `{hypotheses: top_k, ranking: alignment}`
+  // is the paper's.
+  std::string method = "{top_k: 3, repeats: 3, seed: 0, success_ndtw: 0.87}";
 };
 
 // A config of embedded backends whose services bind 127.0.0.1 ephemeral ports.
@@ -59,7 +63,7 @@ inline std::filesystem::path write_services_config(const TempDir& dir, const Ser
   const std::string yaml =
       "data_root: " + c.data_root.string() +
       "\nsplit: val_seen\nmap: connectivity\n"
-      "method: {top_k: 3, repeats: 3, seed: 0, success_ndtw: 0.87}\n"
+      "method: " + c.method + "\n"
       "backends:\n  landmarks: {kind: embedded}\n  retrieval: {kind: embedded}\n"
       "  grounding: " + c.grounding_backend + "\n"
       "services:\n  broker: tcp://127.0.0.1:*\n  coordinator: tcp://127.0.0.1:*\n"
