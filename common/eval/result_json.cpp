@@ -6,7 +6,7 @@ namespace {
 
 nlohmann::json metrics_json(const metrics::PathMetrics& m) {
   return {{"ne", m.ne},     {"sr", m.sr},   {"osr", m.osr}, {"spl", m.spl},   {"tl", m.tl},
-          {"ndtw", m.ndtw}, {"sdtw", m.sdtw}, {"cls", m.cls}, {"dtw", m.dtw}};
+          {"ndtw", m.ndtw}, {"sdtw", m.sdtw}, {"cls", m.cls}, {"dtw", m.dtw}, {"exact_goal", m.exact_goal}};
 }
 
 }  // namespace

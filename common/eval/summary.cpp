@@ -43,6 +43,7 @@ MetricSummary summarize_group(const std::vector<const EpisodeResult*>& group, in
       m.sdtw += pm.sdtw;
       m.cls += pm.cls;
       m.tl += pm.tl;
+      m.exact_goal += pm.exact_goal;
       samples += 1.0;
     }
   }
@@ -56,7 +57,7 @@ MetricSummary summarize_group(const std::vector<const EpisodeResult*>& group, in
   m.ndtw_std = stddev(ndtw_per_repeat);
   m.accuracy = mean(accuracy_per_repeat);
   m.accuracy_std = stddev(accuracy_per_repeat);
-  for (double* f : {&m.sr, &m.spl, &m.ne, &m.osr, &m.sdtw, &m.cls, &m.tl}) *f /= samples;
+  for (double* f : {&m.sr, &m.spl, &m.ne, &m.osr, &m.sdtw, &m.cls, &m.tl, &m.exact_goal}) *f /= samples;
   return m;
 }
 
@@ -74,7 +75,8 @@ nlohmann::json metric_json(const MetricSummary& m) {
           {"osr", m.osr},
           {"sdtw", m.sdtw},
           {"cls", m.cls},
-          {"tl", m.tl}};
+          {"tl", m.tl},
+          {"exact_goal", m.exact_goal}};
 }
 
 void add_usage(UsageSummary& u, const EpisodeResult& r) {

@@ -18,6 +18,7 @@ struct MetricSummary {
   double ndtw = 0, ndtw_std = 0;          // mean over repeats of the episode mean; std over repeats
   double accuracy = 0, accuracy_std = 0;  // share with nDTW above the threshold
   double sr = 0, spl = 0, ne = 0, osr = 0, sdtw = 0, cls = 0, tl = 0;  // mean over episodes and repeats
+  double exact_goal = 0;  // share stopping at the reference's goal viewpoint itself, likewise
 };
 
 // What the episodes' model calls cost, summed over every episode (errors included: their

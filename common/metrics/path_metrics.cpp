@@ -89,6 +89,7 @@ PathMetrics evaluate_path(const NavGraph& g, const Path& prediction, const Path&
   m.ne = navigation_error(g, prediction, reference);
   m.sr = m.ne < threshold;
   m.osr = oracle_success(g, prediction, reference, threshold);
+  m.exact_goal = !prediction.empty() && !reference.empty() && prediction.back() == reference.back();
   m.tl = path_length(g, prediction);
   m.dtw = dtw(g, prediction, reference);
   m.ndtw = std::exp(-m.dtw / (static_cast<double>(reference.size()) * threshold));

@@ -33,6 +33,7 @@ bool oracle_success(const NavGraph& g, const Path& prediction, const Path& refer
 struct PathMetrics {
   double ne = 0, tl = 0, dtw = 0, ndtw = 0, sdtw = 0, cls = 0, spl = 0;
   bool sr = false, osr = false;
+  bool exact_goal = false;  // the prediction stops at the reference's goal viewpoint itself
 };
 
 // Every metric above for one prediction; SPL = success * shortest / max(shortest, TL) where

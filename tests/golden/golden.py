@@ -35,7 +35,7 @@ CASES = [
     ("local-valseen", "configs/local.yaml", None, ["in-process"], "`configs/local.yaml` (default)"),
 ]
 METRICS = ["hypothesis_accuracy", "ndtw", "ndtw_std", "accuracy", "accuracy_std", "sr", "spl", "ne", "osr", "sdtw",
-           "cls", "tl", "unreachable_on_map"]
+           "cls", "tl", "unreachable_on_map", "exact_goal"]
 README_BEGIN, README_END = "<!-- golden results: begin -->", "<!-- golden results: end -->"
 BENCH_BEGIN, BENCH_END = "<!-- golden tables: begin -->", "<!-- golden tables: end -->"
 
@@ -111,14 +111,14 @@ def bench_tables(records):
     today = datetime.date.today().isoformat()
     text = [f"Written by `python3 tests/golden/golden.py --travel build/bin/travel --update` on {today}; "
             "`ctest` (cli.golden_results) fails on any difference. Percent, mean ± std over 3 repeats; NE, TL in metres.",
-            "", "| case | episodes | hypothesis accuracy | nDTW | accuracy | NE | SR | OSR | SPL | SDTW | CLS | TL |",
-            "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+            "", "| case | episodes | hypothesis accuracy | nDTW | accuracy | NE | SR | OSR | SPL | SDTW | CLS | TL | exact goal |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, config, scans, modes, _ in CASES:
         r, o = records[name], records[name]["overall"]
         text.append(f"| {name} (`{config}`, {' and '.join(modes)}) | {r['episodes']} | {pct(o['hypothesis_accuracy'])} | "
                     f"{pct(o['ndtw'])} ± {pct(o['ndtw_std'])} | {pct(o['accuracy'])} ± {pct(o['accuracy_std'])} | "
                     f"{o['ne']:.2f} | {pct(o['sr'])} | {pct(o['osr'])} | {pct(o['spl'])} | {pct(o['sdtw'])} | "
-                    f"{pct(o['cls'])} | {o['tl']:.2f} |")
+                    f"{pct(o['cls'])} | {o['tl']:.2f} | {pct(o['exact_goal'])} |")
     for name in ("paper-five", "local-five"):
         text += ["", f"Per scan, {name}:", "", "| scan | hypothesis accuracy | nDTW | accuracy | SR | SPL |",
                  "|---|---|---|---|---|---|"]

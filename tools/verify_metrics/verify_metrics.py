@@ -72,7 +72,8 @@ def metrics(d, pred, ref):
     denominator = expected + abs(expected - tl)
     cls = coverage * expected / denominator if denominator > 0 else 0.0
     osr = any(d(p, ref[-1]) < THRESHOLD for p in pred)
-    return {"ndtw": ndtw, "sdtw": ndtw if sr else 0.0, "ne": ne, "sr": sr, "spl": spl, "tl": tl, "cls": cls, "osr": osr}
+    return {"ndtw": ndtw, "sdtw": ndtw if sr else 0.0, "ne": ne, "sr": sr, "spl": spl, "tl": tl, "cls": cls, "osr": osr,
+            "exact_goal": pred[-1] == ref[-1]}
 
 
 def train_map(data_root):
@@ -110,7 +111,7 @@ def group_summary(group, repeats, success_ndtw):
         "ndtw": mean(ndtw_k), "ndtw_std": population_std(ndtw_k),
         "accuracy": mean(accuracy_k), "accuracy_std": population_std(accuracy_k),
     }
-    for key in ("sr", "spl", "ne", "osr", "sdtw", "cls", "tl"):
+    for key in ("sr", "spl", "ne", "osr", "sdtw", "cls", "tl", "exact_goal"):
         out[key] = mean([float(e["mine"][k][key]) for e in group for k in range(repeats)])
     return out
 
