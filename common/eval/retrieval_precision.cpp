@@ -1,0 +1,92 @@
+#include "common/eval/retrieval_precision.hpp"
+
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "common/core/error.hpp"
+#include "common/metrics/path_metrics.hpp"
+
+namespace travel {
+
+namespace {
+
+std::set<std::string> words_of(std::string text) {
+  for (char& c : text) c = (c == '#' || c == '_' || c == '-') ? ' ' : static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  std::istringstream in(text);
+  std::set<std::string> words;
+  for (std::string w; in >> w;) words.insert(w);
+  return words;
+}
+
+std::string last_word(const std::string& landmark) {
+  std::istringstream in(landmark);
+  std::string word, last;
+  while (in >> word) last = word;
+  for (char& c : last) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return last;
+}
+
+}  // namespace
+
+std::map<std::pair<std::string, std::string>, RetrievalQuery> retrieval_queries(const std::filesystem::path& episodes_jsonl) {
+  std::ifstream in(episodes_jsonl);
+  if (!in) throw Error("could not open " + episodes_jsonl.string());
+  std::map<std::pair<std::string, std::string>, RetrievalQuery> queries;
+  int line_number = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_number;
+    nlohmann::json e;
+    try {
+      e = nlohmann::json::parse(line);
+    } catch (const nlohmann::json::exception& error) {
+      throw Error(episodes_jsonl.string() + ":" + std::to_string(line_number) + ": not JSON (" + error.what() + ")");
+    }
+    const auto landmarks = e.value("landmarks", nlohmann::json::array());
+    const auto reference = e.value("reference", nlohmann::json::array());
+    if (!landmarks.is_array() || landmarks.empty() || !reference.is_array() || reference.empty()) continue;
+    const std::string scan = e.value("scan", "");
+    auto& query = queries[{scan, landmarks.back().get<std::string>()}];
+    query.scan = scan;
+    query.landmark = landmarks.back().get<std::string>();
+    query.goals.insert(reference.back().get<std::string>());
+  }
+  return queries;
+}
+
+std::pair<double, double> precision_at_k(const Scene& scene, const Retriever& retriever, const RetrievalQuery& query,
+                                         int k) {
+  const auto top = retriever.retrieve(scene, {query.landmark}, k);
+  if (top.empty() || k <= 0) return {0.0, 0.0};
+  const NavGraph& graph = scene.full_graph();
+  const std::string head = last_word(query.landmark);
+  int near = 0, named = 0;
+  for (const auto& node : top) {
+    bool close = false;
+    for (const auto& goal : query.goals) close = close || graph.distance(node.id, goal) < metrics::kSuccessDistance;
+    near += close;
+    bool has_name = false;
+    if (const NodeObservation* obs = scene.observations().find(node.id))
+      for (const auto& object : obs->objects) has_name = has_name || words_of(object.name).count(head) > 0;
+    named += has_name;
+  }
+  // Over k, not over what came back: a map with fewer than k nodes cannot score full marks.
+  return {static_cast<double>(near) / k, static_cast<double>(named) / k};
+}
+
+RetrievalPrecision mean_precision_at_k(const World& world, const Retriever& retriever,
+                                       const std::map<std::pair<std::string, std::string>, RetrievalQuery>& queries,
+                                       int k) {
+  RetrievalPrecision mean;
+  for (const auto& [key, query] : queries) {
+    const auto [near, named] = precision_at_k(*world.scene(query.scan), retriever, query, k);
+    mean.near_goal += near;
+    mean.by_name += named;
+    ++mean.pairs;
+  }
+  if (mean.pairs > 0) mean.near_goal /= mean.pairs, mean.by_name /= mean.pairs;
+  return mean;
+}
+
+}  // namespace travel
