@@ -10,3 +10,6 @@ target_link_libraries(travel-bench-write-panoramas PRIVATE travel_common ${OPENC
 
 add_executable(travel-bench-broker-roundtrip broker_roundtrip.cpp)
 target_link_libraries(travel-bench-broker-roundtrip PRIVATE travel_common CLI11::CLI11)
+
+add_executable(travel-bench-model-calls model_calls.cpp)
+target_link_libraries(travel-bench-model-calls PRIVATE travel_common CLI11::CLI11)

@@ -9,7 +9,8 @@
 // with Retry-After: 1, or 503) or answered with text that does not parse, by a hash of the
 // prompt (about 1 in 10 each), so two runs of the same episodes meet the same faults.
 // GET /requests: chat completions answered; GET /stats: a JSON of answers, distinct prompts,
-// prompts answered more than once (a call made twice), faults and the most requests in flight.
+// prompts answered more than once (a call made twice), faults, the most requests in flight and
+// the connections they came on.
 // Prints "listening <port>" once it accepts connections; stops on SIGTERM/SIGINT.
 #include <httplib.h>
 
@@ -20,6 +21,7 @@
 #include <signal.h>
 #include <iostream>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <mutex>
 #include <thread>
@@ -67,10 +69,12 @@ int main(int argc, char** argv) {
   double yes_share = 0.5;
   bool faults = false;
   CLI::App app{"travel-bench-model-server: a stand-in VLM answering after a fixed delay"};
+  bool nagle = false;
   app.add_option("--port", port, "port on 127.0.0.1 (0: any free one)")->capture_default_str();
   app.add_option("--delay-ms", delay_ms, "how long each chat completion takes")->capture_default_str();
   app.add_option("--threads", threads, "server threads (requests answered at once)")->capture_default_str();
   app.add_option("--yes-share", yes_share, "share of grounding answers that are yes")->capture_default_str();
+  app.add_flag("--nagle", nagle, "leave Nagle's algorithm on (as cpp-httplib does by default)");
   app.add_flag("--faults", faults, "refuse (429, 503) or garble about 1 in 10 prompts each on their first ask");
   CLI11_PARSE(app, argc, argv);
 
@@ -82,6 +86,11 @@ int main(int argc, char** argv) {
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   httplib::Server server;
   server.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
+  // As model servers do: a connection serves request after request (httplib's default closes it
+  // after 5), and a reply is not held back waiting for the ACK of its headers (Nagle).
+  server.set_keep_alive_max_count(1000000);
+  server.set_tcp_nodelay(!nagle);
+  std::set<std::string> peers;  // "address:port" of each connection the chat completions came on
   std::atomic<long> requests{0};
   std::atomic<int> in_flight{0}, most_in_flight{0};
   std::mutex stats_mutex;
@@ -95,6 +104,10 @@ int main(int argc, char** argv) {
       response.status = 400;
       response.set_content(R"({"error": {"message": "body is not a chat completion request"}})", "application/json");
       return;
+    }
+    {
+      std::lock_guard lock(stats_mutex);
+      peers.insert(request.remote_addr + ":" + std::to_string(request.remote_port));
     }
     const int now_in_flight = ++in_flight;
     for (int seen = most_in_flight; now_in_flight > seen && !most_in_flight.compare_exchange_weak(seen, now_in_flight);) {
@@ -145,6 +158,7 @@ int main(int argc, char** argv) {
     long twice = 0;
     for (const auto& [prompt, count] : answers) twice += count > 1;
     response.set_content(nlohmann::json{{"answers", requests.load()},
+                                        {"connections", peers.size()},
                                         {"prompts", answers.size()},
                                         {"answered_twice", twice},
                                         {"faults", fault_count},

@@ -21,6 +21,7 @@ backends:
     max_tokens: 128
     timeout_s: 120
     max_concurrency: 4       # = the server's -np slots
+    keep_alive: false       # cpp-httplib (llama-server is built on it) leaves Nagle on by default: kept connections waited ~40 ms a reply (BENCHMARKS.md)
   retrieval:
     kind: embedding
     node_embeddings: data/siglip/nodes
@@ -34,6 +35,7 @@ backends:
     max_tokens: 64
     timeout_s: 300
     max_concurrency: 4
+    keep_alive: false       # cpp-httplib (llama-server is built on it) leaves Nagle on by default: kept connections waited ~40 ms a reply (BENCHMARKS.md)
     image_root: data/panoramas
     image_layout: equirectangular
     image_max_side: 768
@@ -45,5 +47,6 @@ backends:
     max_tokens: 16
     timeout_s: 600
     max_concurrency: 2
+    keep_alive: false       # cpp-httplib (llama-server is built on it) leaves Nagle on by default: kept connections waited ~40 ms a reply (BENCHMARKS.md)
     image_root: data/panoramas
     image_max_side: 512

@@ -78,9 +78,10 @@ class Slot {
   std::counting_semaphore<4096>& s_;
 };
 
-Attempt send_once(const std::string& url, const std::string& body, const std::string& api_key, double timeout_s) {
+Attempt send_once(ConnectionPool& connections, const std::string& url, const std::string& body,
+                  const std::string& api_key, double timeout_s, bool keep_alive) {
   Attempt a;
-  CURL* curl = curl_easy_init();
+  CURL* curl = connections.take();
   if (!curl) {
     a.curl = CURLE_FAILED_INIT;
     a.curl_message = "libcurl could not start a request";
@@ -100,6 +101,9 @@ Attempt send_once(const std::string& url, const std::string& body, const std::st
   curl_easy_setopt(curl, CURLOPT_ERRORBUFFER, error);
   curl_easy_setopt(curl, CURLOPT_XFERINFOFUNCTION, transfer_going_on);
   curl_easy_setopt(curl, CURLOPT_NOPROGRESS, 0L);
+  curl_easy_setopt(curl, CURLOPT_HTTP_VERSION, static_cast<long>(CURL_HTTP_VERSION_2TLS));
+  curl_easy_setopt(curl, CURLOPT_TCP_KEEPALIVE, 1L);
+  if (!keep_alive) curl_easy_setopt(curl, CURLOPT_FORBID_REUSE, 1L);
   a.curl = curl_easy_perform(curl);
   if (a.curl == CURLE_OK) {
     curl_easy_getinfo(curl, CURLINFO_RESPONSE_CODE, &a.status);
@@ -109,8 +113,9 @@ Attempt send_once(const std::string& url, const std::string& body, const std::st
   } else {
     a.curl_message = std::string(curl_easy_strerror(a.curl)) + (error[0] ? std::string(" (") + error + ")" : "");
   }
+  // The idle handle's options still point at `headers`: take() resets them before any use.
+  connections.give_back(curl, keep_alive && a.curl == CURLE_OK);
   curl_slist_free_all(headers);
-  curl_easy_cleanup(curl);
   return a;
 }
 
@@ -176,7 +181,7 @@ nlohmann::json OpenAiClient::post(const std::string& endpoint, const nlohmann::j
         throw ServerError("not asked: the request this call belongs to was given to another worker meanwhile");
       counters_->add(&CallCounters::http_requests);
       note_model_activity();
-      last = send_once(url, payload, api_key_, options_.timeout_s);
+      last = send_once(connections_, url, payload, api_key_, options_.timeout_s, options_.keep_alive);
       note_model_activity();
     }
     if (last.curl == CURLE_OK) unreachable_since_ms_.store(0);

@@ -22,6 +22,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/model/connection_pool.hpp"
 #include "common/model/call_counters.hpp"
 #include "common/model/chat_message.hpp"
 #include "common/model/server_options.hpp"
@@ -56,6 +57,7 @@ class OpenAiClient {
   std::string api_key_;
   std::shared_ptr<CallCounters> counters_;
   mutable std::counting_semaphore<4096> slots_;
+  mutable ConnectionPool connections_;  // at most max_concurrency handles, each keeping its connection
   // Steady-clock milliseconds since the server stopped answering at all; 0 while it answers.
   mutable std::atomic<std::int64_t> unreachable_since_ms_{0};
   mutable std::mutex rng_mutex_;

@@ -14,6 +14,7 @@ ServerOptions read_server_options(OptionReader& reader) {
   o.max_tokens = reader.get<int>("max_tokens", o.max_tokens);
   o.timeout_s = reader.get<double>("timeout_s", o.timeout_s);
   o.max_concurrency = reader.get<int>("max_concurrency", o.max_concurrency);
+  o.keep_alive = reader.get<bool>("keep_alive", o.keep_alive);
   o.modality = reader.get<std::string>("modality", o.modality);
   o.retry.retries = reader.get<int>("retries", o.retry.retries);
   o.retry.backoff_initial_ms = reader.get<int>("backoff_initial_ms", o.retry.backoff_initial_ms);

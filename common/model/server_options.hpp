@@ -30,6 +30,7 @@ struct ServerOptions {
   int max_tokens = 512;
   double timeout_s = 60.0;  // per HTTP attempt
   int max_concurrency = 8;  // requests in flight at once from one backend instance
+  bool keep_alive = true;   // reuse connections (false: one per request, for a proxy that cannot)
   std::string modality;     // embeddings only: the infinity server's `modality` field ("text"); empty: not sent
   RetryPolicy retry;
 };

@@ -11,6 +11,7 @@
 #include <functional>
 #include <mutex>
 #include <stdexcept>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -27,6 +28,10 @@ class StandInModelServer {
   explicit StandInModelServer(int port = 0) {
     // Held requests (hang_for) must not queue the others behind them: a thread each.
     server_.new_task_queue = [] { return new httplib::ThreadPool(64); };
+    // As a model server does: a connection serves request after request (httplib closes after 5),
+    // and a reply is not held back waiting for the ACK of its headers (Nagle).
+    server_.set_keep_alive_max_count(100000);
+    server_.set_tcp_nodelay(true);
     server_.Post("/v1/chat/completions", [this](const httplib::Request& q, httplib::Response& r) { serve(chat_, q, r); });
     server_.Post("/v1/embeddings", [this](const httplib::Request& q, httplib::Response& r) { serve(embeddings_, q, r); });
     port_ = port == 0 ? server_.bind_to_any_port("127.0.0.1") : (server_.bind_to_port("127.0.0.1", port) ? port : -1);
@@ -79,6 +84,11 @@ class StandInModelServer {
 
   int requests() const { return requests_; }
   int max_in_flight() const { return max_in_flight_; }
+  // TCP connections the requests came on: each has a client port of its own.
+  size_t connections() const {
+    std::lock_guard lock(mutex_);
+    return peers_.size();
+  }
   std::vector<nlohmann::json> bodies() const {
     std::lock_guard lock(mutex_);
     return bodies_;
@@ -108,6 +118,7 @@ class StandInModelServer {
     {
       std::lock_guard lock(mutex_);
       bodies_.push_back(nlohmann::json::parse(request.body, nullptr, false));
+      peers_.insert(request.remote_addr + ":" + std::to_string(request.remote_port));
       authorizations_.push_back(request.get_header_value("Authorization"));
       h = handler;
       auto now = std::chrono::steady_clock::now();
@@ -154,6 +165,7 @@ class StandInModelServer {
   std::atomic<int> faulted_{0};
   std::thread thread_;
   mutable std::mutex mutex_;
+  std::set<std::string> peers_;  // "address:port" of every connection seen
   Handler chat_, embeddings_;
   std::atomic<int> requests_{0}, in_flight_{0}, max_in_flight_{0};
   std::vector<nlohmann::json> bodies_;

@@ -266,6 +266,34 @@ TEST(ModelClient, ASlowServerSeesAtMostMaxConcurrencyRequests) {
   EXPECT_EQ(server.max_in_flight(), 2);
 }
 
+// Connections are kept between requests: 200 calls from 8 threads at max_concurrency 3 come on
+// at most 3 connections (one per call in flight), and a retried 500 does not open a new one.
+TEST(ModelClient, ConnectionsAreKeptOpenBetweenRequests) {
+  StandInModelServer server;
+  std::atomic<int> calls{0};
+  server.on_chat([&](const httplib::Request&, httplib::Response& r) {
+    if (++calls % 50 == 0) {
+      r.status = 500;
+      return;
+    }
+    r.set_content(StandInModelServer::chat_reply("done"), "application/json");
+  });
+  ServerOptions options = fast_options(server.base_url());
+  options.max_concurrency = 3;
+  OpenAiClient client(options, nullptr);
+  std::vector<std::thread> callers;
+  std::atomic<int> answered{0};
+  for (int t = 0; t < 8; ++t)
+    callers.emplace_back([&] {
+      for (int i = 0; i < 25; ++i) answered += client.chat(hello()) == "done";
+    });
+  for (auto& t : callers) t.join();
+  EXPECT_EQ(answered, 200);
+  EXPECT_GT(server.requests(), 200);  // the retried ones
+  EXPECT_LE(server.connections(), 3u) << server.requests() << " requests";
+  EXPECT_GE(server.connections(), 1u);
+}
+
 TEST(ModelClient, EmbeddingsSendTheModalityField) {
   StandInModelServer server;
   server.on_embeddings([](const httplib::Request&, httplib::Response& r) {
