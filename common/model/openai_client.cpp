@@ -3,6 +3,7 @@
 #include <curl/curl.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <chrono>
 #include <optional>
 #include <thread>
@@ -133,6 +134,16 @@ OpenAiClient::OpenAiClient(ServerOptions options, std::shared_ptr<CallCounters> 
 nlohmann::json OpenAiClient::chat_body(const Conversation& conversation) const {
   nlohmann::json messages = nlohmann::json::array();
   for (const auto& message : conversation) {
+    // Text alone goes as a plain string, which every OpenAI-compatible server takes (some
+    // refuse a list of parts without an image); parts only where there are images.
+    const bool text_only = std::all_of(message.content.begin(), message.content.end(),
+                                       [](const ContentPart& p) { return p.kind == ContentPart::Kind::kText; });
+    if (text_only) {
+      std::string text;
+      for (const auto& part : message.content) text += (text.empty() ? "" : "\n") + part.data;
+      messages.push_back({{"role", message.role}, {"content", text}});
+      continue;
+    }
     nlohmann::json parts = nlohmann::json::array();
     for (const auto& part : message.content) {
       if (part.kind == ContentPart::Kind::kText)

@@ -52,12 +52,21 @@ void write_lines(const std::filesystem::path& file, const std::vector<std::strin
   for (const auto& line : lines) out << line << "\n";
 }
 
-std::string system_prompt(const nlohmann::json& body) { return body["messages"][0]["content"][0]["text"]; }
+// A message's text: its content when that is a plain string, else its text parts together.
+std::string text_of(const nlohmann::json& content) {
+  if (content.is_string()) return content;
+  std::string text;
+  for (const auto& part : content)
+    if (part["type"] == "text") text += part["text"].get<std::string>();
+  return text;
+}
+
+std::string system_prompt(const nlohmann::json& body) { return text_of(body["messages"][0]["content"]); }
 
 int count_parts(const nlohmann::json& body, const std::string& type, const std::string& text_prefix = "") {
   int n = 0;
   for (const auto& message : body["messages"])
-    for (const auto& part : message["content"])
+    for (const auto& part : message["content"].is_array() ? message["content"] : nlohmann::json::array())
       if (part["type"] == type && (text_prefix.empty() || part["text"].get<std::string>().rfind(text_prefix, 0) == 0)) ++n;
   return n;
 }
@@ -88,7 +97,7 @@ class ModelBackends : public ::testing::Test {
       std::string content;
       if (system.find("list the landmarks") != std::string::npos) {
         ++landmark_requests_;
-        const std::string text = body["messages"][1]["content"][0]["text"];
+        const std::string text = text_of(body["messages"][1]["content"]);
         const std::string prompt = text.substr(text.find("Instruction: "));
         std::string room = "kitchen";
         for (const char* r : {"bathroom", "bedroom"})

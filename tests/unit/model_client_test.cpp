@@ -69,6 +69,15 @@ TEST(ModelClient, SendsTextAndImagePartsWithTheKeyAndCountsUsage) {
   ::unsetenv("TRAVEL_TEST_MODEL_KEY");
 }
 
+// Text alone is a plain string, which every OpenAI-compatible server takes; parts only with images.
+TEST(ModelClient, TextOnlyMessagesSendTheirContentAsAPlainString) {
+  OpenAiClient client(fast_options("http://127.0.0.1:9/v1"), nullptr);
+  const auto body = client.chat_body({{"system", {ContentPart::text("You list landmarks.")}},
+                                      {"user", {ContentPart::text("Instruction:"), ContentPart::text("walk on")}}});
+  EXPECT_EQ(body["messages"][0]["content"], "You list landmarks.");
+  EXPECT_EQ(body["messages"][1]["content"], "Instruction:\nwalk on");
+}
+
 TEST(ModelClient, AnUnsetKeyVariableIsNamedNotGuessed) {
   ServerOptions options = fast_options("http://127.0.0.1:9/v1");
   options.api_key_env = "TRAVEL_TEST_NO_SUCH_KEY";
