@@ -39,6 +39,7 @@ backends:
     max_tokens: 64
     timeout_s: 120
     max_concurrency: 8
+    pricing: {input_per_mtok: 2.50, output_per_mtok: 10.00}   # USD per million tokens (gpt-4o list price; check yours)
     retries: 6
     backoff_initial_ms: 1000
     backoff_max_ms: 60000

@@ -15,7 +15,7 @@ namespace {
 const std::set<std::string> kDeploymentKeys = {
     "base_url",        "api_key_env", "timeout_s", "unreachable_timeout_s", "max_concurrency", "retries",
     "backoff_initial_ms", "backoff_max_ms", "retry_after_max_s", "cache", "image_root", "node_embeddings",
-    "text_embeddings", "keep_alive"};
+    "text_embeddings", "keep_alive", "pricing"};
 
 std::string number_text(double value) {
   char buffer[32];

@@ -132,7 +132,8 @@ std::string usage_row(const std::string& name, const UsageSummary& u) {
   return "| " + name + " | " + std::to_string(u.episodes) + " | " + std::to_string(u.grounding_cells_naive) + " | " +
          std::to_string(u.grounding_calls) + " | " + ratio + " | " + std::to_string(total.calls) + " | " +
          std::to_string(total.cache_hits) + " | " + std::to_string(total.prompt_tokens) + " | " +
-         std::to_string(total.completion_tokens) + " | " + std::to_string(u.landmark_fallbacks) + " |\n";
+         std::to_string(total.completion_tokens) + " | " + std::to_string(u.landmark_fallbacks) + " | " +
+         format("%.4f", static_cast<double>(total.cost_nano_usd) * 1e-9) + " |\n";
 }
 
 }  // namespace
@@ -205,7 +206,7 @@ std::string summary_to_markdown(const Summary& s) {
         "calls made (cache hits excluded; with the embedded grounder, one per node grounded), then every model call "
         "of the run, errors included.\n\n";
   md += "| scan | episodes | grounding cells (naive) | grounding calls | naive / calls | model calls | cache hits | "
-        "prompt tokens | completion tokens | landmark fallbacks |\n|---|---|---|---|---|---|---|---|---|---|\n";
+        "prompt tokens | completion tokens | landmark fallbacks | cost (USD) |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [scan, u] : s.usage_per_scan) md += usage_row(scan, u);
   md += usage_row("**overall**", s.usage);
   return md;

@@ -13,12 +13,14 @@ CallCountersSnapshot& CallCountersSnapshot::operator+=(const CallCountersSnapsho
   cache_misses += o.cache_misses;
   malformed_replies += o.malformed_replies;
   fallbacks += o.fallbacks;
+  cost_nano_usd += o.cost_nano_usd;
   return *this;
 }
 
 bool CallCountersSnapshot::empty() const {
   return calls == 0 && http_requests == 0 && retries == 0 && failures == 0 && prompt_tokens == 0 &&
-         completion_tokens == 0 && cache_hits == 0 && cache_misses == 0 && malformed_replies == 0 && fallbacks == 0;
+         completion_tokens == 0 && cache_hits == 0 && cache_misses == 0 && malformed_replies == 0 && fallbacks == 0 &&
+         cost_nano_usd == 0;
 }
 
 nlohmann::json to_json(const CallCountersSnapshot& c) {
@@ -31,7 +33,8 @@ nlohmann::json to_json(const CallCountersSnapshot& c) {
           {"cache_hits", c.cache_hits},
           {"cache_misses", c.cache_misses},
           {"malformed_replies", c.malformed_replies},
-          {"fallbacks", c.fallbacks}};
+          {"fallbacks", c.fallbacks},
+          {"cost_usd", static_cast<double>(c.cost_nano_usd) * 1e-9}};
 }
 
 namespace {
@@ -73,6 +76,7 @@ CallCountersSnapshot CallCounters::snapshot() const {
   s.cache_misses = cache_misses.load();
   s.malformed_replies = malformed_replies.load();
   s.fallbacks = fallbacks.load();
+  s.cost_nano_usd = cost_nano_usd.load();
   return s;
 }
 

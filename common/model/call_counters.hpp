@@ -29,6 +29,7 @@ struct CallCountersSnapshot {
   int64_t cache_misses = 0;
   int64_t malformed_replies = 0; // replies the backend could not parse
   int64_t fallbacks = 0;         // answers the embedded backend gave instead
+  int64_t cost_nano_usd = 0;     // the tokens at the backend's `pricing`, in 1e-9 USD
 
   CallCountersSnapshot& operator+=(const CallCountersSnapshot& other);
   // Whether a model was asked at all (a cache answer counts): every ask records a cache hit,
@@ -45,7 +46,7 @@ class CallCounters {
   explicit CallCounters(std::string stage = "model") : stage_(std::move(stage)) {}
 
   std::atomic<int64_t> calls{0}, http_requests{0}, retries{0}, failures{0}, prompt_tokens{0},
-      completion_tokens{0}, cache_hits{0}, cache_misses{0}, malformed_replies{0}, fallbacks{0};
+      completion_tokens{0}, cache_hits{0}, cache_misses{0}, malformed_replies{0}, fallbacks{0}, cost_nano_usd{0};
 
   using Field = std::atomic<int64_t> CallCounters::*;
   // Adds n to `field` here and, under stage(), in the calling thread's UsageScope sink.

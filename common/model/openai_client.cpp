@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <optional>
 #include <thread>
 
@@ -238,8 +239,13 @@ void OpenAiClient::record_usage(const nlohmann::json& reply) const {
     const auto field = it->find(key);
     return field != it->end() && field->is_number_integer() ? field->get<int64_t>() : 0;
   };
-  counters_->add(&CallCounters::prompt_tokens, count("prompt_tokens"));
-  counters_->add(&CallCounters::completion_tokens, count("completion_tokens"));
+  const int64_t prompt = count("prompt_tokens"), completion = count("completion_tokens");
+  counters_->add(&CallCounters::prompt_tokens, prompt);
+  counters_->add(&CallCounters::completion_tokens, completion);
+  // USD per million tokens = 1e-6 USD per token = 1e3 nano-USD per token.
+  const double nano = 1e3 * (static_cast<double>(prompt) * options_.input_per_mtok +
+                             static_cast<double>(completion) * options_.output_per_mtok);
+  if (nano > 0) counters_->add(&CallCounters::cost_nano_usd, static_cast<int64_t>(std::llround(nano)));
 }
 
 }  // namespace travel::model

@@ -15,6 +15,13 @@ ServerOptions read_server_options(OptionReader& reader) {
   o.timeout_s = reader.get<double>("timeout_s", o.timeout_s);
   o.max_concurrency = reader.get<int>("max_concurrency", o.max_concurrency);
   o.keep_alive = reader.get<bool>("keep_alive", o.keep_alive);
+  if (const YAML::Node pricing = reader.section("pricing"); pricing && !pricing.IsNull()) {
+    OptionReader prices(pricing, reader.where("pricing"), "pricing");
+    o.input_per_mtok = prices.get<double>("input_per_mtok", 0.0);
+    o.output_per_mtok = prices.get<double>("output_per_mtok", 0.0);
+    prices.reject_unknown();
+    if (o.input_per_mtok < 0 || o.output_per_mtok < 0) throw Error(reader.where("pricing") + " must not be negative");
+  }
   o.modality = reader.get<std::string>("modality", o.modality);
   o.retry.retries = reader.get<int>("retries", o.retry.retries);
   o.retry.backoff_initial_ms = reader.get<int>("backoff_initial_ms", o.retry.backoff_initial_ms);

@@ -31,6 +31,9 @@ struct ServerOptions {
   double timeout_s = 60.0;  // per HTTP attempt
   int max_concurrency = 8;  // requests in flight at once from one backend instance
   bool keep_alive = true;   // reuse connections (false: one per request, for a proxy that cannot)
+  // `pricing: {input_per_mtok, output_per_mtok}`: USD per million prompt / completion tokens
+  // (0: not priced). What this host pays: not a method option.
+  double input_per_mtok = 0.0, output_per_mtok = 0.0;
   std::string modality;     // embeddings only: the infinity server's `modality` field ("text"); empty: not sent
   RetryPolicy retry;
 };

@@ -188,6 +188,7 @@ void to_proto(const EpisodeUsage& u, v1::EpisodeResult::Usage* usage) {
     calls.set_cache_misses(c.cache_misses);
     calls.set_malformed_replies(c.malformed_replies);
     calls.set_fallbacks(c.fallbacks);
+    calls.set_cost_nano_usd(c.cost_nano_usd);
   }
   usage->set_grounding_counted(u.grounding_counted);
   usage->set_grounding_nodes(u.grounding_nodes);
@@ -208,6 +209,7 @@ EpisodeUsage from_proto(const v1::EpisodeResult::Usage& m) {
     c.cache_misses = calls.cache_misses();
     c.malformed_replies = calls.malformed_replies();
     c.fallbacks = calls.fallbacks();
+    c.cost_nano_usd = calls.cost_nano_usd();
   }
   u.grounding_counted = m.grounding_counted();
   u.grounding_nodes = m.grounding_nodes();

@@ -62,7 +62,8 @@ std::filesystem::path write_config(const TempDir& dir, const std::filesystem::pa
       "backends:\n"
       "  landmarks: {kind: llm, " + server + "}\n"
       "  retrieval: {kind: embedded}\n"
-      "  grounding: {kind: vlm, " + server + ", image_root: " + image_root.string() + ", image_max_side: 32}\n"
+      "  grounding: {kind: vlm, " + server + ", image_root: " + image_root.string() +
+      ", image_max_side: 32, pricing: {input_per_mtok: 2.5, output_per_mtok: 10}}\n"
       "  rating: {kind: vlm, " + server + ", image_root: " + image_root.string() + ", image_max_side: 32}\n"
       "services:\n  broker: tcp://127.0.0.1:*\n  coordinator: tcp://127.0.0.1:*\n"
       "  workers: {landmarks: 1, retrieval: 1, paths: 1, grounding: 2, alignment: 1, rating: 2}\n"
@@ -125,6 +126,10 @@ TEST_F(ServicesModelBackends, UsageThroughTheServicesEqualsInProcess) {
   EXPECT_EQ(stages["landmarks"]["prompt_tokens"], 10 * in_process_landmarks);
   EXPECT_EQ(stages["grounding"]["calls"], in_process_grounding);
   EXPECT_EQ(stages["grounding"]["completion_tokens"], 3 * in_process_grounding);
+  // Priced where asked: 10 prompt tokens at $2.50 and 3 completion tokens at $10 per million.
+  EXPECT_NEAR(stages["grounding"]["cost_usd"].get<double>(), in_process_grounding * 55e-6, 1e-12);
+  EXPECT_EQ(stages["landmarks"]["cost_usd"], 0.0);  // not priced
+  EXPECT_NEAR(sb["usage"]["cost_usd"].get<double>(), in_process_grounding * 55e-6, 1e-12);
   EXPECT_EQ(sa["per_scan"], sb["per_scan"]);
 
   // Episode by episode, the same lines, usage included.

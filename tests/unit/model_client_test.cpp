@@ -78,6 +78,26 @@ TEST(ModelClient, TextOnlyMessagesSendTheirContentAsAPlainString) {
   EXPECT_EQ(body["messages"][1]["content"], "Instruction:\nwalk on");
 }
 
+// pricing: the reply's usage at USD per million tokens, counted with the call; a cache hit or a
+// backend without pricing costs nothing.
+TEST(ModelClient, TheTokensOfEachCallArePricedAsConfigured) {
+  StandInModelServer server;
+  server.on_chat([](const httplib::Request&, httplib::Response& r) {  // usage: 10 prompt, 3 completion tokens
+    r.set_content(StandInModelServer::chat_reply("ok"), "application/json");
+  });
+  ServerOptions options = fast_options(server.base_url());
+  options.input_per_mtok = 2.5;
+  options.output_per_mtok = 10.0;
+  OpenAiClient client(options, nullptr);
+  client.chat(hello());
+  client.chat(hello());
+  EXPECT_EQ(client.counters().snapshot().cost_nano_usd, 2 * 55000);  // 2 x (10 x 2.5 + 3 x 10) / 1e6 USD
+  EXPECT_NEAR(to_json(client.counters().snapshot())["cost_usd"].get<double>(), 110e-6, 1e-15);
+  OpenAiClient unpriced(fast_options(server.base_url()), nullptr);
+  unpriced.chat(hello());
+  EXPECT_EQ(unpriced.counters().snapshot().cost_nano_usd, 0);
+}
+
 TEST(ModelClient, AnUnsetKeyVariableIsNamedNotGuessed) {
   ServerOptions options = fast_options("http://127.0.0.1:9/v1");
   options.api_key_env = "TRAVEL_TEST_NO_SUCH_KEY";
