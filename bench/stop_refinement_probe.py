@@ -13,18 +13,16 @@ would put on the exact goal (gain) and take off it (loss).
 """
 import json
 import math
+import os
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools", "verify_metrics"))
+from verify_metrics import load_graph  # noqa: E402  (the independent check's graph reader)
 
 
 def load_scan(data, scan, cache):
     if scan not in cache:
-        entries = json.load(open(f"{data}/mp3d/connectivity/{scan}_connectivity.json"))
-        adjacent = {e["image_id"]: set() for e in entries if e["included"]}
-        for i, e in enumerate(entries):
-            if e["included"]:
-                for j, ok in enumerate(e["unobstructed"]):
-                    if ok and entries[j]["included"] and i != j:
-                        adjacent[e["image_id"]].add(entries[j]["image_id"])
+        _, adjacent = load_graph(data, scan)
         cache[scan] = (adjacent, json.load(open(f"{data}/observations/objects/{scan}.json")))
     return cache[scan]
 

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "common/core/stable_hash.hpp"
-#include "common/text/phrase_matcher.hpp"
+#include "common/stages/backend_factory.hpp"
 
 namespace travel {
 
@@ -46,13 +46,9 @@ void flatten(const YAML::Node& node, const std::string& prefix, OptionEntries& o
   }
 }
 
-template <typename T>
-T option_or(const BackendConfig& backend, const char* key, T fallback) {
-  if (!backend.options || !backend.options.IsMap() || !backend.options[key]) return fallback;
-  return backend.options[key].as<T>();
-}
-
-void add_backend(const BackendConfig& backend, const std::string& stage, OptionEntries& out) {
+// `text`: what the embedded backends run with (read as the factory reads it).
+void add_backend(const BackendConfig& backend, const std::string& stage, const EmbeddedTextOptions& text,
+                 OptionEntries& out) {
   const std::string prefix = "backends." + stage;
   out[prefix + ".kind"] = backend.kind;
   if (backend.kind != "embedded") {
@@ -63,15 +59,14 @@ void add_backend(const BackendConfig& backend, const std::string& stage, OptionE
     }
     return;
   }
-  const EmbeddedTextOptions defaults;
   if (stage == "grounding") {
-    out[prefix + ".threshold"] = number_text(option_or(backend, "threshold", defaults.threshold));
-    out[prefix + ".graded"] = bool_text(option_or(backend, "graded", defaults.graded));
-    out[prefix + ".graded_floor"] = number_text(option_or(backend, "graded_floor", defaults.graded_floor));
+    out[prefix + ".threshold"] = number_text(text.threshold);
+    out[prefix + ".graded"] = bool_text(text.graded);
+    out[prefix + ".graded_floor"] = number_text(text.graded_floor);
   } else if (stage == "retrieval") {
-    out[prefix + ".support_weight"] = number_text(option_or(backend, "support_weight", defaults.support_weight));
-    out[prefix + ".use_captions"] = bool_text(option_or(backend, "use_captions", defaults.use_captions));
-    out[prefix + ".use_objects"] = bool_text(option_or(backend, "use_objects", defaults.use_objects));
+    out[prefix + ".support_weight"] = number_text(text.support_weight);
+    out[prefix + ".use_captions"] = bool_text(text.use_captions);
+    out[prefix + ".use_objects"] = bool_text(text.use_objects);
   }
 }
 
@@ -99,10 +94,11 @@ OptionEntries run_options(const Config& config) {
   out["method.weights.direction"] = number_text(m.weights.direction);
   out["method.weights.floor"] = number_text(m.weights.floor);
   out["method.weights.penultimate"] = number_text(m.weights.penultimate);
-  add_backend(config.landmarks, "landmarks", out);
-  add_backend(config.retrieval, "retrieval", out);
-  add_backend(config.grounding, "grounding", out);
-  add_backend(config.rating, "rating", out);
+  const EmbeddedTextOptions text = embedded_text_options(config);
+  add_backend(config.landmarks, "landmarks", text, out);
+  add_backend(config.retrieval, "retrieval", text, out);
+  add_backend(config.grounding, "grounding", text, out);
+  add_backend(config.rating, "rating", text, out);
   return out;
 }
 

@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 
 #include "common/env/observation_coverage.hpp"
+#include "common/eval/summary.hpp"
 
 namespace travel {
 
@@ -22,11 +23,9 @@ ObservationsMissing find_observations_missing(const World& world, const std::set
       gaps = {std::string("readable observations (") + e.what() + ")"};
     }
     if (gaps.empty()) continue;
-    std::string what;
-    for (const auto& gap : gaps) what += (what.empty() ? "" : " and ") + gap;
-    spdlog::warn("scan {} lacks {} (under {}): its episodes are grounded on what there is", scan, what,
-                 (world.data_root().root() / "observations").string());
     missing[scan] = std::move(gaps);
+    spdlog::warn("{} (under {}): its episodes are grounded on what there is",
+                 observations_missing_line({{scan, missing[scan]}}), (world.data_root().root() / "observations").string());
   }
   return missing;
 }

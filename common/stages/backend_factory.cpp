@@ -88,6 +88,10 @@ nlohmann::json BackendSet::model_calls_json() const {
   return out;
 }
 
+EmbeddedTextOptions embedded_text_options(const Config& config) {
+  return text_options(config, config.retrieval.kind == "embedded", config.grounding.kind == "embedded");
+}
+
 BackendSet make_backends(const Config& config, StageSelection which) {
   BackendSet set;
   if (which.landmarks) {

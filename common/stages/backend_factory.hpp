@@ -8,6 +8,7 @@
 #include "common/model/call_counters.hpp"
 #include "common/pipeline/in_process_pipeline.hpp"
 #include "common/stages/path_rater.hpp"
+#include "common/text/phrase_matcher.hpp"
 
 namespace travel {
 
@@ -32,5 +33,9 @@ struct StageSelection {
 
 // Throws travel::Error naming the backend kind or option at fault.
 BackendSet make_backends(const Config& config, StageSelection which = {});
+
+// The options the embedded retriever and grounder of `config` run with (the sections of the
+// stages whose kind is embedded, defaults elsewhere); throws travel::Error naming an unknown key.
+EmbeddedTextOptions embedded_text_options(const Config& config);
 
 }  // namespace travel
