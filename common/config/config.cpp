@@ -69,6 +69,8 @@ std::filesystem::path resolve_project_file(const std::filesystem::path& relative
   return std::filesystem::exists(in_source) ? in_source : relative;
 }
 
+DataRoot run_data_root(const Config& config) { return DataRoot(config.data_root, config.observations); }
+
 Config parse_config(const std::string& yaml_text, const std::filesystem::path& source) {
   Config c;
   c.source = source;
@@ -80,11 +82,15 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
     throw Error((source.empty() ? std::string("<config>") : source.string()) + ": malformed YAML (" + e.what() + ")");
   }
   if (!root || root.IsNull()) return c;
-  reader.check_keys(root, "", {"data_root", "split", "scans", "map", "glove", "threads", "method", "backends", "services"});
+  reader.check_keys(root, "", {"data_root", "observations", "split", "scans", "map", "glove", "threads", "method", "backends", "services"});
   std::string text;
   if (root["data_root"]) {
     reader.read(root, "data_root", "", text);
     c.data_root = expand_home(text);
+  }
+  if (root["observations"]) {
+    reader.read(root, "observations", "", text);
+    c.observations = expand_home(text);
   }
   reader.read(root, "split", "", c.split);
   reader.read(root, "scans", "", c.scans);
@@ -140,12 +146,13 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
   if (c.method.repeats < 1) reader.fail("method.repeats", "must be at least 1");
 
   const YAML::Node backends = root["backends"];
-  reader.check_keys(backends, "backends", {"landmarks", "retrieval", "grounding", "rating"});
+  reader.check_keys(backends, "backends", {"landmarks", "retrieval", "grounding", "rating", "captioning"});
   if (backends) {
     c.landmarks = read_backend(reader, backends["landmarks"], "backends.landmarks");
     c.retrieval = read_backend(reader, backends["retrieval"], "backends.retrieval");
     c.grounding = read_backend(reader, backends["grounding"], "backends.grounding");
     if (backends["rating"]) c.rating = read_backend(reader, backends["rating"], "backends.rating");
+    if (backends["captioning"]) c.captioning = read_backend(reader, backends["captioning"], "backends.captioning");
   }
 
   const YAML::Node services = root["services"];

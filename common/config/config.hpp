@@ -8,6 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "common/env/data_root.hpp"
 #include "common/pipeline/stages.hpp"
 
 namespace travel {
@@ -43,6 +44,7 @@ struct ServicesConfig {
 struct Config {
   std::filesystem::path source;  // the file it was read from, empty for defaults
   std::filesystem::path data_root = "../shared/data";
+  std::filesystem::path observations;  // an observations overlay (`travel caption --out`); empty: none
   std::string split = "val_seen";
   std::vector<std::string> scans;   // empty: every scan of the split
   std::string map = "connectivity"; // or train_trajectories
@@ -51,8 +53,12 @@ struct Config {
   MethodOptions method;
   BackendConfig landmarks, retrieval, grounding;
   BackendConfig rating{"none", {}};  // Approach II's path rater (method.ranking: rating)
+  BackendConfig captioning{"none", {}};  // `travel caption`'s VLM; no run reads it
   ServicesConfig services;
 };
+
+// The data root a run reads: data_root with the observations overlay, if any.
+DataRoot run_data_root(const Config& config);
 
 // Throws travel::Error naming the file and key at fault.
 Config load_config(const std::filesystem::path& file);

@@ -4,6 +4,9 @@
 namespace travel::option_text {
 
 inline constexpr const char* kConfig = "YAML config (default configs/local.yaml: embedded backends, no network)";
+inline constexpr const char* kObservations =
+    "an observations overlay (travel caption --out): its observations/captions and objects files replace the data "
+    "root's where it has them (default: the config's observations)";
 inline constexpr const char* kData = "data root with mp3d/, r2r/, observations/ (default: the config's data_root)";
 inline constexpr const char* kMap = "planning map: connectivity | train_trajectories (default: the config's map)";
 inline constexpr const char* kSplit = "R2R split, e.g. val_seen or train: reads r2r/R2R_<split>.json";

@@ -29,8 +29,8 @@ std::string rate_text(double rate) {
 
 }  // namespace
 
-Progress::Progress(std::string label, size_t total)
-    : label_(std::move(label)), total_(total), terminal_(isatty(STDERR_FILENO)), start_(std::chrono::steady_clock::now()) {}
+Progress::Progress(std::string label, size_t total, std::string unit)
+    : label_(std::move(label)), unit_(std::move(unit)), total_(total), terminal_(isatty(STDERR_FILENO)), start_(std::chrono::steady_clock::now()) {}
 
 void Progress::update(size_t done, size_t failed) {
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
@@ -44,7 +44,7 @@ void Progress::update(size_t done, size_t failed) {
                  duration_text(elapsed).c_str(), eta.c_str());
     std::fflush(stderr);
   } else if (done == total_ || done * 10 / std::max<size_t>(total_, 1) > last_reported_ * 10 / std::max<size_t>(total_, 1)) {
-    std::fprintf(stderr, "%s: %zu/%zu episodes, %zu failed, %s, %s elapsed, %s\n", label_.c_str(), done, total_, failed,
+    std::fprintf(stderr, "%s: %zu/%zu %s, %zu failed, %s, %s elapsed, %s\n", label_.c_str(), done, total_, unit_.c_str(), failed,
                  rate_text(rate).c_str(), duration_text(elapsed).c_str(), eta.c_str());
   }
   last_reported_ = done;

@@ -9,12 +9,14 @@ namespace travel {
 
 class Progress {
  public:
-  Progress(std::string label, size_t total);
+  // `unit` names what is counted in the plain lines ("episodes", "viewpoints").
+  Progress(std::string label, size_t total, std::string unit = "episodes");
   void update(size_t done, size_t failed = 0);
   void finish();
 
  private:
   std::string label_;
+  std::string unit_;
   size_t total_;
   bool terminal_;
   size_t last_reported_ = 0;

@@ -7,6 +7,16 @@
 
 namespace travel {
 
+namespace {
+
+std::string observations_where(const DataRoot& root) {
+  const std::string base = (root.root() / "observations").string();
+  if (root.observations_overlay().empty()) return base;
+  return (root.observations_overlay() / "observations").string() + " over " + base;
+}
+
+}  // namespace
+
 ObservationsMissing find_observations_missing(const World& world, const std::set<std::string>& scans) {
   ObservationsMissing missing;
   for (const auto& scan : scans) {
@@ -25,7 +35,7 @@ ObservationsMissing find_observations_missing(const World& world, const std::set
     if (gaps.empty()) continue;
     missing[scan] = std::move(gaps);
     spdlog::warn("{} (under {}): its episodes are grounded on what there is",
-                 observations_missing_line({{scan, missing[scan]}}), (world.data_root().root() / "observations").string());
+                 observations_missing_line({{scan, missing[scan]}}), observations_where(world.data_root()));
   }
   return missing;
 }

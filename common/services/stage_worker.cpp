@@ -76,7 +76,7 @@ int stage_worker_main(int argc, char** argv, const std::string& service, StageSe
     // Only the embedded text backends (retrieval and grounding) read captions and objects.
     const bool with_observations =
         backend && backend->kind == "embedded" && (service == "retrieval" || service == "grounding");
-    context.world = std::make_unique<World>(DataRoot(context.config.data_root), parse_map_kind(context.config.map),
+    context.world = std::make_unique<World>(run_data_root(context.config), parse_map_kind(context.config.map),
                                             with_observations);
     context.backends = make_backends(context.config, backends);
 

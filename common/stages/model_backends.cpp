@@ -6,6 +6,7 @@
 #include "common/model/panorama_images.hpp"
 #include "common/stages/embedding_retriever.hpp"
 #include "common/stages/llm_landmark_extractor.hpp"
+#include "common/stages/vlm_captioner.hpp"
 #include "common/stages/vlm_grounder.hpp"
 #include "common/stages/vlm_path_rater.hpp"
 
@@ -26,20 +27,27 @@ std::shared_ptr<const model::ModelEndpoint> read_endpoint(model::OptionReader& r
   return std::make_shared<const model::ModelEndpoint>(backend, std::move(server), read_cache(reader), stage);
 }
 
-model::PanoramaImages read_images(model::OptionReader& reader) {
+// `whole_panoramas`: the images go to the model as they are (shrunk), so the faces sent and
+// the size are options; the captioner renders crops of its own instead.
+model::PanoramaImageOptions read_image_options(model::OptionReader& reader, bool whole_panoramas) {
   model::PanoramaImageOptions o;
   o.image_root = model::expand_home(reader.require<std::string>("image_root"));
   const std::string layout = reader.get<std::string>("image_layout", "equirectangular");
-  o.skybox_faces = reader.get<std::vector<int>>("skybox_faces", o.skybox_faces);
-  o.max_side = reader.get<int>("image_max_side", o.max_side);
+  if (whole_panoramas) {
+    o.skybox_faces = reader.get<std::vector<int>>("skybox_faces", o.skybox_faces);
+    o.max_side = reader.get<int>("image_max_side", o.max_side);
+  }
   o.jpeg_quality = reader.get<int>("jpeg_quality", o.jpeg_quality);
   try {
     o.layout = model::parse_image_layout(layout);
-    return model::PanoramaImages(std::move(o));
+    model::PanoramaImages check(o);
   } catch (const Error& e) {
     throw Error(reader.path() + ": " + e.what());
   }
+  return o;
 }
+
+model::PanoramaImages read_images(model::OptionReader& reader) { return model::PanoramaImages(read_image_options(reader, true)); }
 
 }  // namespace
 
@@ -84,6 +92,27 @@ ModelBackend<Retriever> make_embedding_retriever(const YAML::Node& options, cons
   }
   reader.reject_unknown();
   return {std::make_unique<EmbeddingRetriever>(std::move(o), endpoint), counters};
+}
+
+std::unique_ptr<VlmCaptioner> make_vlm_captioner(const YAML::Node& options, const std::string& path) {
+  model::OptionReader reader(options, path, "vlm");
+  auto endpoint = read_endpoint(reader, "vlm-captioning", "captioning");
+  auto images = read_image_options(reader, false);
+  CaptionOptions o;
+  o.crops_per_request = reader.get<int>("crops_per_request", o.crops_per_request);
+  o.heading_offset_deg = reader.get<double>("heading_offset_deg", o.heading_offset_deg);
+  o.view.horizontal_fov_deg = reader.get<double>("crop_fov_deg", o.view.horizontal_fov_deg);
+  o.view.width = reader.get<int>("crop_width", o.view.width);
+  if (o.view.width < 16 || o.view.width > 4096) throw Error(reader.where("crop_width") + " must be 16-4096 pixels");
+  if (o.view.horizontal_fov_deg < 10 || o.view.horizontal_fov_deg > 150)
+    throw Error(reader.where("crop_fov_deg") + " must be 10-150 degrees");
+  o.view.height = o.view.width * 3 / 4;
+  reader.reject_unknown();
+  try {
+    return std::make_unique<VlmCaptioner>(endpoint, std::move(images), o);
+  } catch (const Error& e) {
+    throw Error(path + ".crops_per_request: " + e.what());
+  }
 }
 
 }  // namespace travel

@@ -9,6 +9,8 @@
 //   vlm (grounding),
 //   vlm (rating):        image_root (required), image_layout (equirectangular | skybox),
 //                        skybox_faces ([0..5]), image_max_side (1024), jpeg_quality (85)
+//   vlm (captioning):    image_root (required), image_layout, jpeg_quality, crops_per_request
+//                        (8), heading_offset_deg (0), crop_width (384), crop_fov_deg (60)
 //   embedding (retrieval): node_embeddings (required), text_embeddings, text_template;
 //                        base_url/model only when texts are embedded by a server
 // Unknown keys are errors naming their path.
@@ -20,6 +22,7 @@
 #include "common/model/call_counters.hpp"
 #include "common/stages/backends.hpp"
 #include "common/stages/path_rater.hpp"
+#include "common/stages/vlm_captioner.hpp"
 
 namespace travel {
 
@@ -34,6 +37,8 @@ ModelBackend<LandmarkExtractor> make_llm_landmark_extractor(const YAML::Node& op
                                                             std::shared_ptr<const LandmarkExtractor> fallback);
 ModelBackend<Grounder> make_vlm_grounder(const YAML::Node& options, const std::string& path);
 ModelBackend<PathRater> make_vlm_path_rater(const YAML::Node& options, const std::string& path);
+// `travel caption`'s backend; its counters are the endpoint's (captioner.counters()).
+std::unique_ptr<VlmCaptioner> make_vlm_captioner(const YAML::Node& options, const std::string& path);
 ModelBackend<Retriever> make_embedding_retriever(const YAML::Node& options, const std::string& path);
 
 }  // namespace travel

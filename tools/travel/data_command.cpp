@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "common/core/error.hpp"
+#include "common/core/option_text.hpp"
 #include "common/data/data_check.hpp"
 #include "common/data/reverie_import.hpp"
 
@@ -32,6 +33,7 @@ int import_reverie_command(const ImportReverieArguments& args) {
 
 void add_data_check_options(CLI::App& command, DataCheckArguments& args) {
   command.add_option("--data", args.data, "the data root to check")->required();
+  command.add_option("--observations", args.observations, option_text::kObservations);
   command.add_option("--split", args.split, "the R2R split a run would read (r2r/R2R_<split>.json)")
       ->capture_default_str();
 }
@@ -40,7 +42,7 @@ int data_check_command(const DataCheckArguments& args) {
   if (!std::filesystem::is_directory(args.data))
     throw Error("data root " + args.data.string() + " is not a directory");
   bool complete = true;
-  for (const DataPart& part : check_data_root(DataRoot(args.data), args.split)) {
+  for (const DataPart& part : check_data_root(DataRoot(args.data, args.observations), args.split)) {
     std::printf("%-9s %-13s %s\n", to_string(part.state), part.name.c_str(), part.detail.c_str());
     if (!part.source.empty()) std::printf("%-9s %-13s get it: %s\n", "", "", part.source.c_str());
     complete = complete && part.state == DataPart::State::kFound;

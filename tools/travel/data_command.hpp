@@ -19,6 +19,7 @@ int import_reverie_command(const ImportReverieArguments& args);
 
 struct DataCheckArguments {
   std::filesystem::path data;
+  std::filesystem::path observations;  // an overlay (travel caption --out); empty: none
   std::string split = "val_seen";
 };
 

@@ -1,4 +1,4 @@
-// travel: the command-line front door (run, demo, submit, eval, report, retrieve, keygen).
+// travel: the command-line front door (run, demo, submit, eval, report, retrieve, caption, keygen).
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -6,6 +6,7 @@
 
 #include "common/config/config.hpp"
 #include "common/core/error.hpp"
+#include "caption_command.hpp"
 #include "data_command.hpp"
 #include "eval_command.hpp"
 #include "report_command.hpp"
@@ -57,6 +58,10 @@ int main(int argc, char** argv) {
   RetrieveArguments retrieve_args;
   CLI::App* retrieve = app.add_subcommand("retrieve", "list (and draw) the top-k nodes of a scan's map for one landmark");
   add_retrieve_options(*retrieve, retrieve_args);
+  CaptionArguments caption_args;
+  CLI::App* caption = app.add_subcommand(
+      "caption", "describe every map node once with a VLM (backends.captioning): an observations overlay for travel run");
+  add_caption_options(*caption, caption_args);
   KeygenArguments keygen_args;
   CLI::App* keygen = app.add_subcommand("keygen", "write a CURVE key pair for services.security (PREFIX.key, PREFIX.pub)");
   add_keygen_options(*keygen, keygen_args);
@@ -76,6 +81,7 @@ int main(int argc, char** argv) {
     if (report->parsed()) return report_command(report_args);
     if (retrieve->parsed()) return retrieve_command(retrieve_args);
     if (keygen->parsed()) return keygen_command(keygen_args);
+    if (caption->parsed()) return caption_command(caption_args);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 2;

@@ -18,6 +18,7 @@ namespace travel::cli {
 void add_retrieve_options(CLI::App& command, RetrieveArguments& args) {
   command.add_option("--config", args.config, option_text::kConfig);
   command.add_option("--data", args.data, option_text::kData);
+  command.add_option("--observations", args.observations, option_text::kObservations);
   command.add_option("--map", args.map, option_text::kMap);
   command.add_option("--scan", args.scan, "the scan whose map is searched, e.g. 8WUmhLawc2A (required without --episodes)");
   command.add_option("--landmark", args.landmark,
@@ -35,8 +36,9 @@ void add_retrieve_options(CLI::App& command, RetrieveArguments& args) {
 int retrieve_command(const RetrieveArguments& args) {
   Config config = load_config(resolve_project_file(args.config.empty() ? "configs/local.yaml" : args.config));
   if (args.data) config.data_root = *args.data;
+  if (args.observations) config.observations = *args.observations;
   if (args.map) config.map = *args.map;
-  const DataRoot root(config.data_root);
+  const DataRoot root = run_data_root(config);
   StageSelection which;
   which.landmarks = which.grounding = which.rating = false;
   if (args.episodes) {

@@ -14,6 +14,7 @@ namespace travel::cli {
 struct RetrieveArguments {
   std::filesystem::path config;
   std::optional<std::filesystem::path> data;
+  std::optional<std::filesystem::path> observations;
   std::optional<std::string> map;
   std::string scan;
   std::string landmark;

@@ -5,6 +5,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <chrono>
+#include <cstdio>
 #include <fstream>
 #include <set>
 
@@ -22,6 +23,7 @@
 #include "common/core/option_text.hpp"
 #include "common/pipeline/run_episodes.hpp"
 #include "common/stages/backend_factory.hpp"
+#include "common/stages/call_estimate.hpp"
 #include "common/deploy/process.hpp"
 #include "submit_command.hpp"
 
@@ -30,6 +32,7 @@ namespace travel::cli {
 void add_run_options(CLI::App& command, RunArguments& args) {
   command.add_option("--config", args.config, option_text::kConfig);
   command.add_option("--data", args.data, option_text::kData);
+  command.add_option("--observations", args.observations, option_text::kObservations);
   command.add_option("--split", args.split, option_text::kSplit);
   command.add_option("--scans", args.scans, option_text::kScans)->delimiter(',');
   command.add_option("--map", args.map, option_text::kMap);
@@ -42,6 +45,8 @@ void add_run_options(CLI::App& command, RunArguments& args) {
   command.add_option("--report", args.report,
                      args.report_by_default ? "write the HTML report (index.html) and plots/ here (default: <out>/report)"
                                             : "also write the HTML report (index.html) and plots/ here");
+  command.add_flag("--estimate", args.estimate,
+                   "print an upper bound of the model calls, tokens and price of this run, and ask nothing");
   add_plot_options(command, args.report_selection);
 }
 
@@ -71,6 +76,7 @@ std::optional<std::filesystem::path> report_dir(const RunArguments& args) {
 Config effective_config(const RunArguments& args) {
   Config config = load_config(resolve_project_file(args.config.empty() ? "configs/local.yaml" : args.config));
   if (args.data) config.data_root = *args.data;
+  if (args.observations) config.observations = *args.observations;
   if (args.split) config.split = *args.split;
   if (!args.scans.empty()) config.scans = args.scans;
   if (args.map) config.map = *args.map;
@@ -141,6 +147,7 @@ class ServicesRun {
     YAML::Node root = YAML::LoadFile(config.source.string());
     if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
     root["data_root"] = std::filesystem::absolute(config.data_root).string();
+    if (!config.observations.empty()) root["observations"] = std::filesystem::absolute(config.observations).string();
     root["split"] = config.split;
     root["map"] = config.map;
     if (!config.scans.empty()) root["scans"] = config.scans;
@@ -201,17 +208,42 @@ int run_services(const RunArguments& args, const Config& config, const std::vect
   return report_submission(result, episodes.size());
 }
 
+int print_estimate(const Config& config, const DataRoot& root, const std::vector<Episode>& episodes) {
+  const World world(root, parse_map_kind(config.map), false);
+  const CallEstimate estimate = estimate_calls(config, world, episodes);
+  std::printf("upper bound for %d episodes of %s (map %s), asking nothing: every node grounded, no cache hits, every "
+              "reply max_tokens long (common/stages/call_estimate.hpp)\n",
+              estimate.episodes, config.split.c_str(), config.map.c_str());
+  if (estimate.stages.empty()) {
+    std::printf("no stage of this config asks a model server: 0 calls, $0\n");
+    return 0;
+  }
+  std::printf("%-10s %12s %16s %18s %12s\n", "stage", "calls", "prompt tokens", "completion tokens", "USD");
+  const auto row = [](const std::string& name, const StageEstimate& e) {
+    std::printf("%-10s %12lld %16lld %18lld %12s\n", name.c_str(), static_cast<long long>(e.calls),
+                static_cast<long long>(e.prompt_tokens), static_cast<long long>(e.completion_tokens),
+                e.priced ? fmt::format("{:.2f}", e.cost_usd).c_str() : "not priced");
+  };
+  for (const auto& [stage, e] : estimate.stages) row(stage, e);
+  row("total", estimate.total());
+  if (estimate.skipped > 0)
+    std::printf("%d episodes start off the planning map: they fail without a call\n", estimate.skipped);
+  if (!estimate.total().priced) std::printf("set backends.<stage>.pricing {input_per_mtok, output_per_mtok} for a price\n");
+  return 0;
+}
+
 }  // namespace
 
 int run_command(const RunArguments& args) {
   const Config config = effective_config(args);
-  const DataRoot root(config.data_root);
+  const DataRoot root = run_data_root(config);
   if (!std::filesystem::exists(root.root()))
     throw Error("data root " + root.root().string() + " does not exist: pass --data DIR (see README, 'Real R2R data')");
   const std::set<std::string> scans(config.scans.begin(), config.scans.end());
   const auto episodes = load_r2r_episodes(root.split(config.split), scans);
   if (episodes.empty()) throw Error("no episodes in " + root.split(config.split).string() + " for the selected scans");
   spdlog::info("{} episodes from {} (map: {})", episodes.size(), root.split(config.split).string(), config.map);
+  if (args.estimate) return print_estimate(config, root, episodes);
   if (args.mode == "services") return run_services(args, config, episodes);
 
   const auto start = std::chrono::steady_clock::now();

@@ -14,6 +14,7 @@ namespace travel::cli {
 struct RunArguments {
   std::filesystem::path config;
   std::optional<std::filesystem::path> data;
+  std::optional<std::filesystem::path> observations;  // an observations overlay over the data root
   std::optional<std::string> split;
   std::vector<std::string> scans;
   std::optional<std::string> map;
@@ -21,6 +22,7 @@ struct RunArguments {
   std::optional<uint64_t> seed;
   std::filesystem::path out = "out/run";
   std::string mode = "in-process";
+  bool estimate = false;  // print the upper bound of model calls and cost, run nothing
   std::optional<std::filesystem::path> report;  // write the HTML report and plots here
   bool report_by_default = false;                // travel demo: into <out>/report unless --report says
   ReportSelection report_selection;
