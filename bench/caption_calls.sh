@@ -55,9 +55,12 @@ for selection, label in (("five", "five paper scans"), ("val_seen", "all of val 
     again = {c: json.load(open(os.path.join(out, f"{selection}-{c}-again", "usage.json")))["usage"]["calls"] for c in (1, 8, 24)}
     runs = {c: json.load(open(os.path.join(out, f"run-{selection}-{c}", "summary.json"))) for c in ("paper", "local")}
     viewpoints = usage[8]["viewpoints"]
-    bad |= any(u["captioned"] != viewpoints or u["usage"]["calls"] != viewpoints * 24 // c for c, u in usage.items())
+    # Requests asked: calls, plus the few answered from the cache within the first pass (viewpoints
+    # whose generated panoramas happen to be identical ask the same question).
+    asked = {c: u["usage"]["calls"] + u["usage"]["cache_hits"] for c, u in usage.items()}
+    bad |= any(u["captioned"] != viewpoints or asked[c] != viewpoints * 24 // c for c, u in usage.items())
     bad |= any(again.values())
-    calls = " / ".join(f"{usage[c]['usage']['calls']:,}" for c in (1, 8, 24))
+    calls = " / ".join(f"{asked[c]:,}" for c in (1, 8, 24))
     grounding = " / ".join(f"{runs[c]['overall']['grounding_calls']:,}" for c in ("paper", "local"))
     print(f"| {label} | {viewpoints:,} | {runs['paper']['episodes']:,} | {calls} | {sum(again.values())} calls | {grounding} |")
 sys.exit(1 if bad else 0)

@@ -50,3 +50,15 @@ backends:
     keep_alive: false       # cpp-httplib (llama-server is built on it) leaves Nagle on by default: kept connections waited ~40 ms a reply (BENCHMARKS.md)
     image_root: data/panoramas
     image_max_side: 512
+  captioning:             # travel caption: each map node described once (README "Caption once")
+    kind: vlm
+    base_url: http://127.0.0.1:8081/v1
+    model: qwen2-vl-7b-instruct-q4_k_m
+    temperature: 0
+    max_tokens: 60
+    timeout_s: 300
+    max_concurrency: 4
+    keep_alive: false
+    image_root: data/panoramas
+    image_layout: equirectangular
+    crops_per_request: 1    # one image a request, the safe choice for llama-server's multimodal path

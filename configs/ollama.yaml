@@ -48,3 +48,14 @@ backends:
     max_concurrency: 1
     image_root: data/panoramas
     image_max_side: 512
+  captioning:             # travel caption: each map node described once (README "Caption once")
+    kind: vlm
+    base_url: http://127.0.0.1:11434/v1
+    model: llama3.2-vision:11b
+    temperature: 0
+    max_tokens: 60
+    timeout_s: 300
+    max_concurrency: 2
+    image_root: data/panoramas
+    image_layout: equirectangular
+    crops_per_request: 1    # llama3.2-vision takes one image a request: 24 requests a viewpoint, free-text replies

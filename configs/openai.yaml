@@ -60,3 +60,19 @@ backends:
     backoff_max_ms: 60000
     image_root: data/panoramas
     image_max_side: 512
+  captioning:             # travel caption: each map node described once (README "Caption once")
+    kind: vlm
+    base_url: https://api.openai.com/v1
+    model: gpt-4o
+    api_key_env: OPENAI_API_KEY
+    temperature: 0
+    max_tokens: 400         # 8 one-sentence captions
+    timeout_s: 120
+    max_concurrency: 8
+    pricing: {input_per_mtok: 2.50, output_per_mtok: 10.00}
+    retries: 6
+    backoff_initial_ms: 1000
+    backoff_max_ms: 60000
+    image_root: data/panoramas
+    image_layout: equirectangular
+    crops_per_request: 8    # the 8 heading sectors of one elevation: 3 requests a viewpoint

@@ -54,3 +54,14 @@ backends:
     max_concurrency: 4
     image_root: data/panoramas
     image_max_side: 512
+  captioning:             # travel caption: each map node described once (README "Caption once")
+    kind: vlm
+    base_url: http://127.0.0.1:8001/v1
+    model: Qwen/Qwen2-VL-7B-Instruct
+    temperature: 0
+    max_tokens: 400
+    timeout_s: 180
+    max_concurrency: 8
+    image_root: data/panoramas
+    image_layout: equirectangular
+    crops_per_request: 8    # within --limit-mm-per-prompt image=16

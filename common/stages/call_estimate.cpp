@@ -33,6 +33,17 @@ Prompt measure(const model::Conversation& conversation) {
   return p;
 }
 
+StageEstimate priced_calls(const model::ServerOptions& server, int64_t n, const Prompt& prompt, int64_t tokens_per_image) {
+  StageEstimate e;
+  e.calls = n;
+  e.prompt_tokens = n * (text_tokens(prompt.characters) + prompt.images * tokens_per_image);
+  e.completion_tokens = n * server.max_tokens;
+  e.priced = server.input_per_mtok > 0 || server.output_per_mtok > 0;
+  e.cost_usd = (static_cast<double>(e.prompt_tokens) * server.input_per_mtok +
+                static_cast<double>(e.completion_tokens) * server.output_per_mtok) / 1e6;
+  return e;
+}
+
 // What one backend's calls cost: its server's max_tokens, pricing and images.
 struct Backend {
   model::ServerOptions server;
@@ -54,16 +65,7 @@ struct Backend {
     return b;
   }
 
-  StageEstimate calls(int64_t n, const Prompt& prompt) const {
-    StageEstimate e;
-    e.calls = n;
-    e.prompt_tokens = n * (text_tokens(prompt.characters) + prompt.images * tokens_per_image);
-    e.completion_tokens = n * server.max_tokens;
-    e.priced = server.input_per_mtok > 0 || server.output_per_mtok > 0;
-    e.cost_usd = (static_cast<double>(e.prompt_tokens) * server.input_per_mtok +
-                  static_cast<double>(e.completion_tokens) * server.output_per_mtok) / 1e6;
-    return e;
-  }
+  StageEstimate calls(int64_t n, const Prompt& prompt) const { return priced_calls(server, n, prompt, tokens_per_image); }
 };
 
 bool asks_a_server(const BackendConfig& b) {
@@ -95,6 +97,15 @@ StageEstimate CallEstimate::total() const {
   return t;
 }
 
+StageEstimate estimate_captioning(const model::ServerOptions& server, const CaptionOptions& options, int64_t viewpoints) {
+  StageEstimate total;
+  for (const auto& views : caption_requests(options.crops_per_request)) {
+    const Prompt prompt = measure(VlmCaptioner::prompt(views, std::vector<std::string>(views.size())));
+    total += priced_calls(server, viewpoints, prompt, image_tokens(options.view.width, options.view.height));
+  }
+  return total;
+}
+
 int64_t image_tokens(int width, int height) {
   double w = width, h = height;
   const double fit = std::min(1.0, 2048.0 / std::max(w, h));
@@ -120,16 +131,21 @@ CallEstimate estimate_calls(const Config& config, const World& world, const std:
 
   for (const auto& episode : episodes) {
     ++out.episodes;
+    const std::string& instruction = episode.instruction;
+    if (landmarks) out.stages["landmarks"] += landmarks->calls(1, measure(LlmLandmarkExtractor::prompt(instruction)));
+    if (retrieval) {
+      StageEstimate texts = retrieval->calls(static_cast<int64_t>(words(instruction)), {instruction.size(), 0});
+      texts.completion_tokens = 0;  // an embedding has no completion
+      texts.cost_usd = static_cast<double>(texts.prompt_tokens) * retrieval->server.input_per_mtok / 1e6;
+      out.stages["retrieval"] += texts;
+    }
+    if (!grounding && !rater) continue;
     const NavGraph& map = world.scene(episode.scan)->planning_map();
     const int start = episode.reference.empty() ? -1 : map.index_of(episode.reference.front());
     if (start < 0) {
       ++out.skipped;
       continue;
     }
-    const std::string& instruction = episode.instruction;
-    if (landmarks) out.stages["landmarks"] += landmarks->calls(1, measure(LlmLandmarkExtractor::prompt(instruction)));
-    if (retrieval) out.stages["retrieval"] += retrieval->calls(static_cast<int64_t>(words(instruction)), {instruction.size(), 0});
-    if (!grounding && !rater) continue;
 
     const auto tree = map.bfs(start);
     int eccentricity = 0;

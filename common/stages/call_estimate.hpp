@@ -1,5 +1,5 @@
 #pragma once
-// `travel run --estimate`: what a run would ask its model servers at most, worked out from the
+// `travel run --estimate` (and `travel caption --estimate`): what a run would ask its model servers at most, worked out from the
 // config, the map and the instructions alone (nothing is asked). Per stage that asks a server:
 //   landmarks (llm):        one call per episode;
 //   retrieval (embedding):  one text embedding per landmark, at most one per instruction word;
@@ -19,6 +19,8 @@
 #include "common/config/config.hpp"
 #include "common/data/episode.hpp"
 #include "common/env/world.hpp"
+#include "common/model/server_options.hpp"
+#include "common/stages/vlm_captioner.hpp"
 
 namespace travel {
 
@@ -35,12 +37,16 @@ struct StageEstimate {
 struct CallEstimate {
   std::map<std::string, StageEstimate> stages;  // only those that ask a server
   int episodes = 0;
-  int skipped = 0;  // episodes whose start is not on the planning map (they fail without a call)
+  int skipped = 0;  // episodes whose start is not on the planning map: nothing grounded or rated
   StageEstimate total() const;
 };
 
 // Throws travel::Error naming a backend option at fault or a scan that cannot be loaded.
 CallEstimate estimate_calls(const Config& config, const World& world, const std::vector<Episode>& episodes);
+
+// `travel caption --estimate`: requests_per_viewpoint calls per viewpoint, each with its crops
+// (at crop_width) and its prompt, every reply max_tokens long, no cache hits.
+StageEstimate estimate_captioning(const model::ServerOptions& server, const CaptionOptions& options, int64_t viewpoints);
 
 // The image tokens of one width x height image (the larger of the two accountings above).
 int64_t image_tokens(int width, int height);

@@ -94,10 +94,9 @@ ModelBackend<Retriever> make_embedding_retriever(const YAML::Node& options, cons
   return {std::make_unique<EmbeddingRetriever>(std::move(o), endpoint), counters};
 }
 
-std::unique_ptr<VlmCaptioner> make_vlm_captioner(const YAML::Node& options, const std::string& path) {
-  model::OptionReader reader(options, path, "vlm");
-  auto endpoint = read_endpoint(reader, "vlm-captioning", "captioning");
-  auto images = read_image_options(reader, false);
+namespace {
+
+CaptionOptions read_caption_options(model::OptionReader& reader) {
   CaptionOptions o;
   o.crops_per_request = reader.get<int>("crops_per_request", o.crops_per_request);
   o.heading_offset_deg = reader.get<double>("heading_offset_deg", o.heading_offset_deg);
@@ -107,12 +106,29 @@ std::unique_ptr<VlmCaptioner> make_vlm_captioner(const YAML::Node& options, cons
   if (o.view.horizontal_fov_deg < 10 || o.view.horizontal_fov_deg > 150)
     throw Error(reader.where("crop_fov_deg") + " must be 10-150 degrees");
   o.view.height = o.view.width * 3 / 4;
-  reader.reject_unknown();
   try {
-    return std::make_unique<VlmCaptioner>(endpoint, std::move(images), o);
+    caption_requests(o.crops_per_request);
   } catch (const Error& e) {
-    throw Error(path + ".crops_per_request: " + e.what());
+    throw Error(reader.where("crops_per_request") + ": " + e.what());
   }
+  return o;
+}
+
+}  // namespace
+
+std::unique_ptr<VlmCaptioner> make_vlm_captioner(const YAML::Node& options, const std::string& path) {
+  model::OptionReader reader(options, path, "vlm");
+  auto endpoint = read_endpoint(reader, "vlm-captioning", "captioning");
+  auto images = read_image_options(reader, false);
+  const CaptionOptions caption = read_caption_options(reader);
+  reader.reject_unknown();
+  return std::make_unique<VlmCaptioner>(endpoint, std::move(images), caption);
+}
+
+CaptionSettings read_caption_settings(const YAML::Node& options, const std::string& path) {
+  model::OptionReader reader(options, path, "vlm");
+  CaptionSettings settings{model::read_server_options(reader), read_caption_options(reader)};
+  return settings;
 }
 
 }  // namespace travel

@@ -20,6 +20,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "common/model/call_counters.hpp"
+#include "common/model/server_options.hpp"
 #include "common/stages/backends.hpp"
 #include "common/stages/path_rater.hpp"
 #include "common/stages/vlm_captioner.hpp"
@@ -39,6 +40,12 @@ ModelBackend<Grounder> make_vlm_grounder(const YAML::Node& options, const std::s
 ModelBackend<PathRater> make_vlm_path_rater(const YAML::Node& options, const std::string& path);
 // `travel caption`'s backend; its counters are the endpoint's (captioner.counters()).
 std::unique_ptr<VlmCaptioner> make_vlm_captioner(const YAML::Node& options, const std::string& path);
+// What the captioner would ask with, read without connecting (for --estimate: no API key needed).
+struct CaptionSettings {
+  model::ServerOptions server;
+  CaptionOptions caption;
+};
+CaptionSettings read_caption_settings(const YAML::Node& options, const std::string& path);
 ModelBackend<Retriever> make_embedding_retriever(const YAML::Node& options, const std::string& path);
 
 }  // namespace travel

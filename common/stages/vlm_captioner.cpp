@@ -53,17 +53,16 @@ VlmCaptioner::VlmCaptioner(std::shared_ptr<const model::ModelEndpoint> endpoint,
         images.skybox_faces = {0, 1, 2, 3, 4, 5};  // every face: views reach above and below the side faces
         return model::PanoramaImages(std::move(images));
       }()),
-      options_(options) {
-  if (options_.crops_per_request < 1 || kViews % options_.crops_per_request != 0)
-    throw Error("crops_per_request must divide 24 (1, 2, 3, 4, 6, 8, 12 or 24), not " +
-                std::to_string(options_.crops_per_request));
-}
+      options_(options),
+      requests_(caption_requests(options.crops_per_request)) {}
 
-std::vector<CaptionView> VlmCaptioner::views_of_request(int index) const {
-  std::vector<CaptionView> views;
-  for (int i = index * options_.crops_per_request; i < (index + 1) * options_.crops_per_request; ++i)
-    views.push_back({i % kSectors, i / kSectors});  // row by row: the 8 sectors looking down first
-  return views;
+std::vector<std::vector<CaptionView>> caption_requests(int crops_per_request) {
+  if (crops_per_request < 1 || kViews % crops_per_request != 0)
+    throw Error("crops_per_request must divide 24 (1, 2, 3, 4, 6, 8, 12 or 24), not " + std::to_string(crops_per_request));
+  std::vector<std::vector<CaptionView>> requests(static_cast<size_t>(kViews / crops_per_request));
+  for (int i = 0; i < kViews; ++i)
+    requests[static_cast<size_t>(i / crops_per_request)].push_back({i % kSectors, i / kSectors});
+  return requests;
 }
 
 std::vector<std::filesystem::path> VlmCaptioner::files(const std::string& scan, const ViewpointId& viewpoint) const {
@@ -136,7 +135,7 @@ std::string VlmCaptioner::caption(const std::string& scan, const ViewpointId& vi
   std::array<std::string, kViews> captions;  // by row * 8 + sector
   const int quality = images_.options().jpeg_quality;
   for (int r = 0; r < requests_per_viewpoint(); ++r) {
-    const std::vector<CaptionView> views = views_of_request(r);
+    const std::vector<CaptionView>& views = views_of_request(r);
     std::vector<std::string> jpegs;
     for (const auto& view : views) jpegs.push_back(images::encode_jpeg(source.render(view.direction(), options_.view), quality));
     const auto accept = [&](const std::string& reply) { return parse_reply(reply, views.size()).has_value(); };

@@ -34,17 +34,21 @@ struct CaptionView {
   std::string describe() const;  // "heading 0 - 45, looking down"
 };
 
+// The views of each request of a viewpoint, in the order they are sent: row by row (the 8
+// sectors looking down first), crops_per_request at a time. Throws travel::Error unless
+// crops_per_request divides 24.
+std::vector<std::vector<CaptionView>> caption_requests(int crops_per_request);
+
 class VlmCaptioner {
  public:
   // Throws travel::Error when crops_per_request does not divide 24.
   VlmCaptioner(std::shared_ptr<const model::ModelEndpoint> endpoint, model::PanoramaImageOptions images,
                CaptionOptions options);
 
-  int requests_per_viewpoint() const { return 24 / options_.crops_per_request; }
+  int requests_per_viewpoint() const { return static_cast<int>(requests_.size()); }
   const model::CallCounters& counters() const { return endpoint_->counters(); }
   const model::ServerOptions& server() const { return endpoint_->options(); }
-  // The views of request `index` of a viewpoint, in the order they are sent.
-  std::vector<CaptionView> views_of_request(int index) const;
+  const std::vector<CaptionView>& views_of_request(int index) const { return requests_.at(static_cast<size_t>(index)); }
 
   // The viewpoint's captions in the captions file's format ("heading 0 - 45:\ndown: ...").
   // Throws travel::Error naming a missing or undecodable image, model::ServerError, or
@@ -66,6 +70,7 @@ class VlmCaptioner {
   std::shared_ptr<const model::ModelEndpoint> endpoint_;
   model::PanoramaImages images_;
   CaptionOptions options_;
+  std::vector<std::vector<CaptionView>> requests_;
 };
 
 }  // namespace travel

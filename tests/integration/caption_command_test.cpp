@@ -142,6 +142,17 @@ TEST_F(CaptionCommand, CaptionsEveryViewpointInThreeRequestsAndARunReadsThem) {
   EXPECT_EQ(requests.load(), 0);
 }
 
+TEST_F(CaptionCommand, EstimateAsksNothingAndCountsTheRequests) {
+  const auto result = run_travel({"caption", "--config", config().string(), "--estimate"}, dir.file("estimate.stderr"));
+  ASSERT_EQ(result.status, 0) << result.output();
+  EXPECT_EQ(requests.load(), 0);
+  std::smatch match;
+  ASSERT_TRUE(std::regex_search(result.stdout, match, std::regex("\ncaptioning +([0-9]+) +([0-9]+) +([0-9]+) +([0-9.]+)")))
+      << result.stdout;
+  EXPECT_EQ(std::stoull(match[1]), 3 * demo_viewpoints(world));
+  EXPECT_GT(std::stod(match[4]), 0.0);  // priced
+}
+
 TEST_F(CaptionCommand, OneCropPerRequestTakesFreeText) {
   const auto result = caption(config(", crops_per_request: 1"), "single");
   ASSERT_EQ(result.status, 0) << result.output();

@@ -2,6 +2,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -14,6 +15,7 @@
 #include "common/data/episode.hpp"
 #include "common/env/world.hpp"
 #include "common/model/parallel_for.hpp"
+#include "common/stages/call_estimate.hpp"
 #include "common/stages/model_backends.hpp"
 
 namespace travel::cli {
@@ -59,11 +61,14 @@ void add_caption_options(CLI::App& command, CaptionArguments& args) {
   command.add_option("--split", args.split, "caption the scans of this split's episodes (default: the config's split)");
   command.add_option("--scans", args.scans, "caption these scans instead (comma-separated)")->delimiter(',');
   command.add_option("--map", args.map, "caption the nodes of this planning map (connectivity | train_trajectories)");
-  command.add_option("--out", args.out, "the overlay's folder: OUT/observations/captions/<scan>.json, OUT/usage.json")
-      ->required();
+  command.add_option("--out", args.out,
+                     "the overlay's folder: OUT/observations/captions/<scan>.json, OUT/usage.json (required unless --estimate)");
+  command.add_flag("--estimate", args.estimate,
+                   "print an upper bound of the calls, tokens and price of this captioning, and ask nothing");
 }
 
 int caption_command(const CaptionArguments& args) {
+  if (args.out.empty() && !args.estimate) throw Error("travel caption: --out DIR is required (where the overlay goes)");
   Config config = load_config(resolve_project_file(args.config));
   if (args.data) config.data_root = *args.data;
   if (args.split) config.split = *args.split;
@@ -71,7 +76,6 @@ int caption_command(const CaptionArguments& args) {
   if (config.captioning.kind != "vlm")
     throw Error(config.source.string() + ": backends.captioning must be {kind: vlm, ...} (the model that captions), not '" +
                 config.captioning.kind + "'");
-  const auto captioner = make_vlm_captioner(config.captioning.options, "backends.captioning");
   const DataRoot root(config.data_root);
   const World world(root, parse_map_kind(config.map), false);
 
@@ -79,6 +83,17 @@ int caption_command(const CaptionArguments& args) {
   const std::vector<std::string> scans = selected_scans(args, config, root);
   for (const auto& scan : scans)
     for (const auto& id : world.scene(scan)->planning_map().ids()) targets.push_back({scan, id});
+  if (args.estimate) {
+    const CaptionSettings settings = read_caption_settings(config.captioning.options, "backends.captioning");
+    const StageEstimate e = estimate_captioning(settings.server, settings.caption, static_cast<int64_t>(targets.size()));
+    std::printf("upper bound, asking nothing: no cache hits, every reply max_tokens long (common/stages/call_estimate.hpp)\n"
+                "%-10s %12s %16s %18s %12s\n%-10s %12lld %16lld %18lld %12s\n",
+                "stage", "calls", "prompt tokens", "completion tokens", "USD", "captioning", static_cast<long long>(e.calls),
+                static_cast<long long>(e.prompt_tokens), static_cast<long long>(e.completion_tokens),
+                e.priced ? fmt::format("{:.2f}", e.cost_usd).c_str() : "not priced");
+    return 0;
+  }
+  const auto captioner = make_vlm_captioner(config.captioning.options, "backends.captioning");
   spdlog::info("captioning {} viewpoints of {} scans, {} requests each ({} views per request)", targets.size(),
                scans.size(), captioner->requests_per_viewpoint(), 24 / captioner->requests_per_viewpoint());
 

@@ -22,6 +22,7 @@ struct CaptionArguments {
   std::vector<std::string> scans;
   std::optional<std::string> map;
   std::filesystem::path out;
+  bool estimate = false;  // print the upper bound of calls and cost, ask nothing
 };
 
 void add_caption_options(CLI::App& command, CaptionArguments& args);

@@ -227,7 +227,8 @@ int print_estimate(const Config& config, const DataRoot& root, const std::vector
   for (const auto& [stage, e] : estimate.stages) row(stage, e);
   row("total", estimate.total());
   if (estimate.skipped > 0)
-    std::printf("%d episodes start off the planning map: they fail without a call\n", estimate.skipped);
+    std::printf("%d episodes start off the planning map: they stay at the start, nothing grounded or rated\n",
+                estimate.skipped);
   if (!estimate.total().priced) std::printf("set backends.<stage>.pricing {input_per_mtok, output_per_mtok} for a price\n");
   return 0;
 }
