@@ -130,16 +130,24 @@ TEST_F(CaptionCommand, CaptionsEveryViewpointInThreeRequestsAndARunReadsThem) {
                                .string()),
             before);
 
-  // A run on the overlay: embedded backends, no model, every viewpoint's captions found.
+  // A run on the overlay: embedded backends, no model, every viewpoint's captions found; the
+  // services read the overlay too (the same records), and it is what they read (a run on the
+  // data root's own captions differs).
   TRAVEL_SKIP_WITHOUT_GLOVE();
-  const auto run = run_travel({"run", "--data", world.string(), "--observations", dir.file("overlay"), "--out",
-                               dir.file("run")},
-                              dir.file("run.stderr"));
-  ASSERT_EQ(run.status, 0) << run.output();
-  const auto summary = read_json(dir.path() / "run" / "summary.json");
-  EXPECT_EQ(summary["errors"], 0);
-  EXPECT_TRUE(summary["observations_missing"].empty()) << summary["observations_missing"].dump();
+  for (const std::string mode : {"in-process", "services"}) {
+    const auto run = run_travel({"run", "--mode", mode, "--data", world.string(), "--observations", dir.file("overlay"),
+                                 "--out", dir.file("run-" + mode)},
+                                dir.file("run-" + mode + ".stderr"));
+    ASSERT_EQ(run.status, 0) << run.output();
+    const auto summary = read_json(dir.path() / ("run-" + mode) / "summary.json");
+    EXPECT_EQ(summary["errors"], 0);
+    EXPECT_TRUE(summary["observations_missing"].empty()) << summary["observations_missing"].dump();
+  }
   EXPECT_EQ(requests.load(), 0);
+  EXPECT_EQ(read_text_file(dir.file("run-in-process/episodes.jsonl")), read_text_file(dir.file("run-services/episodes.jsonl")));
+  const auto own = run_travel({"run", "--data", world.string(), "--out", dir.file("run-own")}, dir.file("run-own.stderr"));
+  ASSERT_EQ(own.status, 0) << own.output();
+  EXPECT_NE(read_text_file(dir.file("run-own/episodes.jsonl")), read_text_file(dir.file("run-in-process/episodes.jsonl")));
 }
 
 TEST_F(CaptionCommand, EstimateAsksNothingAndCountsTheRequests) {
