@@ -32,6 +32,7 @@ nlohmann::json result_to_json(const EpisodeResult& r) {
   nlohmann::json goals = nlohmann::json::array();
   for (const auto& g : r.goals) goals.push_back({{"id", g.id}, {"score", g.score}});
   j["goals"] = goals;
+  j["retrieved_last"] = r.retrieved_last;
   nlohmann::json hypotheses = nlohmann::json::array();
   for (const auto& h : r.hypotheses) hypotheses.push_back(h.path);
   j["hypotheses"] = hypotheses;

@@ -7,6 +7,7 @@
 
 #include "common/core/error.hpp"
 #include "common/metrics/path_metrics.hpp"
+#include "common/pipeline/stages.hpp"
 
 namespace travel {
 
@@ -26,6 +27,25 @@ std::string last_word(const std::string& landmark) {
   while (in >> word) last = word;
   for (char& c : last) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return last;
+}
+
+// (near the goal, by name) of the top nodes, each over k: a map with fewer than k nodes
+// cannot score full marks.
+std::pair<double, double> precision_of(const NavGraph& graph, const ObservationStore& objects,
+                                       const RetrievalQuery& query, const std::vector<ViewpointId>& top, int k) {
+  if (top.empty() || k <= 0) return {0.0, 0.0};
+  const std::string head = last_word(query.landmark);
+  int near = 0, named = 0;
+  for (const auto& node : top) {
+    bool close = false;
+    for (const auto& goal : query.goals) close = close || graph.distance(node, goal) < metrics::kSuccessDistance;
+    near += close;
+    bool has_name = false;
+    if (const NodeObservation* obs = objects.find(node))
+      for (const auto& object : obs->objects) has_name = has_name || words_of(object.name).count(head) > 0;
+    named += has_name;
+  }
+  return {static_cast<double>(near) / k, static_cast<double>(named) / k};
 }
 
 }  // namespace
@@ -57,23 +77,41 @@ std::map<std::pair<std::string, std::string>, RetrievalQuery> retrieval_queries(
 
 std::pair<double, double> precision_at_k(const Scene& scene, const Retriever& retriever, const RetrievalQuery& query,
                                          int k) {
-  const auto top = retriever.retrieve(scene, {query.landmark}, k);
-  if (top.empty() || k <= 0) return {0.0, 0.0};
-  const NavGraph& graph = scene.full_graph();
-  const std::string head = last_word(query.landmark);
-  int near = 0, named = 0;
-  for (const auto& node : top) {
-    bool close = false;
-    for (const auto& goal : query.goals) close = close || graph.distance(node.id, goal) < metrics::kSuccessDistance;
-    near += close;
-    bool has_name = false;
-    if (const NodeObservation* obs = scene.observations().find(node.id))
-      for (const auto& object : obs->objects) has_name = has_name || words_of(object.name).count(head) > 0;
-    named += has_name;
-  }
-  // Over k, not over what came back: a map with fewer than k nodes cannot score full marks.
-  return {static_cast<double>(near) / k, static_cast<double>(named) / k};
+  std::vector<ViewpointId> top;
+  for (auto& node : retriever.retrieve(scene, {query.landmark}, k)) top.push_back(std::move(node.id));
+  return precision_of(scene.full_graph(), scene.observations(), query, top, k);
 }
+
+RetrievalPrecision precision_of_results(const World& world, const std::vector<EpisodeResult>& results) {
+  std::map<std::pair<std::string, std::string>, RetrievalQuery> queries;
+  std::map<std::pair<std::string, std::string>, const std::vector<ViewpointId>*> tops;
+  for (const auto& r : results) {
+    if (r.landmarks.empty() || r.episode.reference.empty() || r.retrieved_last.empty()) continue;
+    const std::pair<std::string, std::string> key{r.episode.scan, r.landmarks.back()};
+    auto& query = queries[key];
+    query.scan = key.first;
+    query.landmark = key.second;
+    query.goals.insert(r.episode.reference.back());
+    tops.emplace(key, &r.retrieved_last);
+  }
+  RetrievalPrecision mean;
+  std::string loaded_scan;
+  ObservationStore objects;
+  for (const auto& [key, query] : queries) {  // by scan, so each scan's objects are read once
+    if (key.first != loaded_scan) {
+      objects = ObservationStore::load({}, world.data_root().objects(key.first));
+      loaded_scan = key.first;
+    }
+    const auto [near, named] =
+        precision_of(world.scene(key.first)->full_graph(), objects, query, *tops.at(key), kRetrievedLast);
+    mean.near_goal += near;
+    mean.by_name += named;
+    ++mean.pairs;
+  }
+  if (mean.pairs > 0) mean.near_goal /= mean.pairs, mean.by_name /= mean.pairs;
+  return mean;
+}
+
 
 RetrievalPrecision mean_precision_at_k(const World& world, const Retriever& retriever,
                                        const std::map<std::pair<std::string, std::string>, RetrievalQuery>& queries,

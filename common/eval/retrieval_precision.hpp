@@ -11,6 +11,7 @@
 #include <utility>
 
 #include "common/env/world.hpp"
+#include "common/pipeline/episode_result.hpp"
 #include "common/stages/backends.hpp"
 
 namespace travel {
@@ -37,5 +38,11 @@ std::pair<double, double> precision_at_k(const Scene& scene, const Retriever& re
 RetrievalPrecision mean_precision_at_k(const World& world, const Retriever& retriever,
                                        const std::map<std::pair<std::string, std::string>, RetrievalQuery>& queries,
                                        int k);
+
+// The same at k = 10 from a run's results: each pair's top 10 is the `retrieved_last` its
+// episodes carry (the run's retriever, asked for the last landmark alone); the objects are read
+// from the world's data root. Results without landmarks, reference or retrieved_last (failed
+// before retrieval) make no pair.
+RetrievalPrecision precision_of_results(const World& world, const std::vector<EpisodeResult>& results);
 
 }  // namespace travel

@@ -179,6 +179,8 @@ nlohmann::json summary_to_json(const Summary& s) {
       add_grounding_counts(j["per_scan"][scan], it->second);
   }
   j["observations_missing"] = s.observations_missing;
+  if (const auto& p = s.retrieval_precision)
+    j["retrieval_precision_at_10"] = {{"pairs", p->pairs}, {"near_goal", p->near_goal}, {"by_name", p->by_name}};
   j["usage"] = usage_json(s.usage);
   j["usage"]["per_scan"] = nlohmann::json::object();
   for (const auto& [scan, u] : s.usage_per_scan) j["usage"]["per_scan"][scan] = usage_json(u);
@@ -196,6 +198,14 @@ std::string summary_to_markdown(const Summary& s) {
   md += "|---|---|---|---|---|---|\n";
   for (const auto& [scan, m] : s.per_scan) md += table_row(scan, m);
   md += table_row("**average**", s.overall);
+  if (const auto& p = s.retrieval_precision) {
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "\nLast-landmark retrieval (Table 1): Precision@10 %.1f %% within 3 m of the goal, %.1f %% by object "
+                  "name, over %d (scan, last landmark) pairs.\n",
+                  100 * p->near_goal, 100 * p->by_name, p->pairs);
+    md += line;
+  }
   md += "\n## Standard R2R metrics\n\n";
   md += "| scan | NE (m) | SR | OSR | SPL | nDTW | SDTW | CLS | TL (m) |\n|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [scan, m] : s.per_scan) md += r2r_row(scan, m);

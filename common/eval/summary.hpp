@@ -7,6 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <optional>
+
+#include "common/eval/retrieval_precision.hpp"
 #include "common/pipeline/episode_result.hpp"
 
 namespace travel {
@@ -47,6 +50,8 @@ struct Summary {
   // What each scan's observations lack (ObservationCoverage::gaps); set by the run, not by
   // summarize(), from the data root.
   std::map<std::string, std::vector<std::string>> observations_missing;
+  // The paper's Table 1 (precision_of_results); set by the run, which has the data root.
+  std::optional<RetrievalPrecision> retrieval_precision;
 };
 
 Summary summarize(const std::vector<EpisodeResult>& results, int repeats, double success_ndtw);

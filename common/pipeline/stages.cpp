@@ -82,6 +82,14 @@ int retrieval_k(const MethodOptions& options) {
   return options.hypotheses == HypothesisMode::kAllNodes ? std::numeric_limits<int>::max() : options.top_k;
 }
 
+std::vector<ViewpointId> retrieve_last_landmark(const Scene& scene, const Retriever& retriever,
+                                                const std::vector<std::string>& landmarks, int k) {
+  std::vector<ViewpointId> top;
+  if (landmarks.empty() || k <= 0) return top;
+  for (auto& node : retriever.retrieve(scene, {landmarks.back()}, k)) top.push_back(std::move(node.id));
+  return top;
+}
+
 HypothesisPlan plan_stage(const NavGraph& map, const ViewpointId& start, double heading,
                           const std::vector<ScoredNode>& goals, size_t landmark_count, const MethodOptions& options) {
   if (options.hypotheses == HypothesisMode::kAllNodes)

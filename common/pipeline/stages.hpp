@@ -60,6 +60,12 @@ void prepare_method(MethodOptions& options, const DataRoot& root, const std::str
 // How many goals to ask the retriever for.
 int retrieval_k(const MethodOptions& options);
 
+// The paper's Table 1 retrieves the last landmark alone: its top nodes a result keeps.
+inline constexpr int kRetrievedLast = 10;
+// The retriever's top `k` for the last landmark alone, ids best first; empty without landmarks.
+std::vector<ViewpointId> retrieve_last_landmark(const Scene& scene, const Retriever& retriever,
+                                                const std::vector<std::string>& landmarks, int k = kRetrievedLast);
+
 // Step 3 with the configured mode, and the geometry the combined ranking reads.
 HypothesisPlan plan_stage(const NavGraph& map, const ViewpointId& start, double heading,
                           const std::vector<ScoredNode>& goals, size_t landmark_count, const MethodOptions& options);

@@ -223,6 +223,7 @@ v1::EpisodeResult to_proto(const EpisodeResult& r, uint64_t sequence) {
   m.set_sequence(sequence);
   for (const auto& l : r.landmarks) m.add_landmarks(l);
   to_proto(r.goals, m.mutable_goals());
+  for (const auto& id : r.retrieved_last) m.add_retrieved_last(id);
   to_proto(r.hypotheses, m.mutable_hypotheses());
   for (const auto& g : r.grounding) to_proto(g, m.add_grounding());
   for (double s : r.scores) m.add_scores(s);
@@ -238,6 +239,7 @@ EpisodeResult from_proto(const v1::EpisodeResult& m) {
   r.episode = from_proto(m.episode());
   r.landmarks = to_vector(m.landmarks());
   r.goals = from_proto(m.goals());
+  r.retrieved_last = to_vector(m.retrieved_last());
   r.hypotheses = from_proto(m.hypotheses());
   for (const auto& g : m.grounding()) r.grounding.push_back(from_proto(g));
   r.scores = to_vector(m.scores());

@@ -478,6 +478,7 @@ class Coordinator::Impl {
     // The top_k goals it writes; under all_nodes also every node's score, for the paths service.
     request.set_k(options_.method.top_k);
     request.set_node_scores(options_.method.hypotheses == HypothesisMode::kAllNodes);
+    request.set_last_landmark_k(kRetrievedLast);
     send(Stage::kRetrieval, id, kRetrievalService, request.SerializeAsString());
   }
 
@@ -490,6 +491,7 @@ class Coordinator::Impl {
     f.result.goals.clear();
     f.result.goals.reserve(static_cast<size_t>(written));
     for (int i = 0; i < written; ++i) f.result.goals.push_back({reply.goals(i).id(), reply.goals(i).score()});
+    f.result.retrieved_last = to_vector(reply.last_landmark_top());
     v1::PathsRequest request;
     fill_header(request.mutable_header(), id, "paths");
     request.set_scan(f.result.episode.scan);

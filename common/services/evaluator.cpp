@@ -41,6 +41,9 @@ EpisodeResult summary_part(EpisodeResult&& r) {
   const int64_t cells = r.grounding_cells_naive(), nodes = r.grounding_nodes();
   slim.episode.id = std::move(r.episode.id);
   slim.episode.scan = std::move(r.episode.scan);
+  if (!r.episode.reference.empty()) slim.episode.reference = {std::move(r.episode.reference.back())};
+  if (!r.landmarks.empty()) slim.landmarks = {std::move(r.landmarks.back())};
+  slim.retrieved_last = std::move(r.retrieved_last);
   slim.error = std::move(r.error);
   slim.usage = std::move(r.usage);
   slim.usage.grounding_cells_naive = cells;
@@ -273,6 +276,7 @@ Summary Evaluator::write_run_report(const std::string& run_id, const Run& run) c
   std::set<std::string> scans;
   for (const auto& result : summarized) scans.insert(result.episode.scan);
   summary.observations_missing = find_observations_missing(world_, scans);
+  summary.retrieval_precision = precision_of_results(world_, summarized);
   nlohmann::json fields = report_fields_;
   if (!run.options.empty()) fields.update(options_summary_fields(run.options));
   if (!run.split.empty()) fields["split"] = run.split;

@@ -76,6 +76,7 @@ def record(out, config, scans):
         "per_scan": {scan: {k: rounded(m[k]) for k in ("episodes", "hypothesis_accuracy", "ndtw", "ndtw_std",
                                                          "accuracy", "accuracy_std", "sr", "spl", "ne", "osr", "tl")}
                      for scan, m in sorted(s["per_scan"].items())},
+        "retrieval_precision_at_10": {k: rounded(v) for k, v in s["retrieval_precision_at_10"].items()},
         "chosen_paths_sha256": chosen_paths_hash(out),
     }
 
@@ -111,14 +112,15 @@ def bench_tables(records):
     today = datetime.date.today().isoformat()
     text = [f"Written by `python3 tests/golden/golden.py --travel build/bin/travel --update` on {today}; "
             "`ctest` (cli.golden_results) fails on any difference. Percent, mean ± std over 3 repeats; NE, TL in metres.",
-            "", "| case | episodes | hypothesis accuracy | nDTW | accuracy | NE | SR | OSR | SPL | SDTW | CLS | TL | exact goal |",
-            "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+            "", "| case | episodes | hypothesis accuracy | nDTW | accuracy | NE | SR | OSR | SPL | SDTW | CLS | TL | exact goal | P@10 near goal / by name (pairs) |",
+            "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, config, scans, modes, _ in CASES:
-        r, o = records[name], records[name]["overall"]
+        r, o, p = records[name], records[name]["overall"], records[name]["retrieval_precision_at_10"]
         text.append(f"| {name} (`{config}`, {' and '.join(modes)}) | {r['episodes']} | {pct(o['hypothesis_accuracy'])} | "
                     f"{pct(o['ndtw'])} ± {pct(o['ndtw_std'])} | {pct(o['accuracy'])} ± {pct(o['accuracy_std'])} | "
                     f"{o['ne']:.2f} | {pct(o['sr'])} | {pct(o['osr'])} | {pct(o['spl'])} | {pct(o['sdtw'])} | "
-                    f"{pct(o['cls'])} | {o['tl']:.2f} | {pct(o['exact_goal'])} |")
+                    f"{pct(o['cls'])} | {o['tl']:.2f} | {pct(o['exact_goal'])} | {pct(p['near_goal'])} / "
+                    f"{pct(p['by_name'])} ({p['pairs']}) |")
     for name in ("paper-five", "local-five"):
         text += ["", f"Per scan, {name}:", "", "| scan | hypothesis accuracy | nDTW | accuracy | SR | SPL |",
                  "|---|---|---|---|---|---|"]

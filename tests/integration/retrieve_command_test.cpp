@@ -31,6 +31,19 @@ TEST(RetrieveCommand, PrecisionOfOneLandmarkAndOfARunsLastLandmarks) {
   ASSERT_EQ(table.status, 0) << table.output();
   EXPECT_NE(table.stdout.find("precision@10 over "), std::string::npos) << table.stdout;
   EXPECT_NE(table.stdout.find("% near the goal"), std::string::npos) << table.stdout;
+  // The run's summary.json carries the same Table 1, from the top 10 its episodes kept.
+  const auto summary = nlohmann::json::parse(read_text_file(dir.file("run/summary.json")));
+  const auto& p = summary["retrieval_precision_at_10"];
+  ASSERT_TRUE(p.is_object()) << summary.dump();
+  EXPECT_GT(p["pairs"].get<int>(), 0);
+  EXPECT_NE(table.stdout.find("precision@10 over " + std::to_string(p["pairs"].get<int>()) + " (scan, last landmark) pairs"),
+            std::string::npos)
+      << table.stdout;
+  char expected[120];
+  std::snprintf(expected, sizeof expected, "%.1f %% near the goal, %.1f %% by object name",
+                100 * p["near_goal"].get<double>(), 100 * p["by_name"].get<double>());
+  EXPECT_NE(table.stdout.find(expected), std::string::npos) << expected << "\n" << table.stdout;
+  EXPECT_EQ(first["retrieved_last"].size(), 10u);
 
   const auto wrong = run_travel({"retrieve", "--data", world.string(), "--scan", "demo_house", "--landmark", "bed",
                                  "--relevant-near", "no-such-viewpoint"},

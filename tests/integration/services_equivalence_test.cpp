@@ -24,7 +24,8 @@ void expect_same_report(const std::filesystem::path& in_process, const std::file
   for (size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], b[i]) << "episodes.jsonl line " << i + 1;
   const auto sa = read_json(in_process / "summary.json");
   const auto sb = read_json(services / "summary.json");
-  for (const char* key : {"episodes", "errors", "repeats", "overall", "per_scan", "observations_missing"})
+  for (const char* key : {"episodes", "errors", "repeats", "overall", "per_scan", "observations_missing",
+                          "retrieval_precision_at_10"})
     EXPECT_EQ(sa.value(key, nlohmann::json()), sb.value(key, nlohmann::json())) << "summary.json '" << key << "'";
   EXPECT_EQ(sb.value("mode", ""), "services");
 }

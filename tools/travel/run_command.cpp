@@ -269,6 +269,7 @@ int run_command(const RunArguments& args) {
 
   Summary summary = summarize(results, config.method.repeats, config.method.success_ndtw);
   summary.observations_missing = observations_missing;
+  summary.retrieval_precision = precision_of_results(world, results);
   nlohmann::json extra = options_summary_fields(run_options(config));
   extra.update(nlohmann::json{{"mode", args.mode}, {"split", config.split}, {"wall_seconds", seconds},
                               {"data_root", std::filesystem::absolute(config.data_root).string()}});

@@ -4,7 +4,8 @@ connectivity JSON, the R2R / r4r definitions), sharing no code with the binary: 
 metrics of every episode from its hypotheses and `chosen_per_repeat`, `hypothesis_close`,
 whether the reference is on the planning map, and summary.json's `overall`,
 `overall_completed` and every `per_scan` entry (nDTW and accuracy as the mean and population
-std over repeats, hypothesis accuracy, SR, SPL, NE, OSR, SDTW, CLS, TL, unreachable on map);
+std over repeats, hypothesis accuracy, SR, SPL, NE, OSR, SDTW, CLS, TL, unreachable on map),
+and `retrieval_precision_at_10` from each episode's `retrieved_last` and DATA_ROOT's objects;
 exits 1 on any disagreement.
 
     python3 tools/verify_metrics/verify_metrics.py OUT_DIR DATA_ROOT
@@ -13,6 +14,7 @@ import heapq
 import json
 import math
 import os
+import re
 import sys
 
 THRESHOLD = 3.0
@@ -116,6 +118,32 @@ def group_summary(group, repeats, success_ndtw):
     return out
 
 
+def retrieval_precision(episodes, data_root, graphs, k=10):
+    """The paper's Table 1: mean precision at k over distinct (scan, last landmark) pairs, a node
+    relevant within 3 m of a goal of the pair's episodes, and separately where an annotated
+    object's name has the landmark's last word among its words."""
+    pairs = {}
+    for e in episodes:
+        if not e.get("landmarks") or not e.get("reference") or not e.get("retrieved_last"):
+            continue
+        goals, _ = pairs.setdefault((e["scan"], e["landmarks"][-1]), (set(), e["retrieved_last"]))
+        goals.add(e["reference"][-1])
+    near = named = 0.0
+    objects = {}
+    for (scan, landmark), (goals, top) in pairs.items():
+        if scan not in graphs:
+            graphs[scan] = Distances(*load_graph(data_root, scan))
+        if scan not in objects:
+            path = os.path.join(data_root, "observations", "objects", f"{scan}.json")
+            objects[scan] = json.load(open(path)) if os.path.exists(path) else {}
+        head = landmark.split()[-1].lower()
+        words = lambda name: set(re.sub(r"[#_-]", " ", name.lower()).split())
+        near += sum(any(graphs[scan](n, g) < THRESHOLD for g in goals) for n in top) / k
+        named += sum(any(head in words(o["name"]) for o in objects[scan].get(n, [])) for n in top) / k
+    n = len(pairs)
+    return {"pairs": n, "near_goal": near / n if n else 0.0, "by_name": named / n if n else 0.0}
+
+
 def compare_group(name, theirs, mine, problems):
     for key, value in mine.items():
         if key not in theirs:
@@ -181,6 +209,11 @@ def main(out_dir, data_root):
         if scan in summary.get("per_scan", {}):
             compare_group(f"per_scan.{scan}", summary["per_scan"][scan],
                           group_summary([e for e in scored if e["scan"] == scan], repeats, success_ndtw), problems)
+    if "retrieval_precision_at_10" in summary:
+        compare_group("retrieval_precision_at_10", summary["retrieval_precision_at_10"],
+                      retrieval_precision(episodes, data_root, graphs), problems)
+    else:
+        problems.append("summary.json has no retrieval_precision_at_10")
     if summary.get("episodes") != len(episodes) or summary.get("errors") != sum(e["error"] is not None for e in episodes):
         problems.append(f"summary.json counts {summary.get('episodes')} episodes and {summary.get('errors')} errors, "
                         f"episodes.jsonl {len(episodes)} and {sum(e['error'] is not None for e in episodes)}")
