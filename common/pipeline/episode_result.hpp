@@ -16,7 +16,7 @@ struct EpisodeResult {
   Episode episode;
   std::vector<std::string> landmarks;
   std::vector<ScoredNode> goals;
-  std::vector<ViewpointId> retrieved_last;  // the retriever's top 10 for the last landmark alone (Table 1)
+  std::vector<ViewpointId> retrieved_last;  // the retriever's 10 best goals, for the last landmark (Table 1)
   std::vector<Hypothesis> hypotheses;
   std::vector<GroundingMatrix> grounding;  // one matrix per hypothesis, landmarks x path nodes
   std::vector<double> scores;              // Pano2Land score per hypothesis

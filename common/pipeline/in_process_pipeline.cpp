@@ -15,7 +15,7 @@ EpisodeResult InProcessPipeline::run(const Episode& episode) const {
     validate_episode(*scene, episode);
     result.landmarks = backends_.landmarks->extract(episode.instruction);
     result.goals = backends_.retriever->retrieve(*scene, result.landmarks, retrieval_k(options_));
-    result.retrieved_last = retrieve_last_landmark(*scene, *backends_.retriever, result.landmarks);
+    result.retrieved_last = take_retrieved_last(result.goals, options_);
     HypothesisPlan plan = plan_stage(scene->planning_map(), episode.reference.front(), episode.heading,
                                      result.goals, result.landmarks.size(), options_);
     if (result.goals.size() > static_cast<size_t>(options_.top_k)) result.goals.resize(options_.top_k);

@@ -79,14 +79,15 @@ void prepare_method(MethodOptions& options, const DataRoot& root, const std::str
 }
 
 int retrieval_k(const MethodOptions& options) {
-  return options.hypotheses == HypothesisMode::kAllNodes ? std::numeric_limits<int>::max() : options.top_k;
+  return options.hypotheses == HypothesisMode::kAllNodes ? std::numeric_limits<int>::max()
+                                                         : std::max(options.top_k, kRetrievedLast);
 }
 
-std::vector<ViewpointId> retrieve_last_landmark(const Scene& scene, const Retriever& retriever,
-                                                const std::vector<std::string>& landmarks, int k) {
+std::vector<ViewpointId> take_retrieved_last(std::vector<ScoredNode>& ranking, const MethodOptions& options) {
   std::vector<ViewpointId> top;
-  if (landmarks.empty() || k <= 0) return top;
-  for (auto& node : retriever.retrieve(scene, {landmarks.back()}, k)) top.push_back(std::move(node.id));
+  for (size_t i = 0; i < ranking.size() && i < static_cast<size_t>(kRetrievedLast); ++i) top.push_back(ranking[i].id);
+  if (options.hypotheses == HypothesisMode::kTopK && ranking.size() > static_cast<size_t>(options.top_k))
+    ranking.resize(static_cast<size_t>(options.top_k));
   return top;
 }
 

@@ -57,14 +57,16 @@ struct MethodOptions {
 // travel::Error naming the file when it is missing.
 void prepare_method(MethodOptions& options, const DataRoot& root, const std::string& split = "train");
 
-// How many goals to ask the retriever for.
-int retrieval_k(const MethodOptions& options);
-
-// The paper's Table 1 retrieves the last landmark alone: its top nodes a result keeps.
+// The top of the retriever's ranking a result keeps (retrieved_last): the paper's Table 1
+// scores last-landmark retrieval at 10.
 inline constexpr int kRetrievedLast = 10;
-// The retriever's top `k` for the last landmark alone, ids best first; empty without landmarks.
-std::vector<ViewpointId> retrieve_last_landmark(const Scene& scene, const Retriever& retriever,
-                                                const std::vector<std::string>& landmarks, int k = kRetrievedLast);
+
+// How many goals to ask the retriever for: every node under all_nodes, else top_k, and at
+// least kRetrievedLast.
+int retrieval_k(const MethodOptions& options);
+// The first kRetrievedLast ids of the retriever's ranking, best first; under top_k the ranking
+// is then cut to the top_k goals that paths are planned to.
+std::vector<ViewpointId> take_retrieved_last(std::vector<ScoredNode>& ranking, const MethodOptions& options);
 
 // Step 3 with the configured mode, and the geometry the combined ranking reads.
 HypothesisPlan plan_stage(const NavGraph& map, const ViewpointId& start, double heading,

@@ -475,15 +475,15 @@ class Coordinator::Impl {
     fill_header(request.mutable_header(), id, "retrieval");
     request.set_scan(f.result.episode.scan);
     for (const auto& l : f.result.landmarks) request.add_landmarks(l);
-    // The top_k goals it writes; under all_nodes also every node's score, for the paths service.
-    request.set_k(options_.method.top_k);
+    // The top_k goals it writes, and at least the kRetrievedLast it keeps; under all_nodes also
+    // every node's score, for the paths service.
+    request.set_k(std::max(options_.method.top_k, kRetrievedLast));
     request.set_node_scores(options_.method.hypotheses == HypothesisMode::kAllNodes);
-    request.set_last_landmark_k(kRetrievedLast);
     send(Stage::kRetrieval, id, kRetrievalService, request.SerializeAsString());
   }
 
-  // The reply's goals, or under all_nodes its node scores, move on to the paths service; the
-  // result keeps the top_k goals it writes.
+  // The reply's top_k goals, or under all_nodes its node scores, move on to the paths service;
+  // the result keeps the top_k goals it writes and the kRetrievedLast best.
   void on_retrieval(uint64_t id, v1::RetrievalReply reply) {
     Flight& f = flights_.at(id);
     add_usage(f, reply.usage());
@@ -491,15 +491,18 @@ class Coordinator::Impl {
     f.result.goals.clear();
     f.result.goals.reserve(static_cast<size_t>(written));
     for (int i = 0; i < written; ++i) f.result.goals.push_back({reply.goals(i).id(), reply.goals(i).score()});
-    f.result.retrieved_last = to_vector(reply.last_landmark_top());
+    f.result.retrieved_last.clear();
+    for (int i = 0; i < std::min(reply.goals_size(), kRetrievedLast); ++i) f.result.retrieved_last.push_back(reply.goals(i).id());
     v1::PathsRequest request;
     fill_header(request.mutable_header(), id, "paths");
     request.set_scan(f.result.episode.scan);
     request.set_start(f.result.episode.reference.front());
-    if (options_.method.hypotheses == HypothesisMode::kAllNodes)
+    if (options_.method.hypotheses == HypothesisMode::kAllNodes) {
       request.mutable_node_scores()->Swap(reply.mutable_node_scores());
-    else
+    } else {
+      reply.mutable_goals()->DeleteSubrange(written, reply.goals_size() - written);
       request.mutable_goals()->Swap(reply.mutable_goals());
+    }
     request.set_landmark_count(static_cast<int>(f.result.landmarks.size()));
     request.set_heading(f.result.episode.heading);
     send(Stage::kPaths, id, kPathsService, request.SerializeAsString());

@@ -65,14 +65,12 @@ net::RequestHandler retrieval_handler(const World& world, const Retriever& retri
         const auto landmarks = to_vector(request.landmarks());
         if (!request.node_scores()) {
           to_proto(retriever.retrieve(*scene, landmarks, request.k()), reply.mutable_goals());
-        } else {
-          std::vector<ScoredNode> all = retriever.retrieve(*scene, landmarks, std::numeric_limits<int>::max());
-          for (double s : node_scores(scene->planning_map(), all)) reply.add_node_scores(s);
-          all.resize(std::min(all.size(), static_cast<size_t>(std::max(0, request.k()))));
-          to_proto(all, reply.mutable_goals());
+          return;
         }
-        for (auto& id : retrieve_last_landmark(*scene, retriever, landmarks, request.last_landmark_k()))
-          reply.add_last_landmark_top(std::move(id));
+        std::vector<ScoredNode> all = retriever.retrieve(*scene, landmarks, std::numeric_limits<int>::max());
+        for (double s : node_scores(scene->planning_map(), all)) reply.add_node_scores(s);
+        all.resize(std::min(all.size(), static_cast<size_t>(std::max(0, request.k()))));
+        to_proto(all, reply.mutable_goals());
       });
 }
 

@@ -22,8 +22,9 @@ struct ScoredNode {
   double score = 0.0;
 };
 
-// Step 2: rank the nodes of the scene's planning map as goals for the landmarks (the paper
-// uses the last one); best first, at most k, ties broken by ascending viewpoint index.
+// Step 2: rank the nodes of the scene's planning map as goals for the landmarks (the paper,
+// and both retrievers here, rank by the last one alone, so that the first 10 are its Table 1);
+// best first, at most k, ties broken by ascending viewpoint index.
 class Retriever {
  public:
   virtual ~Retriever() = default;
