@@ -21,8 +21,16 @@ std::vector<Episode> from_json(const nlohmann::json& doc, const std::string& sou
       base.path_id = json_int(entry.at("path_id"), where + ": field 'path_id'");
       where += " (path_id " + std::to_string(base.path_id) + ")";
       base.heading = entry.value("heading", 0.0);
-      base.reference = entry.at("path").get<Path>();
-      if (base.reference.empty()) throw Error(where + ": field 'path' is empty");
+      if (entry.contains("start")) {
+        if (entry.contains("path")) throw Error(where + ": give 'path' or 'start', not both");
+        const std::string start = entry.at("start").get<std::string>();
+        if (start.empty()) throw Error(where + ": field 'start' is empty");
+        base.reference = {start};
+      } else {
+        base.reference = entry.at("path").get<Path>();
+        if (base.reference.empty()) throw Error(where + ": field 'path' is empty (give its start at least)");
+      }
+      base.has_reference = base.reference.size() > 1;
       const auto& instructions = entry.at("instructions");
       if (!instructions.is_array()) throw Error(where + ": field 'instructions' must be an array of strings");
       if (!per_instruction) {

@@ -18,10 +18,14 @@ struct Episode {
   std::string instruction;
   double heading = 0.0;  // radians, the simulator's absolute heading at the start
   Path reference;        // ground-truth path; reference.front() is the start
+  // false: only the start is known (reference holds it alone): the episode is navigated like
+  // any other and has no metrics.
+  bool has_reference = true;
 };
 
 // Reads an R2R JSON file (an array of paths, each with "instructions"). An empty `scans` keeps
-// every scan. Throws travel::Error naming the file and the offending entry.
+// every scan. An entry with "start" instead of "path", or a "path" of its start alone, has no
+// reference (Episode::has_reference). Throws travel::Error naming the file and the offending entry.
 std::vector<Episode> load_r2r_episodes(const std::filesystem::path& file, const std::set<std::string>& scans = {});
 
 // Ground-truth paths of a file, one per R2R path (not per instruction), for building the

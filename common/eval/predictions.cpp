@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "common/core/error.hpp"
+#include "common/eval/result_json.hpp"
 
 namespace travel {
 
@@ -46,7 +47,7 @@ void write_predictions(const std::filesystem::path& out_dir, const World& world)
       const auto record = nlohmann::json::parse(line);
       const std::string id = record.at("id");
       const double heading = record.value("heading", 0.0);
-      const Path path = record.at("chosen").is_null() ? Path{record.at("reference").at(0).get<std::string>()}
+      const Path path = record.at("chosen").is_null() ? Path{record_start(record)}
                                                       : record.at("chosen").get<Path>();
       // A path of one point needs no graph (a failed episode's scan may not even be readable).
       const nlohmann::json entry =

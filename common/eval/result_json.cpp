@@ -28,6 +28,7 @@ nlohmann::json result_to_json(const EpisodeResult& r) {
   j["scan"] = r.episode.scan;
   j["instruction"] = r.episode.instruction;
   j["heading"] = r.episode.heading;
+  j["start"] = r.episode.reference.empty() ? nlohmann::json() : nlohmann::json(r.episode.reference.front());
   j["landmarks"] = r.landmarks;
   nlohmann::json goals = nlohmann::json::array();
   for (const auto& g : r.goals) goals.push_back({{"id", g.id}, {"score", g.score}});
@@ -39,12 +40,12 @@ nlohmann::json result_to_json(const EpisodeResult& r) {
   j["grounding"] = r.grounding;
   j["scores"] = r.scores;
   j["chosen_per_repeat"] = r.chosen;
-  j["reference"] = r.episode.reference;
+  j["reference"] = r.episode.has_reference ? nlohmann::json(r.episode.reference) : nlohmann::json();
   // A failed episode has no chosen path; its metrics, when its scan could be read, are those of
   // the agent that never moved (failed_as_never_moved).
   j["chosen"] = r.ok() ? nlohmann::json(r.chosen_path(0)) : nlohmann::json();
   j["metrics"] = r.repeat_metrics.empty() ? nlohmann::json() : metrics_json(r.repeat_metrics.front());
-  if (r.ok() || !r.repeat_metrics.empty()) {
+  if (r.episode.has_reference && (r.ok() || !r.repeat_metrics.empty())) {
     nlohmann::json repeats = nlohmann::json::array();
     for (const auto& m : r.repeat_metrics) repeats.push_back(metrics_json(m));
     j["metrics_per_repeat"] = repeats;
@@ -55,6 +56,11 @@ nlohmann::json result_to_json(const EpisodeResult& r) {
   j["error"] = r.ok() ? nlohmann::json() : nlohmann::json(r.error);
   j["usage"] = usage_to_json(r);
   return j;
+}
+
+std::string record_start(const nlohmann::json& record) {
+  if (record.contains("start") && record["start"].is_string()) return record["start"].get<std::string>();
+  return record.at("reference").at(0).get<std::string>();
 }
 
 }  // namespace travel

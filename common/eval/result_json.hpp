@@ -14,4 +14,7 @@ nlohmann::json result_to_json(const EpisodeResult& result);
 // grounding_calls, and `stages`: the same model counts by stage.
 nlohmann::json usage_to_json(const EpisodeResult& result);
 
+// A record's start: its "start", else (a record from before it had one) its reference's first.
+std::string record_start(const nlohmann::json& record);
+
 }  // namespace travel

@@ -86,7 +86,7 @@ RetrievalPrecision precision_of_results(const World& world, const std::vector<Ep
   std::map<std::pair<std::string, std::string>, RetrievalQuery> queries;
   std::map<std::pair<std::string, std::string>, const std::vector<ViewpointId>*> tops;
   for (const auto& r : results) {
-    if (r.landmarks.empty() || r.episode.reference.empty() || r.retrieved_last.empty()) continue;
+    if (r.landmarks.empty() || !r.episode.has_reference || r.retrieved_last.empty()) continue;
     const std::pair<std::string, std::string> key{r.episode.scan, r.landmarks.back()};
     auto& query = queries[key];
     query.scan = key.first;

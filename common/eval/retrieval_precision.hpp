@@ -42,7 +42,7 @@ RetrievalPrecision mean_precision_at_k(const World& world, const Retriever& retr
 // The same at k = 10 from a run's results: each pair's top 10 is the `retrieved_last` its
 // episodes carry (the run's retriever's 10 best goals; it ranks by the last landmark alone, as
 // the Retriever contract says, so every episode of a pair has the same); the objects are read
-// from the world's data root. Results without landmarks, reference or retrieved_last (failed
+// from the world's data root. Results without landmarks, a reference or retrieved_last (failed
 // before retrieval) make no pair.
 RetrievalPrecision precision_of_results(const World& world, const std::vector<EpisodeResult>& results);
 

@@ -148,6 +148,11 @@ Summary summarize(const std::vector<EpisodeResult>& results, int repeats, double
     add_usage(s.usage, r);
     add_usage(s.usage_per_scan[r.episode.scan], r);
     if (!r.ok()) ++s.errors;
+    if (!r.episode.has_reference) {
+      ++s.unscored;
+      ++s.reference_free;
+      continue;
+    }
     if (r.repeat_metrics.empty()) {
       s.unscored += !r.ok();
       continue;
@@ -168,6 +173,7 @@ nlohmann::json summary_to_json(const Summary& s) {
   j["errors"] = s.errors;
   j["completed"] = s.episodes - s.errors;
   if (s.unscored > 0) j["unscored"] = s.unscored;
+  if (s.reference_free > 0) j["reference_free"] = s.reference_free;
   j["repeats"] = s.repeats;
   j["overall"] = metric_json(s.overall);
   j["overall_completed"] = metric_json(s.overall_completed);
@@ -193,6 +199,8 @@ std::string summary_to_markdown(const Summary& s) {
   if (!s.observations_missing.empty()) md += "**Observations missing: " + observations_missing_line(s.observations_missing) + ".**\n\n";
   md += std::to_string(s.episodes) + " episodes submitted, " + std::to_string(s.errors) + " errors, " +
         std::to_string(s.repeats) + " tie-break repeats (mean ± std over repeats).\n\n";
+  if (s.reference_free > 0)
+    md += std::to_string(s.reference_free) + " episodes have no reference path: navigated, in no metric below.\n\n";
   md += "## Table 2 layout (percent)\n\n";
   md += "| scan | episodes | hypothesis accuracy | nDTW | accuracy (nDTW > 0.87) | unreachable on map |\n";
   md += "|---|---|---|---|---|---|\n";
@@ -233,7 +241,7 @@ std::string observations_missing_line(const std::map<std::string, std::vector<st
 }
 
 std::string failures_line(const Summary& s) {
-  return failures_line(s.errors, s.episodes, s.unscored, s.overall.sr, s.overall_completed.sr);
+  return failures_line(s.errors, s.episodes, s.unscored - s.reference_free, s.overall.sr, s.overall_completed.sr);
 }
 
 std::string failures_line(int errors, int episodes, int unscored, double sr, double sr_completed) {

@@ -38,7 +38,8 @@ struct UsageSummary {
 struct Summary {
   int episodes = 0;  // submitted
   int errors = 0;
-  int unscored = 0;  // failed, and their scan or path could not be read to score them
+  int unscored = 0;        // in no metric: without a reference, or failed where their scan or path could not be read
+  int reference_free = 0;  // of them, the episodes without a reference (navigated, ok or not)
   int repeats = 0;
   // Over every submitted episode, a failed one scored as the agent that never moved: the
   // field's reading, which a broken run cannot flatter.
@@ -69,6 +70,7 @@ std::string observations_missing_line(const std::map<std::string, std::vector<st
 // "N of M episodes failed; ...", what a run says first when any episode failed; the second from
 // a summary.json's numbers.
 std::string failures_line(const Summary& summary);
-std::string failures_line(int errors, int episodes, int unscored, double sr, double sr_completed);
+// `unreadable`: failed episodes whose scan or path could not be read (unscored less reference_free).
+std::string failures_line(int errors, int episodes, int unreadable, double sr, double sr_completed);
 
 }  // namespace travel

@@ -8,6 +8,7 @@
 
 #include "common/core/error.hpp"
 #include "common/core/file_bytes.hpp"
+#include "common/eval/result_json.hpp"
 
 namespace travel {
 
@@ -60,7 +61,7 @@ std::vector<Trajectory> read_episodes_jsonl(const std::filesystem::path& file, c
     try {
       const auto record = nlohmann::json::parse(line);
       Trajectory t{record.at("id").get<std::string>(), {}, number - 1};
-      t.path = record.at("chosen").is_null() ? Path{record.at("reference").at(0).get<std::string>()}
+      t.path = record.at("chosen").is_null() ? Path{record_start(record)}
                                              : record.at("chosen").get<Path>();
       out.push_back(std::move(t));
     } catch (const std::exception& e) {

@@ -246,6 +246,9 @@ void evaluate_episode(const Scene& scene, const MethodOptions& options, EpisodeR
   const NavGraph& g = scene.full_graph();
   const Path& reference = result.episode.reference;
   result.repeat_metrics.clear();
+  result.any_hypothesis_close = false;
+  result.reference_on_map = true;
+  if (!result.episode.has_reference) return;
   for (size_t r = 0; r < result.chosen.size(); ++r)
     result.repeat_metrics.push_back(metrics::evaluate_path(g, result.chosen_path(r), reference));
   result.any_hypothesis_close = false;
@@ -260,6 +263,7 @@ EpisodeResult failed_as_never_moved(const World& world, const MethodOptions& opt
   try {
     const auto scene = world.scene(result.episode.scan);
     validate_episode(*scene, result.episode);
+    if (!result.episode.has_reference) return result;  // nothing to score it on
     const Path never_moved{result.episode.reference.front()};
     const auto metrics = metrics::evaluate_path(scene->full_graph(), never_moved, result.episode.reference);
     result.repeat_metrics.assign(static_cast<size_t>(std::max(1, options.repeats)), metrics);

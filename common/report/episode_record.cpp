@@ -27,7 +27,9 @@ std::optional<double> optional_number(const nlohmann::json& metrics, const char*
   return value.get<double>();
 }
 
-EpisodeRecord parse_record(const nlohmann::json& j) {
+}  // namespace
+
+EpisodeRecord parse_episode_record(const nlohmann::json& j) {
   EpisodeRecord r;
   r.id = j.at("id").get<std::string>();
   r.scan = j.at("scan").get<std::string>();
@@ -41,7 +43,7 @@ EpisodeRecord parse_record(const nlohmann::json& j) {
   const auto chosen = j.value("chosen_per_repeat", std::vector<int>{});
   if (!chosen.empty()) r.chosen = chosen.front();
   if (j.contains("chosen") && j["chosen"].is_array()) r.chosen_path = j["chosen"].get<Path>();
-  r.reference = j.value("reference", Path{});
+  if (j.contains("reference") && j["reference"].is_array()) r.reference = j["reference"].get<Path>();
   const nlohmann::json metrics = j.value("metrics", nlohmann::json());
   r.ndtw = optional_number(metrics, "ndtw");
   r.sr = optional_number(metrics, "sr");
@@ -52,7 +54,6 @@ EpisodeRecord parse_record(const nlohmann::json& j) {
   return r;
 }
 
-}  // namespace
 
 std::vector<EpisodeRecord> read_episode_records(const std::filesystem::path& file) {
   std::ifstream in(file);
@@ -62,7 +63,7 @@ std::vector<EpisodeRecord> read_episode_records(const std::filesystem::path& fil
   for (int number = 1; std::getline(in, line); ++number) {
     if (line.empty()) continue;
     try {
-      records.push_back(parse_record(nlohmann::json::parse(line)));
+      records.push_back(parse_episode_record(nlohmann::json::parse(line)));
     } catch (const nlohmann::json::exception& e) {
       throw Error(file.string() + ":" + std::to_string(number) + ": not an episode record: " + e.what());
     }

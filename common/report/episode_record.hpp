@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "common/core/types.hpp"
 
 namespace travel::report {
@@ -28,6 +30,9 @@ struct EpisodeRecord {
   // The grounding of the chosen hypothesis (landmarks x chosen path nodes); null if none.
   const std::vector<std::vector<double>>* chosen_grounding() const;
 };
+
+// One record (a line's JSON); throws nlohmann's errors on a missing or mistyped field.
+EpisodeRecord parse_episode_record(const nlohmann::json& record);
 
 // Throws travel::Error naming the file, line and field at fault.
 std::vector<EpisodeRecord> read_episode_records(const std::filesystem::path& episodes_jsonl);

@@ -14,6 +14,7 @@ v1::Episode to_proto(const Episode& e) {
   m.set_instruction(e.instruction);
   m.set_heading(e.heading);
   for (const auto& vp : e.reference) m.add_reference(vp);
+  m.set_reference_free(!e.has_reference);
   return m;
 }
 
@@ -26,6 +27,7 @@ Episode from_proto(const v1::Episode& m) {
   e.instruction = m.instruction();
   e.heading = m.heading();
   e.reference = to_vector(m.reference());
+  e.has_reference = !m.reference_free();
   return e;
 }
 

@@ -42,6 +42,7 @@ EpisodeResult summary_part(EpisodeResult&& r) {
   slim.episode.id = std::move(r.episode.id);
   slim.episode.scan = std::move(r.episode.scan);
   if (!r.episode.reference.empty()) slim.episode.reference = {std::move(r.episode.reference.back())};
+  slim.episode.has_reference = r.episode.has_reference;
   if (!r.landmarks.empty()) slim.landmarks = {std::move(r.landmarks.back())};
   slim.retrieved_last = std::move(r.retrieved_last);
   slim.error = std::move(r.error);

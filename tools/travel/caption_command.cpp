@@ -8,6 +8,7 @@
 #include <mutex>
 #include <set>
 
+#include "command_config.hpp"
 #include "common/config/config.hpp"
 #include "common/core/error.hpp"
 #include "common/core/option_text.hpp"
@@ -69,10 +70,8 @@ void add_caption_options(CLI::App& command, CaptionArguments& args) {
 
 int caption_command(const CaptionArguments& args) {
   if (args.out.empty() && !args.estimate) throw Error("travel caption: --out DIR is required (where the overlay goes)");
-  Config config = load_config(resolve_project_file(args.config));
-  if (args.data) config.data_root = *args.data;
+  Config config = command_config(args.config, {args.data, {}, args.map});
   if (args.split) config.split = *args.split;
-  if (args.map) config.map = *args.map;
   if (config.captioning.kind != "vlm")
     throw Error(config.source.string() + ": backends.captioning must be {kind: vlm, ...} (the model that captions), not '" +
                 config.captioning.kind + "'");

@@ -1,4 +1,4 @@
-// travel: the command-line front door (run, demo, submit, eval, report, retrieve, caption, keygen).
+// travel: the command-line front door (run, demo, submit, eval, report, retrieve, navigate, caption, keygen).
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -12,6 +12,7 @@
 #include "report_command.hpp"
 #include "retrieve_command.hpp"
 #include "keygen_command.hpp"
+#include "navigate_command.hpp"
 #include "run_command.hpp"
 #include "submit_command.hpp"
 
@@ -58,6 +59,9 @@ int main(int argc, char** argv) {
   RetrieveArguments retrieve_args;
   CLI::App* retrieve = app.add_subcommand("retrieve", "list (and draw) the top-k nodes of a scan's map for one landmark");
   add_retrieve_options(*retrieve, retrieve_args);
+  NavigateArguments navigate_args;
+  CLI::App* navigate = app.add_subcommand("navigate", "a path for a new instruction: travel navigate --scan S --start V \"...\"");
+  add_navigate_options(*navigate, navigate_args);
   CaptionArguments caption_args;
   CLI::App* caption = app.add_subcommand(
       "caption", "describe every map node once with a VLM (backends.captioning): an observations overlay for travel run");
@@ -82,6 +86,7 @@ int main(int argc, char** argv) {
     if (retrieve->parsed()) return retrieve_command(retrieve_args);
     if (keygen->parsed()) return keygen_command(keygen_args);
     if (caption->parsed()) return caption_command(caption_args);
+    if (navigate->parsed()) return navigate_command(navigate_args);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 2;

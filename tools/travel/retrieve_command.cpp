@@ -4,6 +4,7 @@
 
 #include <iostream>
 
+#include "command_config.hpp"
 #include "common/config/config.hpp"
 #include "common/core/error.hpp"
 #include "common/env/world.hpp"
@@ -34,10 +35,7 @@ void add_retrieve_options(CLI::App& command, RetrieveArguments& args) {
 }
 
 int retrieve_command(const RetrieveArguments& args) {
-  Config config = load_config(resolve_project_file(args.config.empty() ? "configs/local.yaml" : args.config));
-  if (args.data) config.data_root = *args.data;
-  if (args.observations) config.observations = *args.observations;
-  if (args.map) config.map = *args.map;
+  Config config = command_config(args.config, {args.data, args.observations, args.map});
   const DataRoot root = run_data_root(config);
   StageSelection which;
   which.landmarks = which.grounding = which.rating = false;

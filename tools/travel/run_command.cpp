@@ -9,6 +9,7 @@
 #include <fstream>
 #include <set>
 
+#include "command_config.hpp"
 #include "common/config/config.hpp"
 #include "common/config/run_options.hpp"
 #include "common/core/error.hpp"
@@ -74,12 +75,9 @@ std::optional<std::filesystem::path> report_dir(const RunArguments& args) {
 }
 
 Config effective_config(const RunArguments& args) {
-  Config config = load_config(resolve_project_file(args.config.empty() ? "configs/local.yaml" : args.config));
-  if (args.data) config.data_root = *args.data;
-  if (args.observations) config.observations = *args.observations;
+  Config config = command_config(args.config, {args.data, args.observations, args.map});
   if (args.split) config.split = *args.split;
   if (!args.scans.empty()) config.scans = args.scans;
-  if (args.map) config.map = *args.map;
   if (args.threads) config.threads = *args.threads;
   if (args.seed) config.method.seed = *args.seed;
   return config;

@@ -363,7 +363,7 @@ std::string describe(const SubmitResult& result) {
                           100 * o.value("accuracy", 0.0), 100 * o.value("sr", 0.0), 100 * o.value("spl", 0.0));
     if (result.errors > 0 && summary.contains("overall_completed"))
       failures = failures_line(static_cast<int>(result.errors), static_cast<int>(result.episodes),
-                               summary.value("unscored", 0), o.value("sr", 0.0),
+                               summary.value("unscored", 0) - summary.value("reference_free", 0), o.value("sr", 0.0),
                                summary["overall_completed"].value("sr", 0.0)) +
                  "\n";
     if (const auto missing = summary.value("observations_missing", ObservationsMissing{}); !missing.empty())

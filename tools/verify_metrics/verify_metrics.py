@@ -167,6 +167,10 @@ def main(out_dir, data_root):
         # unless its scan or path could not be read (then it has no metrics and is not scored).
         if e["error"] is not None and e["metrics"] is None:
             continue
+        if e.get("reference") is None:  # no reference: navigated, never scored
+            if e.get("metrics") is not None:
+                problems.append(f"{e['id']}: has metrics but no reference")
+            continue
         if e["scan"] not in graphs:
             graphs[e["scan"]] = Distances(*load_graph(data_root, e["scan"]))
         d, ref = graphs[e["scan"]], e["reference"]
