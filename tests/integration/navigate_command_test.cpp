@@ -53,6 +53,7 @@ TEST(NavigateCommand, SamePathAsTheRunInProcessAndThroughTheServices) {
 }
 
 TEST(NavigateCommand, BadInputNamesTheOptionAtFault) {
+  TRAVEL_SKIP_WITHOUT_GLOVE();  // the pipeline is built before the request is checked
   TempDir dir;
   const auto world = make_demo_world(dir);
   const auto episode = nlohmann::json::parse(read_text_file((world / "r2r" / "R2R_val_seen.json").string()))[0];
@@ -65,7 +66,7 @@ TEST(NavigateCommand, BadInputNamesTheOptionAtFault) {
   EXPECT_NE(no_scan.output().find("--scan: no scan 'no-such-scan'"), std::string::npos) << no_scan.output();
   const auto no_start = ask(scan, "nowhere", "go to the kitchen", "b");
   EXPECT_EQ(no_start.status, 2);
-  EXPECT_NE(no_start.output().find("--start: nowhere is not a viewpoint of scan " + scan), std::string::npos)
+  EXPECT_NE(no_start.output().find("--start: 'nowhere' is not a viewpoint of scan " + scan), std::string::npos)
       << no_start.output();
   const auto empty = ask(scan, start, "  ", "c");
   EXPECT_EQ(empty.status, 2);

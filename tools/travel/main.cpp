@@ -1,4 +1,4 @@
-// travel: the command-line front door (run, demo, submit, eval, report, retrieve, navigate, caption, keygen).
+// travel: the command-line front door (run, demo, submit, eval, report, retrieve, navigate, serve, caption, keygen).
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -13,6 +13,7 @@
 #include "retrieve_command.hpp"
 #include "keygen_command.hpp"
 #include "navigate_command.hpp"
+#include "serve_command.hpp"
 #include "run_command.hpp"
 #include "submit_command.hpp"
 
@@ -62,6 +63,9 @@ int main(int argc, char** argv) {
   NavigateArguments navigate_args;
   CLI::App* navigate = app.add_subcommand("navigate", "a path for a new instruction: travel navigate --scan S --start V \"...\"");
   add_navigate_options(*navigate, navigate_args);
+  ServeArguments serve_args;
+  CLI::App* serve = app.add_subcommand("serve", "navigation over HTTP/JSON: POST /v1/navigate, GET /v1/scans, GET /healthz");
+  add_serve_options(*serve, serve_args);
   CaptionArguments caption_args;
   CLI::App* caption = app.add_subcommand(
       "caption", "describe every map node once with a VLM (backends.captioning): an observations overlay for travel run");
@@ -87,6 +91,7 @@ int main(int argc, char** argv) {
     if (keygen->parsed()) return keygen_command(keygen_args);
     if (caption->parsed()) return caption_command(caption_args);
     if (navigate->parsed()) return navigate_command(navigate_args);
+    if (serve->parsed()) return serve_command(serve_args);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
     return 2;

@@ -2,62 +2,21 @@
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
-#include <fstream>
 #include <iostream>
 
 #include "command_config.hpp"
 #include "common/config/config.hpp"
 #include "common/core/error.hpp"
 #include "common/core/option_text.hpp"
-#include "common/eval/result_json.hpp"
-#include "common/pipeline/in_process_pipeline.hpp"
 #include "common/report/bev_plot.hpp"
 #include "common/report/episode_record.hpp"
 #include "common/report/floor_levels.hpp"
-#include "common/stages/backend_factory.hpp"
-#include "submit_command.hpp"
+#include "navigator.hpp"
 
 namespace travel::cli {
 
 namespace {
-
-// The record the pipeline gives in-process.
-nlohmann::json navigate_in_process(const Config& config, const DataRoot& root, const Episode& episode) {
-  const World world(root, parse_map_kind(config.map));
-  const BackendSet backends = make_backends(config);
-  MethodOptions method = config.method;
-  prepare_method(method, root);
-  const InProcessPipeline pipeline(world, backends.view(), method);
-  return result_to_json(pipeline.run(episode));
-}
-
-// The record the services give: a one-episode run whose evaluator writes into a directory here.
-nlohmann::json navigate_through(const std::string& coordinator, const NavigateArguments& args, const Episode& episode) {
-  std::string pattern = (std::filesystem::temp_directory_path() / "travel-navigate-XXXXXX").string();
-  if (!::mkdtemp(pattern.data())) throw Error("could not create a temporary directory in " + pattern);
-  const std::filesystem::path dir = pattern;
-  SubmitOptions options;
-  options.run_id = "travel-navigate-" + std::to_string(::getpid());
-  options.out_dir = dir;
-  options.progress_label = "travel navigate";
-  options.security = services::resolve_security({}, args.security, {.connects = true});
-  const SubmitResult result = submit_episodes(coordinator, {episode}, options);
-  std::error_code ignored;
-  const auto file = dir / "episodes.jsonl";
-  if (!result.report_written || !std::filesystem::exists(file)) {
-    std::filesystem::remove_all(dir, ignored);
-    throw Error("the services finished the episode but wrote no record into " + dir.string() +
-                " (is their evaluator on another host? it writes the run where it runs)" +
-                (result.report_error.empty() ? "" : ": " + result.report_error));
-  }
-  std::ifstream in(file);
-  std::string line;
-  std::getline(in, line);
-  std::filesystem::remove_all(dir, ignored);
-  return nlohmann::json::parse(line);
-}
 
 void print_record(const nlohmann::json& record, const NavGraph& graph) {
   const auto levels = report::find_floor_levels(graph);
@@ -98,38 +57,31 @@ void add_navigate_options(CLI::App& command, NavigateArguments& args) {
 }
 
 int navigate_command(const NavigateArguments& args) {
-  Config config = command_config(args.config, {args.data, args.observations, args.map});
-  const DataRoot root = run_data_root(config);
-  if (!std::filesystem::exists(root.connectivity(args.scan)))
-    throw Error("--scan: no scan '" + args.scan + "' under " + root.root().string() + " (" +
-                root.connectivity(args.scan).string() + " does not exist)");
-  const World graphs(root, parse_map_kind(config.map), false);
-  const auto scene = graphs.scene(args.scan);
-  if (!scene->full_graph().contains(args.start))
-    throw Error("--start: " + args.start + " is not a viewpoint of scan " + args.scan);
-  if (args.instruction.find_first_not_of(" \t\n") == std::string::npos) throw Error("the instruction is empty");
-
+  const Config config = command_config(args.config, {args.data, args.observations, args.map});
+  const auto navigator =
+      args.coordinator ? std::make_unique<Navigator>(config, *args.coordinator,
+                                                     services::resolve_security({}, args.security, {.connects = true}))
+                       : std::make_unique<Navigator>(config);
   Episode episode;
-  episode.id = args.id;
-  episode.scan = args.scan;
-  episode.instruction = args.instruction;
-  episode.heading = args.heading;
-  episode.reference = {args.start};
-  episode.has_reference = false;
-  const nlohmann::json record =
-      args.coordinator ? navigate_through(*args.coordinator, args, episode) : navigate_in_process(config, root, episode);
+  try {
+    episode = navigator->episode({args.scan, args.start, args.instruction, args.id, args.heading});
+  } catch (const BadNavigation& e) {
+    throw Error((e.field() == "instruction" ? std::string("") : "--" + e.field() + ": ") + e.what());
+  }
+  const nlohmann::json record = navigator->navigate(episode);
   if (record["error"].is_string()) {
     std::cerr << "travel navigate: " << record["error"].get<std::string>() << "\n";
     if (args.json) std::cout << record.dump() << "\n";
     return 1;
   }
+  const NavGraph& graph = navigator->graphs().scene(args.scan)->full_graph();
   if (args.json)
     std::cout << record.dump() << "\n";
   else
-    print_record(record, scene->full_graph());
+    print_record(record, graph);
   if (args.png) {
-    const auto levels = report::find_floor_levels(scene->full_graph());
-    report::plot_episode(report::parse_episode_record(record), scene->full_graph(), levels).write_png(args.png->string());
+    report::plot_episode(report::parse_episode_record(record), graph, report::find_floor_levels(graph))
+        .write_png(args.png->string());
     spdlog::info("wrote {}", args.png->string());
   }
   return 0;

@@ -1,0 +1,39 @@
+#pragma once
+// `travel serve --http HOST:PORT`: navigation as an HTTP/JSON service (cpp-httplib), in front
+// of running services (--coordinator) or in-process (--in-process).
+//   POST /v1/navigate  {"scan", "start", "instruction", "heading"?, "id"?} -> the episode's
+//                      record (episodes.jsonl form); 400 {"error", "field"} for bad input,
+//                      500 {"error", "record"} when the episode failed
+//   GET  /v1/scans     {"scans": [{"scan", "viewpoints"}]}
+//   GET  /healthz      {"status": "ok"}
+// Loopback only unless --allow-remote, which needs --token-file: then every request must carry
+// "Authorization: Bearer <the file's first line>" (401 otherwise). Prints "listening URL" when
+// it accepts requests; SIGTERM or SIGINT stops it.
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "common/services/security_flags.hpp"
+
+namespace travel::cli {
+
+struct ServeArguments {
+  std::string http = "127.0.0.1:8080";
+  std::filesystem::path config;
+  std::optional<std::filesystem::path> data;
+  std::optional<std::filesystem::path> observations;
+  std::optional<std::string> map;
+  bool in_process = false;
+  std::optional<std::string> coordinator;
+  bool allow_remote = false;
+  std::optional<std::filesystem::path> token_file;
+  int threads = 16;
+  services::SecurityFlags security;
+};
+
+void add_serve_options(CLI::App& command, ServeArguments& args);
+int serve_command(const ServeArguments& args);
+
+}  // namespace travel::cli
