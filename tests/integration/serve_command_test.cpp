@@ -157,6 +157,10 @@ TEST_F(ServeCommand, TokenAndLoopbackRules) {
   EXPECT_EQ(remote.status, 2);
   EXPECT_NE(remote.output().find("not loopback: pass --allow-remote and --token-file"), std::string::npos)
       << remote.output();
+  const auto port = run_travel({"serve", "--http", "127.0.0.1:http", "--in-process", "--data", world.string()},
+                               dir.file("port.stderr"));
+  EXPECT_EQ(port.status, 2);
+  EXPECT_NE(port.output().find("the port must be a number 0-65535"), std::string::npos) << port.output();
   const auto token = dir.write("token", "0123456789abcdef-token\n");
   auto served = serve(dir, {"--in-process", "--data", world.string(), "--token-file", token.string()}, "token");
   httplib::Client client("127.0.0.1", served.port);

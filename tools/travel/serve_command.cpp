@@ -113,9 +113,14 @@ void add_serve_options(CLI::App& command, ServeArguments& args) {
 
 int serve_command(const ServeArguments& args) {
   const auto colon = args.http.rfind(':');
-  if (colon == std::string::npos) throw Error("--http " + args.http + " is not HOST:PORT");
-  const std::string host = args.http.substr(0, colon);
-  const int port = std::stoi(args.http.substr(colon + 1));
+  if (colon == std::string::npos || colon == 0) throw Error("--http " + args.http + " is not HOST:PORT");
+  std::string host = args.http.substr(0, colon);
+  if (host.size() > 2 && host.front() == '[' && host.back() == ']') host = host.substr(1, host.size() - 2);  // [::1]
+  const std::string port_text = args.http.substr(colon + 1);
+  if (port_text.empty() || port_text.size() > 5 || port_text.find_first_not_of("0123456789") != std::string::npos ||
+      std::stoi(port_text) > 65535)
+    throw Error("--http " + args.http + ": the port must be a number 0-65535");
+  const int port = std::stoi(port_text);
   if (!is_loopback(host) && !(args.allow_remote && args.token_file))
     throw Error("--http " + args.http + " is not loopback: pass --allow-remote and --token-file to serve other hosts");
   if (!args.in_process && !args.coordinator) throw Error("travel serve needs --in-process or --coordinator ENDPOINT");
