@@ -27,17 +27,27 @@ std::vector<std::filesystem::path> PanoramaImages::files(const std::string& scan
   return out;
 }
 
-std::vector<std::string> PanoramaImages::jpegs(const std::string& scan, const ViewpointId& viewpoint) const {
-  std::vector<std::string> out;
+std::vector<cv::Mat> PanoramaImages::images(const std::string& scan, const ViewpointId& viewpoint) const {
+  std::vector<cv::Mat> out;
   for (const auto& file : files(scan, viewpoint)) {
     if (!std::filesystem::is_regular_file(file))
       throw Error("panorama image " + file.string() + " of viewpoint " + viewpoint + " does not exist (check image_root and image_layout)");
-    cv::Mat image;
     try {
-      image = images::read_image(file);
+      out.push_back(images::read_image(file));
     } catch (const Error& e) {
       throw Error(std::string("panorama ") + e.what());
     }
+  }
+  return out;
+}
+
+std::vector<std::string> PanoramaImages::jpegs(const std::string& scan, const ViewpointId& viewpoint) const {
+  std::vector<std::string> out;
+  const auto files = this->files(scan, viewpoint);
+  std::vector<cv::Mat> decoded = images(scan, viewpoint);
+  for (size_t i = 0; i < decoded.size(); ++i) {
+    const auto& file = files[i];
+    cv::Mat image = std::move(decoded[i]);
     const int longer = std::max(image.cols, image.rows);
     if (longer > options_.max_side) {
       const double scale = static_cast<double>(options_.max_side) / longer;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "common/core/types.hpp"
+#include "common/images/opencv_headers.hpp"
 
 namespace travel::model {
 
@@ -31,7 +32,10 @@ class PanoramaImages {
 
   // The files read for a viewpoint, in the order the model sees them.
   std::vector<std::filesystem::path> files(const std::string& scan, const ViewpointId& viewpoint) const;
-  // Throws travel::Error naming the file that is missing or cannot be decoded.
+  // The decoded images as read, in files() order; throws travel::Error naming the file that is
+  // missing or cannot be decoded.
+  std::vector<cv::Mat> images(const std::string& scan, const ViewpointId& viewpoint) const;
+  // Each image shrunk to max_side and encoded; throws as images() does.
   std::vector<std::string> jpegs(const std::string& scan, const ViewpointId& viewpoint) const;
 
   const PanoramaImageOptions& options() const { return options_; }

@@ -487,12 +487,10 @@ class Coordinator::Impl {
   void on_retrieval(uint64_t id, v1::RetrievalReply reply) {
     Flight& f = flights_.at(id);
     add_usage(f, reply.usage());
-    const int written = std::clamp(options_.method.top_k, 0, reply.goals_size());
-    f.result.goals.clear();
-    f.result.goals.reserve(static_cast<size_t>(written));
-    for (int i = 0; i < written; ++i) f.result.goals.push_back({reply.goals(i).id(), reply.goals(i).score()});
-    f.result.retrieved_last.clear();
-    for (int i = 0; i < std::min(reply.goals_size(), kRetrievedLast); ++i) f.result.retrieved_last.push_back(reply.goals(i).id());
+    std::vector<ScoredNode> ranking = from_proto(reply.goals());
+    f.result.retrieved_last = take_retrieved_last(ranking, options_.method);
+    const size_t written = std::min(ranking.size(), static_cast<size_t>(std::max(0, options_.method.top_k)));
+    f.result.goals.assign(ranking.begin(), ranking.begin() + static_cast<std::ptrdiff_t>(written));
     v1::PathsRequest request;
     fill_header(request.mutable_header(), id, "paths");
     request.set_scan(f.result.episode.scan);
@@ -500,8 +498,7 @@ class Coordinator::Impl {
     if (options_.method.hypotheses == HypothesisMode::kAllNodes) {
       request.mutable_node_scores()->Swap(reply.mutable_node_scores());
     } else {
-      reply.mutable_goals()->DeleteSubrange(written, reply.goals_size() - written);
-      request.mutable_goals()->Swap(reply.mutable_goals());
+      to_proto(ranking, request.mutable_goals());  // cut to top_k by take_retrieved_last
     }
     request.set_landmark_count(static_cast<int>(f.result.landmarks.size()));
     request.set_heading(f.result.episode.heading);

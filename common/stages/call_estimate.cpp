@@ -68,11 +68,6 @@ struct Backend {
   StageEstimate calls(int64_t n, const Prompt& prompt) const { return priced_calls(server, n, prompt, tokens_per_image); }
 };
 
-bool asks_a_server(const BackendConfig& b) {
-  if (b.kind == "embedding") return b.options.IsMap() && b.options["base_url"].IsDefined();
-  return b.kind != "embedded" && b.kind != "none";
-}
-
 size_t words(const std::string& text) {
   std::istringstream in(text);
   size_t n = 0;
@@ -104,6 +99,11 @@ StageEstimate estimate_captioning(const model::ServerOptions& server, const Capt
     total += priced_calls(server, viewpoints, prompt, image_tokens(options.view.width, options.view.height));
   }
   return total;
+}
+
+bool asks_a_server(const BackendConfig& b) {
+  if (b.kind == "embedding") return b.options.IsMap() && b.options["base_url"].IsDefined();  // else tables on disk
+  return b.kind != "embedded" && b.kind != "none";
 }
 
 int64_t image_tokens(int width, int height) {

@@ -48,6 +48,10 @@ CallEstimate estimate_calls(const Config& config, const World& world, const std:
 // (at crop_width) and its prompt, every reply max_tokens long, no cache hits.
 StageEstimate estimate_captioning(const model::ServerOptions& server, const CaptionOptions& options, int64_t viewpoints);
 
+// Whether a backend asks a model server (llm, vlm, an embedding server) rather than answering
+// from this host (embedded, none, embedding tables on disk).
+bool asks_a_server(const BackendConfig& backend);
+
 // The image tokens of one width x height image (the larger of the two accountings above).
 int64_t image_tokens(int width, int height);
 

@@ -65,26 +65,12 @@ std::vector<std::vector<CaptionView>> caption_requests(int crops_per_request) {
   return requests;
 }
 
-std::vector<std::filesystem::path> VlmCaptioner::files(const std::string& scan, const ViewpointId& viewpoint) const {
-  return images_.files(scan, viewpoint);
-}
-
 images::PanoramaSource VlmCaptioner::panorama(const std::string& scan, const ViewpointId& viewpoint) const {
-  std::vector<cv::Mat> images;
-  for (const auto& file : files(scan, viewpoint)) {
-    if (!std::filesystem::is_regular_file(file))
-      throw Error("panorama image " + file.string() + " of viewpoint " + viewpoint +
-                  " does not exist (check image_root and image_layout)");
-    try {
-      images.push_back(images::read_image(file));
-    } catch (const Error& e) {
-      throw Error(std::string("panorama ") + e.what());
-    }
-  }
+  std::vector<cv::Mat> decoded = images_.images(scan, viewpoint);  // all six faces for a skybox
   try {
     if (images_.options().layout == model::ImageLayout::kEquirectangular)
-      return images::PanoramaSource::equirectangular(std::move(images.front()), options_.heading_offset_deg);
-    return images::PanoramaSource::skybox(std::move(images), options_.heading_offset_deg);
+      return images::PanoramaSource::equirectangular(std::move(decoded.front()), options_.heading_offset_deg);
+    return images::PanoramaSource::skybox(std::move(decoded), options_.heading_offset_deg);
   } catch (const Error& e) {
     throw Error("panorama of viewpoint " + viewpoint + " in scan " + scan + ": " + e.what());
   }

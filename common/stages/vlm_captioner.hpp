@@ -55,9 +55,6 @@ class VlmCaptioner {
   // model::MalformedReply naming the viewpoint.
   std::string caption(const std::string& scan, const ViewpointId& viewpoint) const;
 
-  // The files a viewpoint's panorama is read from (all six faces for a skybox).
-  std::vector<std::filesystem::path> files(const std::string& scan, const ViewpointId& viewpoint) const;
-
   static model::Conversation prompt(const std::vector<CaptionView>& views, std::vector<std::string> jpegs);
   // `count` captions from a reply: for count > 1 a JSON array of that many non-empty strings,
   // for 1 any non-empty text (its first non-empty line); nullopt otherwise. Captions are put on

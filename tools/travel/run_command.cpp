@@ -57,10 +57,6 @@ namespace {
 // asks a model server, the services' window: those episodes wait on the model, not on a core.
 int in_process_threads(const Config& config) {
   if (config.threads > 0) return config.threads;
-  const auto asks_a_server = [](const BackendConfig& b) {
-    if (b.kind == "embedding") return b.options.IsMap() && b.options["base_url"].IsDefined();  // else tables on disk
-    return b.kind != "embedded" && b.kind != "none";
-  };
   const bool rating = config.method.ranking == Ranking::kRating;
   if (asks_a_server(config.landmarks) || asks_a_server(config.retrieval) ||
       (rating ? asks_a_server(config.rating) : asks_a_server(config.grounding)))
