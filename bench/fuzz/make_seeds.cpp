@@ -10,6 +10,7 @@
 
 #include "bench/fuzz/harness_support.hpp"
 #include "common/config/config.hpp"
+#include "common/pipeline/episode_flow.hpp"
 #include "common/pipeline/in_process_pipeline.hpp"
 #include "common/services/codec.hpp"
 #include "common/stages/backend_factory.hpp"
@@ -82,7 +83,7 @@ int main(int argc, char** argv) {
     header(retrieval, episode.id);
     retrieval.set_scan(episode.scan);
     for (const auto& l : r.landmarks) retrieval.add_landmarks(l);
-    retrieval.set_k(retrieval_k(method));
+    retrieval.set_k(EpisodeFlow(episode, method).retrieval_ask().k);
     v1::RetrievalReply retrieval_reply;
     services::to_proto(r.goals, retrieval_reply.mutable_goals());
     v1::PathsRequest paths;

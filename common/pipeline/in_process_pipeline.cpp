@@ -3,48 +3,44 @@
 #include <exception>
 
 #include "common/core/error.hpp"
-#include "common/pipeline/grounding_schedule.hpp"
+#include "common/pipeline/episode_flow.hpp"
 
 namespace travel {
 
+namespace {
+
+void answer(EpisodeFlow& flow, const Scene& scene, const Backends& backends, const MethodOptions& options) {
+  const Episode& episode = flow.episode();
+  switch (flow.step()) {
+    case EpisodeFlow::Step::kLandmarks: return flow.take_landmarks(backends.landmarks->extract(episode.instruction));
+    case EpisodeFlow::Step::kRetrieval:
+      return flow.take_retrieval(retrieve_goals(scene, *backends.retriever, flow.landmarks(), flow.retrieval_ask()));
+    case EpisodeFlow::Step::kPaths: return flow.take_paths(plan_paths(scene.planning_map(), flow.paths_ask(), options));
+    case EpisodeFlow::Step::kGrounding:
+      return flow.take_grounding(backends.grounder->ground(scene, flow.landmarks(), flow.grounding_round()));
+    case EpisodeFlow::Step::kRanking:
+      return flow.take_ranking(rank_hypotheses(flow.schedule().paths(), flow.schedule().ranking_matrices(),
+                                               episode.instruction, options, episode.id));
+    case EpisodeFlow::Step::kRating:
+      if (!backends.rater) throw Error("method.ranking is rating but no path rater is configured (backends.rating)");
+      return flow.take_ranking(
+          rate_hypotheses(scene, *backends.rater, episode, flow.landmarks(), flow.hypotheses(), options));
+    case EpisodeFlow::Step::kEvaluation: return;
+  }
+}
+
+}  // namespace
+
 EpisodeResult InProcessPipeline::run(const Episode& episode) const {
-  EpisodeResult result;
-  result.episode = episode;
+  EpisodeFlow flow(episode, options_);
   try {
     const auto scene = world_.scene(episode.scan);
     validate_episode(*scene, episode);
-    result.landmarks = backends_.landmarks->extract(episode.instruction);
-    result.goals = backends_.retriever->retrieve(*scene, result.landmarks, retrieval_k(options_));
-    result.retrieved_last = take_retrieved_last(result.goals, options_);
-    HypothesisPlan plan = plan_stage(scene->planning_map(), episode.reference.front(), episode.heading,
-                                     result.goals, result.landmarks.size(), options_);
-    if (result.goals.size() > static_cast<size_t>(options_.top_k)) result.goals.resize(options_.top_k);
-    result.note = plan.problem;
-    if (plan.kept_short) result.note = kKeptShortNote;
-    if (options_.ranking == Ranking::kRating) {
-      if (!backends_.rater) throw Error("method.ranking is rating but no path rater is configured (backends.rating)");
-      result.hypotheses = plan.table.hypotheses();
-      Alignment alignment =
-          rate_hypotheses(*scene, *backends_.rater, episode, result.landmarks, result.hypotheses, options_);
-      result.scores = std::move(alignment.scores);
-      result.chosen = std::move(alignment.chosen);
-      keep_written_hypotheses(result, options_);
-    } else {
-      GroundingSchedule schedule(std::move(plan.table), result.landmarks.size(), episode.instruction, options_);
-      for (auto round = schedule.next_round(); !round.empty(); round = schedule.next_round())
-        schedule.record(round, backends_.grounder->ground(*scene, result.landmarks, round));
-      result.count_grounding(schedule.grounded().size(), schedule.hypotheses().path_nodes.size());
-      Alignment alignment =
-          rank_hypotheses(schedule.paths(), schedule.ranking_matrices(), episode.instruction, options_, episode.id);
-      result.scores = std::move(alignment.scores);
-      result.chosen = std::move(alignment.chosen);
-      result.grounding = schedule.result_matrices(keep_written_hypotheses(result, schedule.hypotheses(), options_));
-    }
-    evaluate_episode(*scene, options_, result);
+    while (flow.step() != EpisodeFlow::Step::kEvaluation) answer(flow, *scene, backends_, options_);
   } catch (const std::exception& e) {
-    return failed_as_never_moved(world_, options_, episode, e.what());
+    flow.fail(e.what());
   }
-  return result;
+  return evaluated_result(world_, options_, flow.take_result());
 }
 
 }  // namespace travel

@@ -1,7 +1,6 @@
 #include "common/pipeline/stages.hpp"
 
 #include <algorithm>
-#include <limits>
 #include <numeric>
 #include <unordered_map>
 #include <unordered_set>
@@ -76,11 +75,6 @@ void prepare_method(MethodOptions& options, const DataRoot& root, const std::str
   if (options.ranking != Ranking::kCombined || options.length_prior) return;
   options.length_prior =
       std::make_shared<const LengthPrior>(fitted_length_prior(root.split(split), default_cache_dir() / "length-prior"));
-}
-
-int retrieval_k(const MethodOptions& options) {
-  return options.hypotheses == HypothesisMode::kAllNodes ? std::numeric_limits<int>::max()
-                                                         : std::max(options.top_k, kRetrievedLast);
 }
 
 std::vector<ViewpointId> take_retrieved_last(std::vector<ScoredNode>& ranking, const MethodOptions& options) {

@@ -61,9 +61,6 @@ void prepare_method(MethodOptions& options, const DataRoot& root, const std::str
 // scores last-landmark retrieval at 10.
 inline constexpr int kRetrievedLast = 10;
 
-// How many goals to ask the retriever for: every node under all_nodes, else top_k, and at
-// least kRetrievedLast.
-int retrieval_k(const MethodOptions& options);
 // The first kRetrievedLast ids of the retriever's ranking, best first; under top_k the ranking
 // is then cut to the top_k goals that paths are planned to.
 std::vector<ViewpointId> take_retrieved_last(std::vector<ScoredNode>& ranking, const MethodOptions& options);

@@ -14,7 +14,7 @@
 
 #include <zmq_addon.hpp>
 
-#include "common/pipeline/grounding_schedule.hpp"
+#include "common/pipeline/episode_flow.hpp"
 #include "common/net/status.hpp"
 #include "common/net/zap_authenticator.hpp"
 #include "common/services/codec.hpp"
@@ -130,10 +130,8 @@ class Coordinator::Impl {
   struct Flight {
     std::string run_id;
     uint64_t sequence = 0;
-    EpisodeResult result;
-    std::unique_ptr<GroundingSchedule> schedule;
-    std::vector<ViewpointId> round;  // the nodes of the grounding round in flight
-    GroundingMatrix round_matrix;
+    EpisodeFlow flow;
+    GroundingMatrix round_matrix;  // the grounding round in flight, gathered from its batches
     int batches_pending = 0;
   };
 
@@ -352,21 +350,71 @@ class Coordinator::Impl {
 
   void start(Run& run, uint64_t sequence, Episode episode) {
     const uint64_t id = next_flight_++;
-    Flight& flight = flights_[id];
-    flight.run_id = run.id;
-    flight.sequence = sequence;
-    flight.result.episode = std::move(episode);
-    if (flight.result.episode.reference.empty()) return fail(id, "episode " + flight.result.episode.id + " has no path");
-    v1::LandmarksRequest request;
-    fill_header(request.mutable_header(), id, "landmarks");
-    request.set_instruction(flight.result.episode.instruction);
-    send(Stage::kLandmarks, id, kLandmarksService, request.SerializeAsString());
+    flights_.emplace(id, Flight{run.id, sequence, EpisodeFlow(std::move(episode), options_.method), {}, 0});
+    request_next(id);
+  }
+
+  // What the episode's flow needs next, as a request to its stage service.
+  void request_next(uint64_t id) {
+    const EpisodeFlow& flow = flights_.at(id).flow;
+    switch (flow.step()) {
+      case EpisodeFlow::Step::kLandmarks: {
+        v1::LandmarksRequest request;
+        fill_header(request.mutable_header(), id, "landmarks");
+        request.set_instruction(flow.episode().instruction);
+        return send(Stage::kLandmarks, id, kLandmarksService, request.SerializeAsString());
+      }
+      case EpisodeFlow::Step::kRetrieval: {
+        const RetrievalAsk ask = flow.retrieval_ask();
+        v1::RetrievalRequest request;
+        fill_header(request.mutable_header(), id, "retrieval");
+        request.set_scan(flow.episode().scan);
+        for (const auto& l : flow.landmarks()) request.add_landmarks(l);
+        request.set_k(ask.k);
+        request.set_node_scores(ask.node_scores);
+        return send(Stage::kRetrieval, id, kRetrievalService, request.SerializeAsString());
+      }
+      case EpisodeFlow::Step::kPaths: {
+        const PathsAsk& ask = flow.paths_ask();
+        v1::PathsRequest request;
+        fill_header(request.mutable_header(), id, "paths");
+        request.set_scan(flow.episode().scan);
+        request.set_start(ask.start);
+        request.mutable_node_scores()->Add(ask.node_scores.begin(), ask.node_scores.end());
+        to_proto(ask.goals, request.mutable_goals());
+        request.set_landmark_count(static_cast<int>(ask.landmark_count));
+        request.set_heading(ask.heading);
+        return send(Stage::kPaths, id, kPathsService, request.SerializeAsString());
+      }
+      case EpisodeFlow::Step::kGrounding: return request_grounding_round(id);
+      case EpisodeFlow::Step::kRanking: {
+        v1::AlignmentRequest request;
+        fill_header(request.mutable_header(), id, "alignment");
+        to_proto(flow.schedule(), &request);
+        request.set_repeats(options_.method.repeats);
+        request.set_seed(options_.method.seed);
+        if (options_.method.ranking == Ranking::kCombined) request.set_instruction(flow.episode().instruction);
+        return send(Stage::kAlignment, id, kAlignmentService, request.SerializeAsString());
+      }
+      case EpisodeFlow::Step::kRating: {
+        v1::RatingRequest request;
+        fill_header(request.mutable_header(), id, "rating");
+        request.set_scan(flow.episode().scan);
+        request.set_instruction(flow.episode().instruction);
+        for (const auto& l : flow.landmarks()) request.add_landmarks(l);
+        to_proto(flow.hypotheses(), request.mutable_hypotheses());
+        request.set_repeats(options_.method.repeats);
+        request.set_seed(options_.method.seed);
+        return send(Stage::kRating, id, kRatingService, request.SerializeAsString());
+      }
+      case EpisodeFlow::Step::kEvaluation: return evaluate(id);
+    }
   }
 
   template <typename Header>
   void fill_header(Header* header, uint64_t flight, const std::string& what) {
     header->set_request_id(std::to_string(flight) + "/" + what + "/" + std::to_string(next_request_++));
-    header->set_episode_id(flights_.at(flight).result.episode.id);
+    header->set_episode_id(flights_.at(flight).flow.episode().id);
     if (options_.retry.deadline.count() > 0) header->set_deadline_unix_ms(unix_ms_now() + options_.retry.deadline.count());
     if (const auto stage = stage_options_.find(what); stage != stage_options_.end()) {
       header->set_options_digest(stage->second.digest);
@@ -468,73 +516,39 @@ class Coordinator::Impl {
   }
 
   void on_landmarks(uint64_t id, const v1::LandmarksReply& reply) {
-    Flight& f = flights_.at(id);
-    add_usage(f, reply.usage());
-    f.result.landmarks = to_vector(reply.landmarks());
-    v1::RetrievalRequest request;
-    fill_header(request.mutable_header(), id, "retrieval");
-    request.set_scan(f.result.episode.scan);
-    for (const auto& l : f.result.landmarks) request.add_landmarks(l);
-    // The top_k goals it writes, and at least the kRetrievedLast it keeps; under all_nodes also
-    // every node's score, for the paths service.
-    request.set_k(std::max(options_.method.top_k, kRetrievedLast));
-    request.set_node_scores(options_.method.hypotheses == HypothesisMode::kAllNodes);
-    send(Stage::kRetrieval, id, kRetrievalService, request.SerializeAsString());
+    EpisodeFlow& flow = flights_.at(id).flow;
+    flow.add_usage(from_proto(reply.usage()));
+    flow.take_landmarks(to_vector(reply.landmarks()));
+    request_next(id);
   }
 
-  // The reply's top_k goals, or under all_nodes its node scores, move on to the paths service;
-  // the result keeps the top_k goals it writes and the kRetrievedLast best.
   void on_retrieval(uint64_t id, v1::RetrievalReply reply) {
-    Flight& f = flights_.at(id);
-    add_usage(f, reply.usage());
-    std::vector<ScoredNode> ranking = from_proto(reply.goals());
-    f.result.retrieved_last = take_retrieved_last(ranking, options_.method);
-    const size_t written = std::min(ranking.size(), static_cast<size_t>(std::max(0, options_.method.top_k)));
-    f.result.goals.assign(ranking.begin(), ranking.begin() + static_cast<std::ptrdiff_t>(written));
-    v1::PathsRequest request;
-    fill_header(request.mutable_header(), id, "paths");
-    request.set_scan(f.result.episode.scan);
-    request.set_start(f.result.episode.reference.front());
-    if (options_.method.hypotheses == HypothesisMode::kAllNodes) {
-      request.mutable_node_scores()->Swap(reply.mutable_node_scores());
-    } else {
-      to_proto(ranking, request.mutable_goals());  // cut to top_k by take_retrieved_last
-    }
-    request.set_landmark_count(static_cast<int>(f.result.landmarks.size()));
-    request.set_heading(f.result.episode.heading);
-    send(Stage::kPaths, id, kPathsService, request.SerializeAsString());
+    EpisodeFlow& flow = flights_.at(id).flow;
+    flow.add_usage(from_proto(reply.usage()));
+    flow.take_retrieval({from_proto(reply.goals()), to_vector(reply.node_scores())});
+    request_next(id);
   }
 
-  // The hypotheses stay a table in the schedule while the episode is grounded and ranked; only
-  // the written ones become Hypothesis values (on_alignment, or all of them in fail).
   void on_paths(uint64_t id, v1::PathsReply&& reply) {
-    Flight& f = flights_.at(id);
-    HypothesisTable hypotheses = from_proto(std::move(*reply.mutable_hypotheses()));
-    f.result.note = reply.problem();
-    if (reply.kept_short()) f.result.note = kKeptShortNote;
-    if (options_.method.ranking == Ranking::kRating) {
-      f.result.hypotheses = hypotheses.hypotheses();
-      return request_rating(id);
-    }
-    f.schedule = std::make_unique<GroundingSchedule>(std::move(hypotheses), f.result.landmarks.size(),
-                                                     f.result.episode.instruction, options_.method);
-    request_grounding_round(id);
+    flights_.at(id).flow.take_paths(
+        {from_proto(std::move(*reply.mutable_hypotheses())), reply.problem(), reply.kept_short()});
+    request_next(id);
   }
 
-  // Lazy grounding asks in rounds (GroundingSchedule): each round's nodes go out in batches
-  // across the grounding workers, and the next round is planned when all have answered.
+  // A grounding round's nodes go out in batches across the grounding workers; the flow takes
+  // the round when all have answered.
   void request_grounding_round(uint64_t id) {
     Flight& f = flights_.at(id);
-    f.round = f.schedule->next_round();
-    if (f.round.empty()) return request_alignment(id);
-    f.round_matrix.assign(f.result.landmarks.size(), std::vector<double>(f.round.size(), 0.0));
+    const auto& round = f.flow.grounding_round();
+    const auto& landmarks = f.flow.landmarks();
+    f.round_matrix.assign(landmarks.size(), std::vector<double>(round.size(), 0.0));
     const size_t batch = static_cast<size_t>(std::max(1, options_.grounding_batch_nodes));
-    for (size_t offset = 0; offset < f.round.size(); offset += batch) {
+    for (size_t offset = 0; offset < round.size(); offset += batch) {
       v1::GroundingRequest request;
       fill_header(request.mutable_header(), id, "grounding");
-      request.set_scan(f.result.episode.scan);
-      for (const auto& l : f.result.landmarks) request.add_landmarks(l);
-      for (size_t j = offset; j < std::min(f.round.size(), offset + batch); ++j) request.add_nodes(f.round[j]);
+      request.set_scan(f.flow.episode().scan);
+      for (const auto& l : landmarks) request.add_landmarks(l);
+      for (size_t j = offset; j < std::min(round.size(), offset + batch); ++j) request.add_nodes(round[j]);
       ++f.batches_pending;
       send(Stage::kGrounding, id, kGroundingService, request.SerializeAsString(), {}, offset);
     }
@@ -542,94 +556,37 @@ class Coordinator::Impl {
 
   void on_grounding(uint64_t id, size_t offset, const v1::GroundingReply& reply) {
     Flight& f = flights_.at(id);
-    add_usage(f, reply.usage());
+    f.flow.add_usage(from_proto(reply.usage()));
     const GroundingMatrix part = from_proto(reply.matrix());
-    const size_t width = std::min(f.round.size() - offset, static_cast<size_t>(std::max(1, options_.grounding_batch_nodes)));
-    if (part.size() != f.result.landmarks.size())
+    const size_t landmarks = f.flow.landmarks().size();
+    const size_t width =
+        std::min(f.flow.grounding_round().size() - offset, static_cast<size_t>(std::max(1, options_.grounding_batch_nodes)));
+    if (part.size() != landmarks)
       return fail(id, "grounding service replied with " + std::to_string(part.size()) + " rows for " +
-                          std::to_string(f.result.landmarks.size()) + " landmarks");
+                          std::to_string(landmarks) + " landmarks");
     for (size_t i = 0; i < part.size(); ++i) {
       if (part[i].size() != width) return fail(id, "grounding service replied with a row of the wrong width");
       for (size_t j = 0; j < width; ++j) f.round_matrix[i][offset + j] = part[i][j];
     }
     if (--f.batches_pending > 0) return;
-    f.schedule->record(f.round, f.round_matrix);
-    request_grounding_round(id);
-  }
-
-  void request_alignment(uint64_t id) {
-    Flight& f = flights_.at(id);
-    f.result.count_grounding(f.schedule->grounded().size(), f.schedule->hypotheses().path_nodes.size());
-    v1::AlignmentRequest request;
-    fill_header(request.mutable_header(), id, "alignment");
-    to_proto(*f.schedule, &request);
-    request.set_repeats(options_.method.repeats);
-    request.set_seed(options_.method.seed);
-    if (options_.method.ranking == Ranking::kCombined) request.set_instruction(f.result.episode.instruction);
-    send(Stage::kAlignment, id, kAlignmentService, request.SerializeAsString());
-  }
-
-  // A ranking reply must score every hypothesis and choose, per repeat, one of them or none.
-  static std::string unusable_ranking(const google::protobuf::RepeatedField<double>& scores,
-                                      const google::protobuf::RepeatedField<int32_t>& chosen, size_t hypotheses,
-                                      int repeats) {
-    if (static_cast<size_t>(scores.size()) != hypotheses)
-      return std::to_string(scores.size()) + " scores for " + std::to_string(hypotheses) + " hypotheses";
-    if (chosen.size() != repeats) return std::to_string(chosen.size()) + " choices for " + std::to_string(repeats) + " repeats";
-    for (int c : chosen)
-      if (c < -1 || c >= static_cast<int>(hypotheses)) return "choice " + std::to_string(c) + " out of range";
-    return {};
+    f.flow.take_grounding(f.round_matrix);
+    request_next(id);
   }
 
   void on_alignment(uint64_t id, const v1::AlignmentReply& reply) {
-    Flight& f = flights_.at(id);
-    const HypothesisTable& ranked = f.schedule->hypotheses();
-    if (const auto problem = unusable_ranking(reply.scores(), reply.chosen(), ranked.size(), options_.method.repeats);
-        !problem.empty())
-      return fail(id, "alignment service replied with " + problem);
-    f.result.scores = to_vector(reply.scores());
-    f.result.chosen = to_vector(reply.chosen());
-    f.result.grounding = f.schedule->result_matrices(keep_written_hypotheses(f.result, ranked, options_.method));
+    flights_.at(id).flow.take_ranking({to_vector(reply.scores()), to_vector(reply.chosen())});
     evaluate(id);
-  }
-
-  // Approach II: the whole hypotheses go to the rating service instead of grounding + alignment.
-  void request_rating(uint64_t id) {
-    Flight& f = flights_.at(id);
-    v1::RatingRequest request;
-    fill_header(request.mutable_header(), id, "rating");
-    request.set_scan(f.result.episode.scan);
-    request.set_instruction(f.result.episode.instruction);
-    for (const auto& l : f.result.landmarks) request.add_landmarks(l);
-    to_proto(f.result.hypotheses, request.mutable_hypotheses());
-    request.set_repeats(options_.method.repeats);
-    request.set_seed(options_.method.seed);
-    send(Stage::kRating, id, kRatingService, request.SerializeAsString());
   }
 
   void on_rating(uint64_t id, const v1::RatingReply& reply) {
-    Flight& f = flights_.at(id);
-    add_usage(f, reply.usage());
-    if (const auto problem = unusable_ranking(reply.scores(), reply.chosen(), f.result.hypotheses.size(),
-                                              options_.method.repeats);
-        !problem.empty())
-      return fail(id, "rating service replied with " + problem);
-    f.result.scores = to_vector(reply.scores());
-    f.result.chosen = to_vector(reply.chosen());
-    keep_written_hypotheses(f.result, options_.method);
+    EpisodeFlow& flow = flights_.at(id).flow;
+    flow.add_usage(from_proto(reply.usage()));
+    flow.take_ranking({to_vector(reply.scores()), to_vector(reply.chosen())});
     evaluate(id);
   }
 
-  // A stage reply's model usage, added into the episode's (the grounding counts the
-  // coordinator makes itself, in request_alignment).
-  static void add_usage(Flight& f, const v1::EpisodeResult::Usage& usage) {
-    for (const auto& [stage, counts] : from_proto(usage).stages) f.result.usage.stages[stage] += counts;
-  }
-
   void fail(uint64_t id, const std::string& why) {
-    Flight& f = flights_.at(id);
-    f.result.error = why;
-    if (f.schedule && f.result.hypotheses.empty()) f.result.hypotheses = f.schedule->hypotheses().hypotheses();
+    flights_.at(id).flow.fail(why);
     // Later replies of this episode's other requests find no task and are ignored; its requests
     // still waiting for room are dropped.
     std::vector<std::string> released;
@@ -651,7 +608,7 @@ class Coordinator::Impl {
     Flight& f = flights_.at(id);
     v1::EvaluatorMessage message;
     message.set_run_id(f.run_id);
-    *message.mutable_result() = to_proto(f.result, f.sequence);
+    *message.mutable_result() = to_proto(f.flow.result(), f.sequence);
     send(Stage::kEvaluate, id, kEvaluatorService, message.SerializeAsString());
   }
 
@@ -665,7 +622,7 @@ class Coordinator::Impl {
     v1::EvaluatorReply evaluated;
     if (evaluator_silent(reply)) {
       spdlog::warn("run {}: the evaluator did not record episode {} ({}); sending it again", run.id,
-                   flights_.at(id).result.episode.id, reply.status.message());
+                   flights_.at(id).flow.episode().id, reply.status.message());
       return evaluate(id);
     }
     std::string error;
@@ -683,13 +640,13 @@ class Coordinator::Impl {
     Flight flight = std::move(flights_.at(id));
     flights_.erase(id);
     try {
-      run.journal->write({flight.sequence, flight.result.episode.id, error});
+      run.journal->write({flight.sequence, flight.flow.episode().id, error});
     } catch (const std::exception& e) {
-      spdlog::error("run {}: {}: episode {} would run again after a restart", run.id, e.what(), flight.result.episode.id);
+      spdlog::error("run {}: {}: episode {} would run again after a restart", run.id, e.what(), flight.flow.episode().id);
     }
     run.unfinished.erase(flight.sequence);
     mark_done(run, flight.sequence, error);
-    finished_.push_back({run.id, {flight.sequence, flight.result.episode.id, error}});
+    finished_.push_back({run.id, {flight.sequence, flight.flow.episode().id, error}});
     maybe_close(run);
   }
 

@@ -13,6 +13,7 @@
 #include "common/eval/report_writer.hpp"
 #include "common/eval/result_json.hpp"
 #include "common/eval/summary.hpp"
+#include "common/pipeline/episode_flow.hpp"
 #include "common/net/service_error.hpp"
 #include "common/net/status.hpp"
 #include "common/services/codec.hpp"
@@ -58,18 +59,6 @@ EpisodeResult summary_part(EpisodeResult&& r) {
 
 }  // namespace
 
-std::string Evaluator::inconsistency(const EpisodeResult& r) const {
-  if (r.chosen.size() != static_cast<size_t>(method_.repeats))
-    return "has " + std::to_string(r.chosen.size()) + " chosen paths for " + std::to_string(method_.repeats) +
-           " repeats";
-  for (int c : r.chosen)
-    if (c < -1 || c >= static_cast<int>(r.hypotheses.size()))
-      return "chooses hypothesis " + std::to_string(c) + " of " + std::to_string(r.hypotheses.size());
-  for (const auto& h : r.hypotheses)
-    if (h.path.empty()) return "has a hypothesis with an empty path";
-  return {};
-}
-
 nlohmann::json Evaluator::report_fields(const Config& config) {
   return {{"data_root", std::filesystem::absolute(config.data_root).string()},  // where `travel report` finds the maps
           {"map", config.map},
@@ -77,27 +66,6 @@ nlohmann::json Evaluator::report_fields(const Config& config) {
           {"top_k", config.method.top_k},
           {"hypotheses", to_string(config.method.hypotheses)},
           {"ranking", to_string(config.method.ranking)}};
-}
-
-EpisodeResult Evaluator::evaluate(EpisodeResult result) const {
-  // The checks the in-process pipeline makes before its first stage come first here too, so an
-  // episode that fails them reads the same in both modes.
-  const auto failure = [&](std::string why) {
-    EpisodeResult failed = failed_as_never_moved(world_, method_, result.episode, std::move(why));
-    failed.usage = result.usage;  // what its calls cost, as in-process
-    return failed;
-  };
-  try {
-    const auto scene = world_.scene(result.episode.scan);
-    validate_episode(*scene, result.episode);
-    if (!result.ok()) return failure(result.error);
-    if (const std::string problem = inconsistency(result); !problem.empty())
-      return failure("the result sent to the evaluator " + problem);
-    evaluate_episode(*scene, method_, result);
-    return result;
-  } catch (const std::exception& e) {
-    return failure(e.what());
-  }
 }
 
 std::string Evaluator::handle(std::string_view body) {
@@ -169,7 +137,7 @@ std::string Evaluator::handle_locked(std::string_view body, std::string* unsynce
       auto it = runs_.find(message.run_id());
       if (it == runs_.end())
         return error_reply(v1::STATUS_CODE_NOT_FOUND, "run " + message.run_id() + " is not open").SerializeAsString();
-      EpisodeResult result = evaluate(from_proto(message.result()));
+      EpisodeResult result = evaluated_result(world_, method_, from_proto(message.result()));
       try {
         if (unsynced) {
           it->second.results->write(message.result());
@@ -262,7 +230,7 @@ Summary Evaluator::write_run_report(const std::string& run_id, const Run& run) c
       }
     } else {
       run.results->for_each([&](v1::EpisodeResult&& message) {
-        EpisodeResult result = evaluate(from_proto(message));
+        EpisodeResult result = evaluated_result(world_, method_, from_proto(message));
         out << result_to_json(result).dump() << '\n';
         summarized.push_back(summary_part(std::move(result)));
       });

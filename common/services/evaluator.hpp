@@ -73,10 +73,6 @@ class Evaluator {
 
   // A result's record is written but not synced when `unsynced` is given: the run id goes there.
   std::string handle_locked(std::string_view body, std::string* unsynced);
-  // The metrics, or the error record the in-process pipeline would have written.
-  EpisodeResult evaluate(EpisodeResult result) const;
-  // Why a result's choices cannot be evaluated (a count or index out of range), or empty.
-  std::string inconsistency(const EpisodeResult& result) const;
   // Writes the run's episodes.jsonl, summary.json and summary.md from what it kept, or from
   // its journal.
   Summary write_run_report(const std::string& run_id, const Run& run) const;

@@ -1,11 +1,11 @@
 #include "common/services/stage_handlers.hpp"
 
 #include <algorithm>
-#include <limits>
 
 #include "common/core/error.hpp"
 #include "common/model/model_errors.hpp"
 #include "common/net/service_error.hpp"
+#include "common/pipeline/episode_flow.hpp"
 #include "common/pipeline/episode_usage.hpp"
 #include "common/services/codec.hpp"
 #include "travel/v1/pipeline.pb.h"
@@ -62,15 +62,10 @@ net::RequestHandler retrieval_handler(const World& world, const Retriever& retri
   return handler<v1::RetrievalRequest, v1::RetrievalReply>(
       [&world, &retriever](const v1::RetrievalRequest& request, v1::RetrievalReply& reply) {
         const auto scene = world.scene(request.scan());
-        const auto landmarks = to_vector(request.landmarks());
-        if (!request.node_scores()) {
-          to_proto(retriever.retrieve(*scene, landmarks, request.k()), reply.mutable_goals());
-          return;
-        }
-        std::vector<ScoredNode> all = retriever.retrieve(*scene, landmarks, std::numeric_limits<int>::max());
-        for (double s : node_scores(scene->planning_map(), all)) reply.add_node_scores(s);
-        all.resize(std::min(all.size(), static_cast<size_t>(std::max(0, request.k()))));
-        to_proto(all, reply.mutable_goals());
+        const RetrievalAnswer answer =
+            retrieve_goals(*scene, retriever, to_vector(request.landmarks()), {request.k(), request.node_scores()});
+        to_proto(answer.goals, reply.mutable_goals());
+        for (double s : answer.node_scores) reply.add_node_scores(s);
       });
 }
 
@@ -85,11 +80,10 @@ net::RequestHandler paths_handler(const World& world, MethodOptions method) {
     if (request.node_scores_size() > 0 && method.hypotheses != HypothesisMode::kAllNodes)
       throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT,
                               "PathsRequest: node scores plan all_nodes hypotheses; this paths worker plans top_k");
-    const HypothesisPlan plan =
-        request.node_scores_size() > 0
-            ? plan_stage(map, request.start(), request.heading(), to_vector(request.node_scores()), method)
-            : plan_stage(map, request.start(), request.heading(), from_proto(request.goals()),
-                         static_cast<size_t>(std::max(0, request.landmark_count())), method);
+    PathsAsk ask{request.start(), request.heading(), {}, to_vector(request.node_scores()),
+                 static_cast<size_t>(std::max(0, request.landmark_count()))};
+    if (ask.node_scores.empty()) ask.goals = from_proto(request.goals());
+    const HypothesisPlan plan = plan_paths(map, ask, method);
     to_proto(plan.table, reply.mutable_hypotheses());
     reply.set_problem(plan.problem);
     reply.set_kept_short(plan.kept_short);

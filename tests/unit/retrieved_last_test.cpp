@@ -11,11 +11,10 @@ std::vector<ScoredNode> ranking(int n) {
   return out;
 }
 
-TEST(RetrievedLast, TopKAsksForTenKeepsTenAndPlansToTopK) {
+TEST(RetrievedLast, TopKKeepsTenAndPlansToTopK) {
   MethodOptions options;
   options.hypotheses = HypothesisMode::kTopK;
   options.top_k = 3;
-  EXPECT_EQ(retrieval_k(options), kRetrievedLast);
   auto goals = ranking(12);
   const auto top = take_retrieved_last(goals, options);
   ASSERT_EQ(top.size(), 10u);
@@ -23,14 +22,11 @@ TEST(RetrievedLast, TopKAsksForTenKeepsTenAndPlansToTopK) {
   EXPECT_EQ(top.back(), "n9");
   ASSERT_EQ(goals.size(), 3u);  // the goals paths are planned to
   EXPECT_EQ(goals.back().id, "n2");
-  options.top_k = 15;
-  EXPECT_EQ(retrieval_k(options), 15);
 }
 
 TEST(RetrievedLast, AllNodesKeepsEveryScoreForPlanning) {
   MethodOptions options;
   options.hypotheses = HypothesisMode::kAllNodes;
-  EXPECT_EQ(retrieval_k(options), std::numeric_limits<int>::max());
   auto goals = ranking(40);
   EXPECT_EQ(take_retrieved_last(goals, options).size(), 10u);
   EXPECT_EQ(goals.size(), 40u);

@@ -1,0 +1,151 @@
+#include "common/pipeline/episode_flow.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "common/core/error.hpp"
+
+namespace travel {
+
+RetrievalAnswer retrieve_goals(const Scene& scene, const Retriever& retriever, const std::vector<std::string>& landmarks,
+                               const RetrievalAsk& ask) {
+  RetrievalAnswer answer;
+  if (!ask.node_scores) {
+    answer.goals = retriever.retrieve(scene, landmarks, ask.k);
+    return answer;
+  }
+  answer.goals = retriever.retrieve(scene, landmarks, std::numeric_limits<int>::max());
+  answer.node_scores = node_scores(scene.planning_map(), answer.goals);
+  answer.goals.resize(std::min(answer.goals.size(), static_cast<size_t>(std::max(0, ask.k))));
+  return answer;
+}
+
+HypothesisPlan plan_paths(const NavGraph& map, const PathsAsk& ask, const MethodOptions& options) {
+  if (!ask.node_scores.empty()) return plan_stage(map, ask.start, ask.heading, ask.node_scores, options);
+  return plan_stage(map, ask.start, ask.heading, ask.goals, ask.landmark_count, options);
+}
+
+namespace {
+
+std::string inconsistency(const EpisodeResult& r, const MethodOptions& options) {
+  if (r.chosen.size() != static_cast<size_t>(options.repeats))
+    return "has " + std::to_string(r.chosen.size()) + " chosen paths for " + std::to_string(options.repeats) +
+           " repeats";
+  for (int c : r.chosen)
+    if (c < -1 || c >= static_cast<int>(r.hypotheses.size()))
+      return "chooses hypothesis " + std::to_string(c) + " of " + std::to_string(r.hypotheses.size());
+  for (const auto& h : r.hypotheses)
+    if (h.path.empty()) return "has a hypothesis with an empty path";
+  return {};
+}
+
+}  // namespace
+
+EpisodeResult evaluated_result(const World& world, const MethodOptions& options, EpisodeResult result) {
+  const auto failure = [&](std::string why) {
+    EpisodeResult failed = failed_as_never_moved(world, options, result.episode, std::move(why));
+    failed.usage = result.usage;
+    return failed;
+  };
+  try {
+    const auto scene = world.scene(result.episode.scan);
+    validate_episode(*scene, result.episode);
+    if (!result.ok()) return failure(result.error);
+    if (const std::string problem = inconsistency(result, options); !problem.empty())
+      return failure("the result to evaluate " + problem);
+    evaluate_episode(*scene, options, result);
+    return result;
+  } catch (const std::exception& e) {
+    return failure(e.what());
+  }
+}
+
+EpisodeFlow::EpisodeFlow(Episode episode, const MethodOptions& options) : options_(&options) {
+  result_.episode = std::move(episode);
+  if (result_.episode.reference.empty()) fail("episode " + result_.episode.id + " has no path");
+}
+
+void EpisodeFlow::take_landmarks(std::vector<std::string> landmarks) {
+  result_.landmarks = std::move(landmarks);
+  step_ = Step::kRetrieval;
+}
+
+// The top_k goals the result writes and at least the kRetrievedLast it keeps for Table 1.
+RetrievalAsk EpisodeFlow::retrieval_ask() const {
+  return {std::max(options_->top_k, kRetrievedLast), options_->hypotheses == HypothesisMode::kAllNodes};
+}
+
+void EpisodeFlow::take_retrieval(RetrievalAnswer answer) {
+  result_.retrieved_last = take_retrieved_last(answer.goals, *options_);
+  const size_t written = std::min(answer.goals.size(), static_cast<size_t>(std::max(0, options_->top_k)));
+  result_.goals.assign(answer.goals.begin(), answer.goals.begin() + static_cast<std::ptrdiff_t>(written));
+  paths_ask_.start = result_.episode.reference.front();
+  paths_ask_.heading = result_.episode.heading;
+  paths_ask_.landmark_count = result_.landmarks.size();
+  if (options_->hypotheses == HypothesisMode::kAllNodes)
+    paths_ask_.node_scores = std::move(answer.node_scores);
+  else
+    paths_ask_.goals = std::move(answer.goals);  // cut to top_k by take_retrieved_last
+  step_ = Step::kPaths;
+}
+
+// The hypotheses stay a table in the schedule while the episode is grounded and ranked; only
+// the written ones become Hypothesis values.
+void EpisodeFlow::take_paths(HypothesisPlan plan) {
+  paths_ask_ = {};
+  result_.note = std::move(plan.problem);
+  if (plan.kept_short) result_.note = kKeptShortNote;
+  if (options_->ranking == Ranking::kRating) {
+    result_.hypotheses = plan.table.hypotheses();
+    step_ = Step::kRating;
+    return;
+  }
+  schedule_ = std::make_unique<GroundingSchedule>(std::move(plan.table), result_.landmarks.size(),
+                                                  result_.episode.instruction, *options_);
+  next_grounding_round();
+}
+
+void EpisodeFlow::next_grounding_round() {
+  round_ = schedule_->next_round();
+  if (!round_.empty()) {
+    step_ = Step::kGrounding;
+    return;
+  }
+  result_.count_grounding(schedule_->grounded().size(), schedule_->hypotheses().path_nodes.size());
+  step_ = Step::kRanking;
+}
+
+void EpisodeFlow::take_grounding(const GroundingMatrix& matrix) {
+  schedule_->record(round_, matrix);
+  next_grounding_round();
+}
+
+void EpisodeFlow::take_ranking(Alignment ranking) {
+  const size_t hypotheses = step_ == Step::kRating ? result_.hypotheses.size() : schedule_->hypotheses().size();
+  if (ranking.scores.size() != hypotheses)
+    throw Error(std::to_string(ranking.scores.size()) + " scores for " + std::to_string(hypotheses) + " hypotheses");
+  if (ranking.chosen.size() != static_cast<size_t>(options_->repeats))
+    throw Error(std::to_string(ranking.chosen.size()) + " choices for " + std::to_string(options_->repeats) +
+                " repeats");
+  for (int c : ranking.chosen)
+    if (c < -1 || c >= static_cast<int>(hypotheses)) throw Error("choice " + std::to_string(c) + " out of range");
+  result_.scores = std::move(ranking.scores);
+  result_.chosen = std::move(ranking.chosen);
+  if (step_ == Step::kRating)
+    keep_written_hypotheses(result_, *options_);
+  else
+    result_.grounding =
+        schedule_->result_matrices(keep_written_hypotheses(result_, schedule_->hypotheses(), *options_));
+  step_ = Step::kEvaluation;
+}
+
+void EpisodeFlow::add_usage(const EpisodeUsage& usage) {
+  for (const auto& [stage, counts] : usage.stages) result_.usage.stages[stage] += counts;
+}
+
+void EpisodeFlow::fail(std::string why) {
+  result_.error = std::move(why);
+  step_ = Step::kEvaluation;
+}
+
+}  // namespace travel

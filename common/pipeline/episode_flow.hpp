@@ -1,0 +1,95 @@
+#pragma once
+// One episode's life as a state machine with no I/O: it says which stage it needs next, and
+// takes that stage's answer. The in-process mode answers each step by calling the stage
+// function; the coordinator answers it through a stage service. Both therefore make the same
+// requests and write the same result.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "common/env/world.hpp"
+#include "common/pipeline/episode_result.hpp"
+#include "common/pipeline/grounding_schedule.hpp"
+#include "common/pipeline/stages.hpp"
+
+namespace travel {
+
+// What the retriever is asked for, and what it answers.
+struct RetrievalAsk {
+  int k = 0;                 // the best goals it returns
+  bool node_scores = false;  // also every planning-map node's score, in map order (all_nodes)
+};
+struct RetrievalAnswer {
+  std::vector<ScoredNode> goals;  // best first, at most k
+  std::vector<double> node_scores;
+};
+// Step 2 as both modes run it.
+RetrievalAnswer retrieve_goals(const Scene& scene, const Retriever& retriever, const std::vector<std::string>& landmarks,
+                               const RetrievalAsk& ask);
+
+// What step 3 plans from: node scores under all_nodes, else the top_k goals.
+struct PathsAsk {
+  ViewpointId start;
+  double heading = 0;
+  std::vector<ScoredNode> goals;
+  std::vector<double> node_scores;
+  size_t landmark_count = 0;
+};
+HypothesisPlan plan_paths(const NavGraph& map, const PathsAsk& ask, const MethodOptions& options);
+
+// The last step as both modes run it (the evaluator service, or the in-process loop): the checks
+// the in-process mode makes before its first stage come first, so an episode that fails them
+// reads the same in both; then a failed or inconsistent result becomes the agent that never
+// moved (failed_as_never_moved, keeping its usage), and a good one gets its metrics.
+EpisodeResult evaluated_result(const World& world, const MethodOptions& options, EpisodeResult result);
+
+class EpisodeFlow {
+ public:
+  enum class Step { kLandmarks, kRetrieval, kPaths, kGrounding, kRanking, kRating, kEvaluation };
+
+  // `options` must outlive the flow.
+  EpisodeFlow(Episode episode, const MethodOptions& options);
+
+  Step step() const { return step_; }
+  const Episode& episode() const { return result_.episode; }
+  const std::vector<std::string>& landmarks() const { return result_.landmarks; }
+  const EpisodeResult& result() const { return result_; }
+  // The result to evaluate (step kEvaluation); the flow is spent.
+  EpisodeResult take_result() { return std::move(result_); }
+
+  // kLandmarks: the extractor's landmarks of episode().instruction.
+  void take_landmarks(std::vector<std::string> landmarks);
+  // kRetrieval.
+  RetrievalAsk retrieval_ask() const;
+  void take_retrieval(RetrievalAnswer answer);
+  // kPaths.
+  const PathsAsk& paths_ask() const { return paths_ask_; }
+  void take_paths(HypothesisPlan plan);
+  // kGrounding: the grounder's matrix (landmarks x nodes) for grounding_round().
+  const std::vector<ViewpointId>& grounding_round() const { return round_; }
+  void take_grounding(const GroundingMatrix& matrix);
+  // kRanking: rank every hypothesis of schedule() (its paths and ranking matrices).
+  const GroundingSchedule& schedule() const { return *schedule_; }
+  // kRating: rate result().hypotheses.
+  const std::vector<Hypothesis>& hypotheses() const { return result_.hypotheses; }
+  // kRanking and kRating: a score per hypothesis and a choice per repeat; throws travel::Error
+  // naming what does not fit.
+  void take_ranking(Alignment ranking);
+
+  // Model usage reported by a stage, added into the episode's.
+  void add_usage(const EpisodeUsage& usage);
+  // Any step: the episode ends in error.
+  void fail(std::string why);
+
+ private:
+  void next_grounding_round();
+
+  const MethodOptions* options_;
+  EpisodeResult result_;
+  Step step_ = Step::kLandmarks;
+  PathsAsk paths_ask_;
+  std::unique_ptr<GroundingSchedule> schedule_;
+  std::vector<ViewpointId> round_;
+};
+
+}  // namespace travel
