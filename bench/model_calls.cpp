@@ -1,5 +1,5 @@
 // travel-bench-model-calls: N chat completions from T threads through the project's model
-// client (common/model/openai_client.hpp) against a server (bench/stand_in_model_server.cpp),
+// client (common/model_client/openai_client.hpp) against a server (bench/stand_in_model_server.cpp),
 // timed. With --no-keep-alive every request opens its own connection, as the client did before
 // it kept them (BENCHMARKS.md "Model cost").
 #include <CLI/CLI.hpp>
@@ -9,7 +9,7 @@
 #include <thread>
 #include <vector>
 
-#include "common/model/openai_client.hpp"
+#include "common/model_client/openai_client.hpp"
 
 int main(int argc, char** argv) {
   std::string base_url;

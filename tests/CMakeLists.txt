@@ -55,3 +55,15 @@ add_test(NAME deploy.manifests COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/deplo
 set_tests_properties(deploy.manifests PROPERTIES LABELS cli TIMEOUT 120)
 # Headless Chromium is a dozen processes: alone, it does not starve the timing-sensitive tests.
 set_tests_properties(cli.report_chromium PROPERTIES RUN_SERIAL TRUE)
+
+# The layers of common/ (common/CMakeLists.txt): the real tree has no upward include, and the
+# check names one planted in tests/layers.
+add_test(NAME layers.no_upward_include
+         COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_SOURCE_DIR}/common -DLAYERS=${TRAVEL_LAYER_TABLE}
+                 -P ${CMAKE_SOURCE_DIR}/cmake/check_layers.cmake)
+add_test(NAME layers.an_upward_include_is_named
+         COMMAND ${CMAKE_COMMAND} -DROOT=${CMAKE_CURRENT_SOURCE_DIR}/layers/common -DLAYERS=@low=@high=low
+                 -P ${CMAKE_SOURCE_DIR}/cmake/check_layers.cmake)
+set_tests_properties(layers.an_upward_include_is_named PROPERTIES PASS_REGULAR_EXPRESSION
+  "common/low/reaches_up.hpp: #include \"common/high/above.hpp\": layer 'low' does not depend on 'high'")
+set_tests_properties(layers.no_upward_include layers.an_upward_include_is_named PROPERTIES LABELS unit)

@@ -4,7 +4,7 @@
 
 #include "bench/fuzz/harness_support.hpp"
 #include "common/core/error.hpp"
-#include "common/data/episode.hpp"
+#include "common/env/r2r_episodes.hpp"
 
 extern "C" int LLVMFuzzerInitialize(int*, char***) {
   travel::fuzz::quiet_logs();

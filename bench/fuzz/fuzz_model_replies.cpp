@@ -7,12 +7,12 @@
 #include <string>
 
 #include "bench/fuzz/harness_support.hpp"
-#include "common/model/json_reply.hpp"
-#include "common/model/model_errors.hpp"
-#include "common/model/openai_replies.hpp"
-#include "common/stages/llm_landmark_extractor.hpp"
-#include "common/stages/vlm_grounder.hpp"
-#include "common/stages/vlm_path_rater.hpp"
+#include "common/model_client/json_reply.hpp"
+#include "common/model_client/model_errors.hpp"
+#include "common/model_client/openai_replies.hpp"
+#include "common/backends/llm_landmark_extractor.hpp"
+#include "common/backends/vlm_grounder.hpp"
+#include "common/backends/vlm_path_rater.hpp"
 
 namespace {
 

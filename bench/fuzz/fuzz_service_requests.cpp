@@ -14,7 +14,7 @@
 #include "common/net/service_error.hpp"
 #include "common/services/evaluator.hpp"
 #include "common/services/stage_handlers.hpp"
-#include "common/stages/backend_factory.hpp"
+#include "common/backends/backend_factory.hpp"
 #include "travel/v1/run.pb.h"
 
 namespace {

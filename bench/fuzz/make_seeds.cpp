@@ -10,10 +10,11 @@
 
 #include "bench/fuzz/harness_support.hpp"
 #include "common/config/config.hpp"
+#include "common/env/r2r_episodes.hpp"
 #include "common/pipeline/episode_flow.hpp"
 #include "common/pipeline/in_process_pipeline.hpp"
 #include "common/services/codec.hpp"
-#include "common/stages/backend_factory.hpp"
+#include "common/backends/backend_factory.hpp"
 #include "travel/v1/run.pb.h"
 
 namespace {

@@ -9,7 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "common/env/data_root.hpp"
-#include "common/pipeline/stages.hpp"
+#include "common/method/method_options.hpp"
 
 namespace travel {
 

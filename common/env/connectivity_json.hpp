@@ -10,7 +10,7 @@
 
 #include <Eigen/Core>
 
-#include "common/core/types.hpp"
+#include "common/domain/types.hpp"
 
 namespace travel {
 

@@ -10,7 +10,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "common/core/types.hpp"
+#include "common/domain/types.hpp"
 
 namespace travel {
 

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "common/core/types.hpp"
+#include "common/domain/types.hpp"
 #include "common/env/data_root.hpp"
 #include "common/env/nav_graph.hpp"
 

@@ -11,7 +11,7 @@
 
 #include <nlohmann/json_fwd.hpp>
 
-#include "common/core/types.hpp"
+#include "common/domain/types.hpp"
 
 namespace travel {
 

@@ -5,7 +5,7 @@
 
 #include "common/core/cache_file.hpp"
 #include "common/core/error.hpp"
-#include "common/data/episode.hpp"
+#include "common/env/r2r_episodes.hpp"
 #include "common/env/connectivity_cache.hpp"
 
 namespace travel {

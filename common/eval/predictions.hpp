@@ -10,7 +10,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/core/types.hpp"
+#include "common/domain/types.hpp"
 #include "common/env/nav_graph.hpp"
 #include "common/env/world.hpp"
 

@@ -12,7 +12,7 @@
 
 #include "common/env/world.hpp"
 #include "common/pipeline/episode_result.hpp"
-#include "common/stages/backends.hpp"
+#include "common/domain/types.hpp"
 
 namespace travel {
 

@@ -25,7 +25,7 @@ struct MetricSummary {
 };
 
 // What the episodes' model calls cost, summed over every episode (errors included: their
-// calls were made too), and the Performance issue's grounding counts (EpisodeResult).
+// calls were made too), and the grounding counts (EpisodeResult).
 struct UsageSummary {
   int episodes = 0;
   int landmark_fallbacks = 0;  // episodes whose landmarks the embedded fallback gave

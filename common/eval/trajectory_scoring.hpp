@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "common/core/types.hpp"
-#include "common/data/episode.hpp"
+#include "common/domain/types.hpp"
+#include "common/domain/episode.hpp"
 #include "common/env/world.hpp"
 #include "common/pipeline/episode_result.hpp"
 #include "common/pipeline/stages.hpp"

@@ -15,7 +15,7 @@
 #include "common/method/hypotheses.hpp"
 #include "common/method/instruction_cues.hpp"
 #include "common/method/length_prior.hpp"
-#include "common/stages/backends.hpp"
+#include "common/domain/types.hpp"
 
 namespace travel {
 

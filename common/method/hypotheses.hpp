@@ -6,20 +6,9 @@
 #include <vector>
 
 #include "common/env/nav_graph.hpp"
-#include "common/stages/backends.hpp"
+#include "common/domain/hypothesis.hpp"
 
 namespace travel {
-
-struct Hypothesis {
-  ViewpointId goal;
-  double goal_score = 0.0;  // the retrieval score that made it a goal
-  Path path;                // start ... goal
-  // Geometry (describe_geometry): the first step's heading relative to the start heading, in
-  // degrees, positive = clockwise = to the right (0 for a path of one node); the goal's height
-  // above the start in metres.
-  double first_turn_deg = 0.0;
-  double rise = 0.0;
-};
 
 // What the ranking reads of a hypothesis besides its grounding: the goal's retrieval score,
 // the path's length and geometry (the path's nodes are the grounding matrix's columns).

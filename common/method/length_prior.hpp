@@ -6,7 +6,7 @@
 #include <string_view>
 #include <vector>
 
-#include "common/data/episode.hpp"
+#include "common/domain/episode.hpp"
 
 namespace travel {
 

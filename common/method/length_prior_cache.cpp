@@ -3,7 +3,7 @@
 #include "common/core/cache_file.hpp"
 #include "common/core/file_bytes.hpp"
 #include "common/core/stable_hash.hpp"
-#include "common/data/episode.hpp"
+#include "common/env/r2r_episodes.hpp"
 
 namespace travel {
 

@@ -13,7 +13,7 @@
 //   5 nodes aligned -> 5/8.
 #include <vector>
 
-#include "common/stages/backends.hpp"
+#include "common/domain/types.hpp"
 
 namespace travel {
 

@@ -7,7 +7,7 @@
 //   DTW = 0 + 0 + 1 + 2 = 3, nDTW = exp(-3 / (3 * 4)) = 0.7788,
 //   NE = d((3,0),(3,2)) = 2 < 3 so success, SDTW = 0.7788;
 //   the prediction's first two nodes end 4 from the goal: SDTW = 0.
-#include "common/core/types.hpp"
+#include "common/domain/types.hpp"
 #include "common/env/nav_graph.hpp"
 
 namespace travel::metrics {

@@ -4,11 +4,11 @@
 #include <string>
 #include <vector>
 
-#include "common/data/episode.hpp"
+#include "common/domain/episode.hpp"
 #include "common/method/hypotheses.hpp"
 #include "common/metrics/path_metrics.hpp"
 #include "common/pipeline/episode_usage.hpp"
-#include "common/stages/backends.hpp"
+#include "common/backends/backends.hpp"
 
 namespace travel {
 
@@ -34,7 +34,7 @@ struct EpisodeResult {
   // The path chosen in repeat r: the hypothesis, or the start alone when there was none.
   Path chosen_path(size_t repeat = 0) const;
 
-  // The Performance issue's counts, for Approach I. The pipeline calls count_grounding with
+  // Grounding counts, for Approach I. The pipeline calls count_grounding with
   // how many nodes it asked the grounder about and how many path nodes all its hypotheses
   // have (a node shared by hypotheses counted for each), before anything trims the
   // hypotheses; where it did not (a pipeline that does not count), they are worked out from

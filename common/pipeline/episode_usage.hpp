@@ -14,7 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/model/call_counters.hpp"
+#include "common/model_client/call_counters.hpp"
 
 namespace travel {
 

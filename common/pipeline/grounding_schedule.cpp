@@ -6,6 +6,25 @@
 
 #include "common/core/error.hpp"
 
+// How lazy grounding keeps the result exact.
+//
+// Without lazy evaluation the first round asks for every distinct node and there is no
+// second. With it (MethodOptions::lazy_grounding), a hypothesis's upper bound is its ranking
+// score with every cell not grounded yet set to 1, the most a cell can be (both rankings
+// never decrease when a cell grows). The scores that decide the result are the best one
+// (top_k: only the choice is read) or the keep_hypotheses-th best (all_nodes: the kept
+// hypotheses are written with their scores); call it the bar. Each round takes the unfinished
+// hypotheses whose bound still reaches the bar, best bound first (ties: lower index), and
+// grounds their missing nodes until the round has lazy_round_nodes nodes; grounding stops
+// when no unfinished hypothesis's bound reaches the bar (bound < bar, strictly). So every
+// hypothesis that could tie is finished, and the choice, its tie breaks and the kept
+// hypotheses with their scores are what grounding everything gives.
+//
+// A hypothesis left unfinished is ranked by its bound (below the bar, so never chosen or
+// kept) and written with its cells not grounded as NaN (null in episodes.jsonl).
+// Lazy evaluation is off for the combined ranking with a negative alignment or penultimate
+// weight (the bound would not hold) and for the rating ranking (nothing is grounded).
+
 namespace travel {
 
 namespace {

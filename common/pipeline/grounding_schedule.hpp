@@ -1,23 +1,9 @@
 #pragma once
-// Which nodes step 4 grounds, round by round (the Performance issue's call economy). Each
-// node is grounded at most once, with all landmarks, however many hypotheses share it.
-//
-// Without lazy evaluation the first round asks for every distinct node and there is no
-// second. With it (MethodOptions::lazy_grounding), a hypothesis's upper bound is its ranking
-// score with every cell not grounded yet set to 1, the most a cell can be (both rankings
-// never decrease when a cell grows). The scores that decide the result are the best one
-// (top_k: only the choice is read) or the keep_hypotheses-th best (all_nodes: the kept
-// hypotheses are written with their scores); call it the bar. Each round takes the unfinished
-// hypotheses whose bound still reaches the bar, best bound first (ties: lower index), and
-// grounds their missing nodes until the round has lazy_round_nodes nodes; grounding stops
-// when no unfinished hypothesis's bound reaches the bar (bound < bar, strictly). So every
-// hypothesis that could tie is finished, and the choice, its tie breaks and the kept
-// hypotheses with their scores are what grounding everything gives.
-//
-// A hypothesis left unfinished is ranked by its bound (below the bar, so never chosen or
-// kept) and written with its cells not grounded as NaN (null in episodes.jsonl).
-// Lazy evaluation is off for the combined ranking with a negative alignment or penultimate
-// weight (the bound would not hold) and for the rating ranking (nothing is grounded).
+// Which nodes step 4 grounds, round by round. Each node is grounded at most once, with all
+// landmarks, however many hypotheses share it. Lazily (MethodOptions::lazy_grounding), grounding
+// stops once no unfinished hypothesis can reach the scores that decide the result, so the choice,
+// its tie breaks and the kept hypotheses with their scores are what grounding everything gives;
+// a hypothesis left unfinished is written with its cells not grounded as NaN.
 #include <cstddef>
 #include <string>
 #include <string_view>

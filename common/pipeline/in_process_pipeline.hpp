@@ -7,13 +7,6 @@
 
 namespace travel {
 
-struct Backends {
-  const LandmarkExtractor* landmarks = nullptr;
-  const Retriever* retriever = nullptr;
-  const Grounder* grounder = nullptr;
-  const PathRater* rater = nullptr;  // needed for method.ranking: rating only
-};
-
 class InProcessPipeline {
  public:
   InProcessPipeline(const World& world, Backends backends, MethodOptions options)

@@ -8,7 +8,7 @@
 #include "common/core/cache_file.hpp"
 #include "common/core/error.hpp"
 #include "common/core/utf8.hpp"
-#include "common/data/episode.hpp"
+#include "common/domain/episode.hpp"
 #include "common/method/instruction_cues.hpp"
 #include "common/method/length_prior_cache.hpp"
 #include "common/method/pano2land.hpp"
@@ -51,25 +51,6 @@ std::vector<GroundingMatrix> hypothesis_matrices(const std::vector<Hypothesis>& 
   }
   return out;
 }
-
-Ranking parse_ranking(const std::string& text) {
-  if (text == "alignment") return Ranking::kAlignment;
-  if (text == "rating") return Ranking::kRating;
-  if (text == "combined") return Ranking::kCombined;
-  throw Error("ranking '" + text + "' is not known (alignment | rating | combined)");
-}
-
-std::string to_string(Ranking ranking) {
-  return ranking == Ranking::kRating ? "rating" : ranking == Ranking::kCombined ? "combined" : "alignment";
-}
-
-HypothesisMode parse_hypothesis_mode(const std::string& text) {
-  if (text == "top_k") return HypothesisMode::kTopK;
-  if (text == "all_nodes") return HypothesisMode::kAllNodes;
-  throw Error("hypotheses '" + text + "' is not known (top_k | all_nodes)");
-}
-
-std::string to_string(HypothesisMode mode) { return mode == HypothesisMode::kAllNodes ? "all_nodes" : "top_k"; }
 
 void prepare_method(MethodOptions& options, const DataRoot& root, const std::string& split) {
   if (options.ranking != Ranking::kCombined || options.length_prior) return;

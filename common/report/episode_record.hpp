@@ -7,7 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "common/core/types.hpp"
+#include "common/domain/types.hpp"
 
 namespace travel::report {
 

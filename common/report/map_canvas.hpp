@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "common/core/types.hpp"
+#include "common/domain/types.hpp"
 #include "common/env/nav_graph.hpp"
 #include "common/report/floor_levels.hpp"
 

@@ -7,7 +7,7 @@
 #include "common/env/nav_graph.hpp"
 #include "common/report/floor_levels.hpp"
 #include "common/report/map_canvas.hpp"
-#include "common/stages/backends.hpp"
+#include "common/domain/types.hpp"
 
 namespace travel::report {
 

@@ -22,6 +22,19 @@
 #include "common/services/stage_handlers.hpp"
 #include "travel/v1/run.pb.h"
 
+// Backpressure: requests outstanding per service stay within what its workers take at once;
+// the rest wait in the coordinator.
+//
+// Faults: each finished episode goes into the run's journal (run_journal.hpp) before its
+// EpisodeDone is sent, so a coordinator killed and started again resumes a run its client opens
+// again and runs only what the journal does not list; an episode sent twice (by sequence
+// number) runs once. A restarted evaluator (NOT_FOUND) gets the run opened again; an evaluator
+// that does not answer is asked again until it does, since only it writes the record.
+//
+// Memory: at most `window` episodes in flight over all runs, and per run at most `window`
+// unfinished episodes held (queued or in flight; a client that sends more is told so and the
+// rest dropped), plus a bit per finished episode and the text of its error if it failed.
+
 namespace travel::services {
 
 namespace {

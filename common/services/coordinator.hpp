@@ -1,21 +1,10 @@
 #pragma once
-// The coordinator owns each episode's life: it takes runs from clients, streams their episodes
-// through the five stage services with at most `window` in flight, fans an episode's grounding
-// out in batches across the grounding workers, and hands each finished episode to the
-// evaluator. A stage that fails for good (its worker lost too often, no worker at all, an end-to-end
-// deadline when one is set) turns the episode into an error record: every submitted episode ends
-// as a result or an explicit error. Requests outstanding per service stay within what its
-// workers take at once (backpressure); the rest wait in the coordinator.
-//
-// Faults: each finished episode goes into the run's journal (run_journal.hpp) before its
-// EpisodeDone is sent, so a coordinator killed and started again resumes a run its client opens
-// again and runs only what the journal does not list; an episode sent twice (by sequence
-// number) runs once. A restarted evaluator (NOT_FOUND) gets the run opened again; an evaluator
-// that does not answer is asked again until it does, since only it writes the record.
-//
-// Memory: at most `window` episodes in flight over all runs, and per run at most `window`
-// unfinished episodes held (queued or in flight; a client that sends more is told so and the
-// rest dropped), plus a bit per finished episode and the text of its error if it failed.
+// The coordinator takes runs from clients and streams their episodes through the stage
+// services, at most `window` in flight, each episode driven by its EpisodeFlow; it fans a
+// grounding round out in batches across the grounding workers and hands each finished episode
+// to the evaluator. A stage that fails for good turns the episode into an error record: every
+// submitted episode ends as a result or an explicit error. A run survives a restart of the
+// coordinator (its journal) and of the evaluator.
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -26,7 +15,7 @@
 #include <zmq.hpp>
 
 #include "common/net/client.hpp"
-#include "common/config/run_options.hpp"
+#include "common/pipeline/run_options.hpp"
 #include "common/pipeline/stages.hpp"
 
 namespace travel::services {

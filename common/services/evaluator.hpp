@@ -22,7 +22,7 @@
 #include "common/env/world.hpp"
 #include "common/eval/summary.hpp"
 #include "common/pipeline/episode_result.hpp"
-#include "common/config/run_options.hpp"
+#include "common/pipeline/run_options.hpp"
 #include "common/pipeline/stages.hpp"
 #include "common/services/result_spool.hpp"
 

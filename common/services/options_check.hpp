@@ -6,7 +6,7 @@
 // server, keys and files it may use (README, "Running across hosts").
 #include <string>
 
-#include "common/config/run_options.hpp"
+#include "common/pipeline/run_options.hpp"
 #include "common/net/worker.hpp"
 
 namespace travel::services {

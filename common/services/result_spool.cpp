@@ -8,7 +8,7 @@
 #include <spdlog/spdlog.h>
 
 #include "common/core/error.hpp"
-#include "common/model/base64.hpp"
+#include "common/model_client/base64.hpp"
 
 namespace travel::services {
 

@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "common/core/error.hpp"
-#include "common/model/model_errors.hpp"
+#include "common/model_client/model_errors.hpp"
 #include "common/net/service_error.hpp"
 #include "common/pipeline/episode_flow.hpp"
 #include "common/pipeline/episode_usage.hpp"

@@ -1,6 +1,5 @@
 #include "common/services/stage_worker.hpp"
 
-#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -9,12 +8,14 @@
 #include <iostream>
 #include <map>
 
-#include "common/model/model_activity.hpp"
-#include "common/model/server_options.hpp"
+#include "common/model_client/model_activity.hpp"
+#include "common/model_client/server_options.hpp"
 #include "common/net/termination_signal.hpp"
 #include "common/core/option_text.hpp"
 #include "common/services/options_check.hpp"
-#include "common/services/security_flags.hpp"
+#include "common/net/security_flags.hpp"
+#include "common/net/service_process.hpp"
+#include "common/services/curve_config.hpp"
 
 namespace travel::services {
 
@@ -35,21 +36,15 @@ int stage_worker_main(int argc, char** argv, const std::string& service, StageSe
                       const HandlerFactory& make_handler) {
   std::filesystem::path config_file = "configs/local.yaml";
   std::optional<std::string> broker, data, map;
-  std::string log_level = "info";
-  SecurityFlags security;
-  const SecurityRole role{.connects = true};
+  net::SecurityFlags security;
+  const net::SecurityRole role{.connects = true};
   CLI::App app{"travel-" + service + ": the TRAVEL " + service + " stage as a Majordomo worker"};
   app.add_option("--config", config_file, travel::option_text::kConfig)->capture_default_str();
   app.add_option("--broker", broker, travel::option_text::kBroker);
   app.add_option("--data", data, travel::option_text::kData);
   app.add_option("--map", map, travel::option_text::kMap);
-  app.add_option("--log-level", log_level, travel::option_text::kLogLevel)->capture_default_str();
-  add_security_flags(app, security, role);
-  CLI11_PARSE(app, argc, argv);
-
-  spdlog::set_default_logger(spdlog::stderr_color_mt("travel-" + service));
-  spdlog::set_level(spdlog::level::from_str(log_level));
-  try {
+  net::add_security_flags(app, security, role);
+  return net::service_process_main("travel-" + service, app, argc, argv, [&] {
     // Signals are blocked before any thread starts, so every thread inherits that. A signal
     // that arrives while the backends load is remembered and honoured once the worker exists.
     std::atomic<bool> stop_requested{false};
@@ -64,7 +59,7 @@ int stage_worker_main(int argc, char** argv, const std::string& service, StageSe
     if (data) context.config.data_root = *data;
     if (map) context.config.map = *map;
     // Key files and the plain-tcp rule are checked before the world's slow load.
-    net::CurveSecurity curve = resolve_security(context.config.services.security, security, role);
+    net::CurveSecurity curve = net::resolve_security(curve_files(context.config.services.security), security, role);
     net::require_curve_off_loopback(curve, broker.value_or(context.config.services.broker), "travel-" + service, false);
     // The backend this stage runs (none for paths, alignment and the evaluator).
     const std::map<std::string, const BackendConfig*> backend_of{{"landmarks", &context.config.landmarks},
@@ -118,11 +113,7 @@ int stage_worker_main(int argc, char** argv, const std::string& service, StageSe
     worker.run();
     const auto counters = worker.counters();
     spdlog::info("stopped after {} requests ({} failed)", counters.requests_served, counters.handler_failures);
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return 2;
-  }
-  return 0;
+  });
 }
 
 }  // namespace travel::services

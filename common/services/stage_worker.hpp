@@ -11,7 +11,7 @@
 #include "common/config/config.hpp"
 #include "common/env/world.hpp"
 #include "common/net/worker.hpp"
-#include "common/stages/backend_factory.hpp"
+#include "common/backends/backend_factory.hpp"
 
 namespace travel::services {
 

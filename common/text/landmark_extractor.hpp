@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "common/stages/backends.hpp"
+#include "common/domain/landmark_extractor.hpp"
 
 namespace travel {
 

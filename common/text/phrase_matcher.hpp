@@ -14,7 +14,7 @@
 #include <unordered_map>
 #include <vector>
 
-#include "common/core/types.hpp"
+#include "common/domain/types.hpp"
 #include "common/env/scene.hpp"
 #include "common/text/glove.hpp"
 #include "common/text/term_index.hpp"

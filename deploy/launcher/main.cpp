@@ -21,7 +21,7 @@
 
 #include "common/config/config.hpp"
 #include "common/core/error.hpp"
-#include "common/deploy/process_supervisor.hpp"
+#include "common/process/process_supervisor.hpp"
 #include "common/core/option_text.hpp"
 
 namespace {

@@ -1,5 +1,5 @@
 add_executable(travel-broker main.cpp)
-target_link_libraries(travel-broker PRIVATE travel_common CLI11::CLI11)
+target_link_libraries(travel-broker PRIVATE travel_net CLI11::CLI11 spdlog::spdlog)
 
 # Integration tests spawn this executable: build it whenever they are built. The test target is
 # defined after services/, hence the deferred call.

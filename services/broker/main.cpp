@@ -4,20 +4,19 @@
 #include <iostream>
 
 #include <CLI/CLI.hpp>
-#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <zmq.hpp>
 
 #include "common/net/broker.hpp"
 #include "common/net/termination_signal.hpp"
 #include "common/core/option_text.hpp"
-#include "common/services/security_flags.hpp"
+#include "common/net/security_flags.hpp"
+#include "common/net/service_process.hpp"
 
 int main(int argc, char** argv) {
   travel::net::BrokerOptions options;
   int heartbeat_ms = static_cast<int>(options.heartbeat.interval.count());
-  std::string log_level = "info";
-  travel::services::SecurityFlags security;
+  travel::net::SecurityFlags security;
 
   CLI::App app{"travel-broker: Majordomo broker for the TRAVEL services"};
   app.add_option("--bind", options.endpoint, "endpoint for clients and workers (port * = any)")
@@ -52,20 +51,12 @@ int main(int argc, char** argv) {
                  "largest frame accepted; bigger ones drop the sender's connection")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  app.add_option("--log-level", log_level, travel::option_text::kLogLevel)
-      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}))
-      ->capture_default_str();
-  travel::services::add_security_flags(app, security, {.binds = true});
-  CLI11_PARSE(app, argc, argv);
-  options.heartbeat.interval = std::chrono::milliseconds(heartbeat_ms);
-  options.stall_timeout = std::chrono::milliseconds(stall_timeout_ms);
-  options.unserved_timeout = std::chrono::milliseconds(unserved_timeout_ms);
-
-  spdlog::set_default_logger(spdlog::stderr_color_mt("travel-broker"));
-  spdlog::set_level(spdlog::level::from_str(log_level));
-
-  try {
-    options.security = travel::services::resolve_security({}, security, {.binds = true});
+  travel::net::add_security_flags(app, security, {.binds = true});
+  return travel::net::service_process_main("travel-broker", app, argc, argv, [&] {
+    options.heartbeat.interval = std::chrono::milliseconds(heartbeat_ms);
+    options.stall_timeout = std::chrono::milliseconds(stall_timeout_ms);
+    options.unserved_timeout = std::chrono::milliseconds(unserved_timeout_ms);
+    options.security = travel::net::resolve_security({}, security, {.binds = true});
     zmq::context_t context;
     travel::net::Broker broker(context, options);
     travel::net::TerminationSignalWatcher signals([&broker](int signal) {
@@ -74,9 +65,5 @@ int main(int argc, char** argv) {
     });
     std::cout << "listening " << broker.endpoint() << std::endl;
     broker.run();
-  } catch (const std::exception& error) {
-    spdlog::error("{}", error.what());
-    return 1;
-  }
-  return 0;
+  });
 }

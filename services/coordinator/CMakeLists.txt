@@ -1,2 +1,2 @@
 add_executable(travel-coordinator main.cpp)
-target_link_libraries(travel-coordinator PRIVATE travel_common CLI11::CLI11)
+target_link_libraries(travel-coordinator PRIVATE travel_services CLI11::CLI11)

@@ -1,6 +1,5 @@
 // travel-coordinator: takes runs from clients and streams their episodes through the stages.
 // Prints "listening <endpoint>" on stdout once clients can connect.
-#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
@@ -12,25 +11,22 @@
 #include "common/net/termination_signal.hpp"
 #include "common/services/coordinator.hpp"
 #include "common/core/option_text.hpp"
-#include "common/services/security_flags.hpp"
+#include "common/net/security_flags.hpp"
+#include "common/net/service_process.hpp"
+#include "common/services/curve_config.hpp"
 
 int main(int argc, char** argv) {
   std::filesystem::path config_file = "configs/local.yaml";
   std::optional<std::string> bind, broker, data;
-  std::string log_level = "info";
-  travel::services::SecurityFlags security;
-  const travel::services::SecurityRole role{.binds = true, .connects = true};
+  travel::net::SecurityFlags security;
+  const travel::net::SecurityRole role{.binds = true, .connects = true};
   CLI::App app{"travel-coordinator: streams submitted episodes through the TRAVEL stage services"};
   app.add_option("--config", config_file, travel::option_text::kConfig)->capture_default_str();
   app.add_option("--bind", bind, "endpoint clients connect to (default: the config's services.coordinator)");
   app.add_option("--broker", broker, travel::option_text::kBroker);
   app.add_option("--data", data, travel::option_text::kData);
-  app.add_option("--log-level", log_level, travel::option_text::kLogLevel)->capture_default_str();
-  travel::services::add_security_flags(app, security, role);
-  CLI11_PARSE(app, argc, argv);
-  spdlog::set_default_logger(spdlog::stderr_color_mt("travel-coordinator"));
-  spdlog::set_level(spdlog::level::from_str(log_level));
-  try {
+  travel::net::add_security_flags(app, security, role);
+  return travel::net::service_process_main("travel-coordinator", app, argc, argv, [&] {
     std::atomic<bool> stop_requested{false};
     std::atomic<travel::services::Coordinator*> serving{nullptr};
     travel::net::TerminationSignalWatcher signals([&](int) {
@@ -51,7 +47,7 @@ int main(int argc, char** argv) {
     options.run_options = travel::run_options(config);
     // Lazy grounding bounds the combined score, which needs the length prior.
     if (options.method.lazy_grounding) travel::prepare_method(options.method, travel::DataRoot(data.value_or(config.data_root.string())));
-    options.security = travel::services::resolve_security(config.services.security, security, role);
+    options.security = travel::net::resolve_security(curve_files(config.services.security), security, role);
     zmq::context_t context;
     travel::services::Coordinator coordinator(context, options);
     serving = &coordinator;
@@ -59,9 +55,5 @@ int main(int argc, char** argv) {
     spdlog::info("accepting runs on {}, stages through {}", coordinator.endpoint(), options.broker);
     std::cout << "listening " << coordinator.endpoint() << std::endl;
     coordinator.run();
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return 2;
-  }
-  return 0;
+  });
 }

@@ -8,10 +8,10 @@
 #include <thread>
 
 #include <CLI/CLI.hpp>
-#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <zmq.hpp>
 
+#include "common/net/service_process.hpp"
 #include "common/net/termination_signal.hpp"
 #include "common/net/worker.hpp"
 
@@ -22,7 +22,6 @@ int main(int argc, char** argv) {
   int heartbeat_ms = static_cast<int>(options.heartbeat.interval.count());
   int delay_ms = 0;
   std::string fail_on;
-  std::string log_level = "info";
 
   CLI::App app{"travel-echo-worker: replies <name>:<request body>"};
   app.add_option("--broker", options.broker_endpoint, "broker endpoint")->required();
@@ -41,32 +40,21 @@ int main(int argc, char** argv) {
   app.add_option("--liveness", options.heartbeat.liveness, "heartbeats missed before reconnect")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error")
-      ->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
-  options.heartbeat.interval = std::chrono::milliseconds(heartbeat_ms);
-  options.reconnect_delay = std::min(options.reconnect_delay, options.heartbeat.interval);
-
-  spdlog::set_default_logger(spdlog::stderr_color_mt("travel-echo-worker"));
-  spdlog::set_level(spdlog::level::from_str(log_level));
-
   std::atomic<std::uint64_t> answered{0};
-  if (report_progress) options.progress = [&answered] { return answered.load(); };
   auto handler = [&](std::string_view body) {
     if (delay_ms > 0) std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms));
     ++answered;
     if (!fail_on.empty() && body == fail_on) throw std::runtime_error("asked to fail");
     return name + ":" + std::string(body);
   };
-  try {
+  return travel::net::service_process_main("travel-echo-worker", app, argc, argv, [&] {
+    options.heartbeat.interval = std::chrono::milliseconds(heartbeat_ms);
+    options.reconnect_delay = std::min(options.reconnect_delay, options.heartbeat.interval);
+    if (report_progress) options.progress = [&answered] { return answered.load(); };
     zmq::context_t context;
     travel::net::Worker worker(context, options, handler);
     travel::net::TerminationSignalWatcher signals([&worker](int) { worker.stop(); });
     std::cout << "started " << name << std::endl;
     worker.run();
-  } catch (const std::exception& error) {
-    spdlog::error("{}", error.what());
-    return 1;
-  }
-  return 0;
+  });
 }

@@ -1,2 +1,2 @@
 add_executable(travel-landmarks main.cpp)
-target_link_libraries(travel-landmarks PRIVATE travel_common)
+target_link_libraries(travel-landmarks PRIVATE travel_services)

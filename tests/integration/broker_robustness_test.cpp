@@ -9,6 +9,7 @@
 
 #include "common/net/client.hpp"
 #include "common/net/frames.hpp"
+#include "common/net/service_process.hpp"
 #include "tests/support/broker_processes.hpp"
 
 namespace travel::testing {
@@ -98,7 +99,7 @@ TEST(BrokerRobustness, BindFailureIsReportedWithTheEndpoint) {
   auto first = start_broker(dir.file("first.log"));
   auto second = ChildProcess::spawn(bin_path("travel-broker"), {"--bind", first.endpoint},
                                     {dir.file("second.log")});
-  EXPECT_EQ(second.wait(5s), 1);
+  EXPECT_EQ(second.wait(5s), net::kExitFailed);
   EXPECT_NE(read_text_file(dir.file("second.log")).find(first.endpoint), std::string::npos);
 }
 

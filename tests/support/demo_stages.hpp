@@ -8,7 +8,7 @@
 #include "common/config/config.hpp"
 #include "common/env/world.hpp"
 #include "common/pipeline/stages.hpp"
-#include "common/stages/backend_factory.hpp"
+#include "common/backends/backend_factory.hpp"
 
 #ifndef TRAVEL_SOURCE_DIR
 #error "TRAVEL_SOURCE_DIR must name the source tree"

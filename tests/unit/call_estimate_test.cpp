@@ -1,4 +1,4 @@
-#include "common/stages/call_estimate.hpp"
+#include "common/backends/call_estimate.hpp"
 
 #include <gtest/gtest.h>
 

@@ -4,8 +4,8 @@
 #include <thread>
 
 #include "common/core/error.hpp"
-#include "common/stages/embedded_grounder.hpp"
-#include "common/stages/embedded_retriever.hpp"
+#include "common/backends/embedded_grounder.hpp"
+#include "common/backends/embedded_retriever.hpp"
 #include "tests/support/tiny_text_scene.hpp"
 
 namespace travel {

@@ -107,16 +107,27 @@ TEST(EpisodeFlow, AllNodesPlansFromEveryNodeScoreAndKeepsTheBest) {
   EXPECT_EQ(result.scores[static_cast<size_t>(result.chosen[0])], 1.0);
 }
 
-TEST(EpisodeFlow, RatingRatesTheWholeHypotheses) {
-  const NavGraph map = diamond();
+MethodOptions rating_options(int repeats) {
   MethodOptions options;
   options.hypotheses = HypothesisMode::kTopK;
   options.ranking = Ranking::kRating;
-  options.repeats = 1;
+  options.repeats = repeats;
+  return options;
+}
+
+// The flow of episode() on `map` up to its rating step (`options` outlives it).
+EpisodeFlow flow_to_rating(const NavGraph& map, const MethodOptions& options) {
   EpisodeFlow flow(episode(), options);
   flow.take_landmarks({"table"});
   flow.take_retrieval({ranking(map), {}});
   flow.take_paths(plan_paths(map, flow.paths_ask(), options));
+  return flow;
+}
+
+TEST(EpisodeFlow, RatingRatesTheWholeHypotheses) {
+  const NavGraph map = diamond();
+  const MethodOptions options = rating_options(1);
+  EpisodeFlow flow = flow_to_rating(map, options);
   ASSERT_EQ(flow.step(), Step::kRating);
   ASSERT_EQ(flow.hypotheses().size(), 3u);
   flow.take_ranking({{1, 5, 2}, {1}});
@@ -126,14 +137,8 @@ TEST(EpisodeFlow, RatingRatesTheWholeHypotheses) {
 
 TEST(EpisodeFlow, ARankingThatDoesNotFitIsNamed) {
   const NavGraph map = diamond();
-  MethodOptions options;
-  options.hypotheses = HypothesisMode::kTopK;
-  options.ranking = Ranking::kRating;
-  options.repeats = 2;
-  EpisodeFlow flow(episode(), options);
-  flow.take_landmarks({"table"});
-  flow.take_retrieval({ranking(map), {}});
-  flow.take_paths(plan_paths(map, flow.paths_ask(), options));
+  const MethodOptions options = rating_options(2);
+  EpisodeFlow flow = flow_to_rating(map, options);
   EXPECT_THROW(flow.take_ranking({{1, 2}, {0, 0}}), Error);  // 2 scores for 3 hypotheses
   EXPECT_THROW(flow.take_ranking({{1, 2, 3}, {0}}), Error);  // 1 choice for 2 repeats
   try {

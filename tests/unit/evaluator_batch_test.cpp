@@ -8,7 +8,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "common/config/run_options.hpp"
+#include "common/pipeline/run_options.hpp"
 #include "common/services/evaluator.hpp"
 #include "tests/support/temp_dir.hpp"
 #include "travel/v1/run.pb.h"

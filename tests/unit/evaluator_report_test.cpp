@@ -10,7 +10,7 @@
 
 #include <gtest/gtest.h>
 
-#include "common/data/episode.hpp"
+#include "common/env/r2r_episodes.hpp"
 #include "common/eval/result_json.hpp"
 #include "common/eval/summary.hpp"
 #include "common/pipeline/in_process_pipeline.hpp"

@@ -14,12 +14,12 @@
 #include "common/config/config.hpp"
 #include "common/core/cache_file.hpp"
 #include "common/core/error.hpp"
-#include "common/data/episode.hpp"
+#include "common/env/r2r_episodes.hpp"
 #include "common/eval/result_json.hpp"
 #include "common/method/selection.hpp"
 #include "common/pipeline/grounding_schedule.hpp"
 #include "common/pipeline/run_episodes.hpp"
-#include "common/stages/backend_factory.hpp"
+#include "common/backends/backend_factory.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace travel {

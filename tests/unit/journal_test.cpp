@@ -8,7 +8,7 @@
 
 #include "common/core/append_log.hpp"
 #include "common/core/error.hpp"
-#include "common/model/base64.hpp"
+#include "common/model_client/base64.hpp"
 #include "common/services/result_spool.hpp"
 #include "common/services/run_journal.hpp"
 #include "tests/support/temp_dir.hpp"

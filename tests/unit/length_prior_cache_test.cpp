@@ -6,7 +6,7 @@
 #include <fstream>
 
 #include "common/core/error.hpp"
-#include "common/data/episode.hpp"
+#include "common/env/r2r_episodes.hpp"
 #include "tests/support/error_of.hpp"
 #include "tests/support/temp_dir.hpp"
 

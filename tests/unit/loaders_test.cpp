@@ -4,7 +4,7 @@
 #include <functional>
 
 #include "common/core/error.hpp"
-#include "common/data/episode.hpp"
+#include "common/env/r2r_episodes.hpp"
 #include "common/env/nav_graph.hpp"
 #include "common/env/observations.hpp"
 #include "common/env/world.hpp"

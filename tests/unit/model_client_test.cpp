@@ -7,10 +7,10 @@
 #include <cstdlib>
 #include <thread>
 
-#include "common/model/backoff.hpp"
-#include "common/model/base64.hpp"
-#include "common/model/model_errors.hpp"
-#include "common/model/openai_client.hpp"
+#include "common/model_client/backoff.hpp"
+#include "common/model_client/base64.hpp"
+#include "common/model_client/model_errors.hpp"
+#include "common/model_client/openai_client.hpp"
 #include "tests/support/stand_in_model_server.hpp"
 
 namespace travel::model {

@@ -10,7 +10,7 @@
 #include "common/core/error.hpp"
 #include "common/eval/result_json.hpp"
 #include "common/eval/summary.hpp"
-#include "common/model/parallel_for.hpp"
+#include "common/model_client/parallel_for.hpp"
 #include "common/pipeline/run_episodes.hpp"
 #include "common/services/codec.hpp"
 #include "tests/support/line_world.hpp"

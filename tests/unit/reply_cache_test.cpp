@@ -1,6 +1,6 @@
 // The model reply cache: a round trip, and processes that open one new file at the same moment
 // (the workers of a fresh host) all get it, where SQLite told some "database is locked" at once.
-#include "common/model/reply_cache.hpp"
+#include "common/model_client/reply_cache.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>

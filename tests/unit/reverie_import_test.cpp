@@ -1,6 +1,6 @@
 // REVERIE's BBox files regrouped into the objects format: the published sample gives exactly the
 // shared data root's objects files, and each bad input is refused naming the file.
-#include "common/data/reverie_import.hpp"
+#include "common/env/reverie_import.hpp"
 
 #include <gtest/gtest.h>
 

@@ -2,7 +2,7 @@
 // one spelling, where a host reaches its model server does not count, each stage reads its own.
 #include <gtest/gtest.h>
 
-#include "common/config/run_options.hpp"
+#include "common/pipeline/run_options.hpp"
 #include "common/core/error.hpp"
 #include "common/services/options_check.hpp"
 #include "common/net/service_error.hpp"

@@ -11,7 +11,7 @@
 #include "common/net/service_error.hpp"
 #include "common/services/codec.hpp"
 #include "common/services/stage_handlers.hpp"
-#include "common/stages/backend_factory.hpp"
+#include "common/backends/backend_factory.hpp"
 #include "common/text/glove.hpp"
 
 namespace travel::services {

@@ -1,4 +1,4 @@
-#include "common/stages/vlm_captioner.hpp"
+#include "common/backends/vlm_captioner.hpp"
 
 #include <gtest/gtest.h>
 

@@ -13,11 +13,11 @@
 #include "common/core/error.hpp"
 #include "common/core/option_text.hpp"
 #include "common/core/progress.hpp"
-#include "common/data/episode.hpp"
+#include "common/env/r2r_episodes.hpp"
 #include "common/env/world.hpp"
-#include "common/model/parallel_for.hpp"
-#include "common/stages/call_estimate.hpp"
-#include "common/stages/model_backends.hpp"
+#include "common/model_client/parallel_for.hpp"
+#include "common/backends/call_estimate.hpp"
+#include "common/backends/model_backends.hpp"
 
 namespace travel::cli {
 
@@ -85,7 +85,7 @@ int caption_command(const CaptionArguments& args) {
   if (args.estimate) {
     const CaptionSettings settings = read_caption_settings(config.captioning.options, "backends.captioning");
     const StageEstimate e = estimate_captioning(settings.server, settings.caption, static_cast<int64_t>(targets.size()));
-    std::printf("upper bound, asking nothing: no cache hits, every reply max_tokens long (common/stages/call_estimate.hpp)\n"
+    std::printf("upper bound, asking nothing: no cache hits, every reply max_tokens long (common/backends/call_estimate.hpp)\n"
                 "%-10s %12s %16s %18s %12s\n%-10s %12lld %16lld %18lld %12s\n",
                 "stage", "calls", "prompt tokens", "completion tokens", "USD", "captioning", static_cast<long long>(e.calls),
                 static_cast<long long>(e.prompt_tokens), static_cast<long long>(e.completion_tokens),

@@ -7,8 +7,8 @@
 
 #include "common/core/error.hpp"
 #include "common/core/option_text.hpp"
-#include "common/data/data_check.hpp"
-#include "common/data/reverie_import.hpp"
+#include "common/env/data_check.hpp"
+#include "common/env/reverie_import.hpp"
 
 namespace travel::cli {
 

@@ -1,7 +1,7 @@
 #pragma once
 // `travel data`: tools that build and check a data root. `import-reverie` regroups REVERIE's
-// object annotations into observations/objects/<scan>.json (common/data/reverie_import.hpp);
-// `check` says which parts a run would find (common/data/data_check.hpp).
+// object annotations into observations/objects/<scan>.json (common/env/reverie_import.hpp);
+// `check` says which parts a run would find (common/env/data_check.hpp).
 #include <filesystem>
 #include <string>
 

@@ -5,6 +5,7 @@
 #include <set>
 
 #include "common/core/error.hpp"
+#include "common/env/r2r_episodes.hpp"
 #include "common/eval/predictions.hpp"
 #include "common/eval/report_writer.hpp"
 #include "common/eval/summary.hpp"

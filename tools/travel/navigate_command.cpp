@@ -52,7 +52,7 @@ void add_navigate_options(CLI::App& command, NavigateArguments& args) {
   command.add_option("--png", args.png, "also draw the bird's-eye view of the path here");
   command.add_flag("--json", args.json, "print one record in the episodes.jsonl form instead");
   command.add_option("--coordinator", args.coordinator, "ask running services at this endpoint instead of computing here");
-  services::add_security_flags(command, args.security, {.connects = true});
+  net::add_security_flags(command, args.security, {.connects = true});
   command.add_option("instruction", args.instruction, "the navigation instruction")->required();
 }
 
@@ -60,7 +60,7 @@ int navigate_command(const NavigateArguments& args) {
   const Config config = command_config(args.config, {args.data, args.observations, args.map});
   const auto navigator =
       args.coordinator ? std::make_unique<Navigator>(config, *args.coordinator,
-                                                     services::resolve_security({}, args.security, {.connects = true}))
+                                                     net::resolve_security({}, args.security, {.connects = true}))
                        : std::make_unique<Navigator>(config);
   Episode episode;
   try {

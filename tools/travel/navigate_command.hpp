@@ -10,7 +10,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "common/services/security_flags.hpp"
+#include "common/net/security_flags.hpp"
 
 namespace travel::cli {
 
@@ -27,7 +27,7 @@ struct NavigateArguments {
   std::optional<std::filesystem::path> png;
   bool json = false;
   std::optional<std::string> coordinator;
-  services::SecurityFlags security;
+  net::SecurityFlags security;
 };
 
 void add_navigate_options(CLI::App& command, NavigateArguments& args);

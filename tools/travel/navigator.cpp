@@ -7,7 +7,7 @@
 
 #include "common/eval/result_json.hpp"
 #include "common/pipeline/in_process_pipeline.hpp"
-#include "common/stages/backend_factory.hpp"
+#include "common/backends/backend_factory.hpp"
 #include "submit_command.hpp"
 
 namespace travel::cli {

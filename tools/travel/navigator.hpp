@@ -10,9 +10,9 @@
 
 #include "common/config/config.hpp"
 #include "common/core/error.hpp"
-#include "common/data/episode.hpp"
+#include "common/domain/episode.hpp"
 #include "common/env/world.hpp"
-#include "common/services/security_flags.hpp"
+#include "common/net/security_flags.hpp"
 
 namespace travel::cli {
 

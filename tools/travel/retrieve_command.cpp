@@ -11,7 +11,7 @@
 #include "common/eval/retrieval_precision.hpp"
 #include "common/report/floor_levels.hpp"
 #include "common/report/retrieval_plot.hpp"
-#include "common/stages/backend_factory.hpp"
+#include "common/backends/backend_factory.hpp"
 #include "common/core/option_text.hpp"
 
 namespace travel::cli {

@@ -11,10 +11,10 @@
 
 #include "command_config.hpp"
 #include "common/config/config.hpp"
-#include "common/config/run_options.hpp"
+#include "common/pipeline/run_options.hpp"
 #include "common/core/error.hpp"
 #include "common/core/progress.hpp"
-#include "common/data/episode.hpp"
+#include "common/env/r2r_episodes.hpp"
 #include "common/eval/observations_missing.hpp"
 #include "common/eval/predictions.hpp"
 #include "common/eval/report_writer.hpp"
@@ -23,9 +23,11 @@
 #include "common/core/json_file.hpp"
 #include "common/core/option_text.hpp"
 #include "common/pipeline/run_episodes.hpp"
-#include "common/stages/backend_factory.hpp"
-#include "common/stages/call_estimate.hpp"
-#include "common/deploy/process.hpp"
+#include "common/backends/backend_factory.hpp"
+#include "common/backends/call_estimate.hpp"
+#include "common/net/security_flags.hpp"
+#include "common/process/process.hpp"
+#include "common/services/curve_config.hpp"
 #include "submit_command.hpp"
 
 namespace travel::cli {
@@ -176,7 +178,7 @@ int run_services(const RunArguments& args, const Config& config, const std::vect
     options.out_dir = services.out();
     options.progress_label = "travel run";
     options.split = config.split;
-    options.security = services::resolve_security(config.services.security, {}, {.connects = true});
+    options.security = net::resolve_security(curve_files(config.services.security), {}, {.connects = true});
     options.silence_timeout = std::chrono::milliseconds(
         std::max(60000, 2 * config.services.request_timeout_ms * std::max(1, config.services.request_retries)));
     result = submit_episodes(services.coordinator(), episodes, options);
@@ -206,7 +208,7 @@ int print_estimate(const Config& config, const DataRoot& root, const std::vector
   const World world(root, parse_map_kind(config.map), false);
   const CallEstimate estimate = estimate_calls(config, world, episodes);
   std::printf("upper bound for %d episodes of %s (map %s), asking nothing: every node grounded, no cache hits, every "
-              "reply max_tokens long (common/stages/call_estimate.hpp)\n",
+              "reply max_tokens long (common/backends/call_estimate.hpp)\n",
               estimate.episodes, config.split.c_str(), config.map.c_str());
   if (estimate.stages.empty()) {
     std::printf("no stage of this config asks a model server: 0 calls, $0\n");

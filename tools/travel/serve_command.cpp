@@ -108,7 +108,7 @@ void add_serve_options(CLI::App& command, ServeArguments& args) {
   command.add_flag("--allow-remote", args.allow_remote, "listen on an address other than loopback (needs --token-file)");
   command.add_option("--token-file", args.token_file, "a file whose first line is the bearer token every request must carry");
   command.add_option("--threads", args.threads, "requests answered at once")->capture_default_str();
-  services::add_security_flags(command, args.security, {.connects = true});
+  net::add_security_flags(command, args.security, {.connects = true});
 }
 
 int serve_command(const ServeArguments& args) {
@@ -129,7 +129,7 @@ int serve_command(const ServeArguments& args) {
   const Config config = command_config(args.config, {args.data, args.observations, args.map});
   const auto navigator = args.coordinator
                              ? std::make_unique<Navigator>(config, *args.coordinator,
-                                                           services::resolve_security({}, args.security, {.connects = true}))
+                                                           net::resolve_security({}, args.security, {.connects = true}))
                              : std::make_unique<Navigator>(config);
 
   httplib::Server server;

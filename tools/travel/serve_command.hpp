@@ -15,7 +15,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "common/services/security_flags.hpp"
+#include "common/net/security_flags.hpp"
 
 namespace travel::cli {
 
@@ -30,7 +30,7 @@ struct ServeArguments {
   bool allow_remote = false;
   std::optional<std::filesystem::path> token_file;
   int threads = 16;
-  services::SecurityFlags security;
+  net::SecurityFlags security;
 };
 
 void add_serve_options(CLI::App& command, ServeArguments& args);

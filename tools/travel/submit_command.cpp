@@ -15,6 +15,7 @@
 #include <unordered_map>
 
 #include "common/core/error.hpp"
+#include "common/env/r2r_episodes.hpp"
 #include "common/core/progress.hpp"
 #include "common/env/data_root.hpp"
 #include "common/eval/observations_missing.hpp"
@@ -41,7 +42,7 @@ void add_submit_options(CLI::App& command, SubmitArguments& args) {
   command.add_option("--timeout-s", args.timeout_s, "fail when the coordinator stays silent this long")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  services::add_security_flags(command, args.security, {.connects = true});
+  net::add_security_flags(command, args.security, {.connects = true});
 }
 
 std::string default_run_id() {
@@ -395,7 +396,7 @@ int submit_command(const SubmitArguments& args) {
   options.run_id = args.run_id;
   options.out_dir = std::filesystem::absolute(args.out);
   options.silence_timeout = std::chrono::seconds(args.timeout_s);
-  options.security = services::resolve_security({}, args.security, {.connects = true});
+  options.security = net::resolve_security({}, args.security, {.connects = true});
   if (args.data) options.split = args.split;
   const SubmitResult result = submit_episodes(args.coordinator, episodes, options);
   const auto timing = submission_timing(result, result.run_seconds);

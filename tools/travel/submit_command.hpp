@@ -17,9 +17,9 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "common/data/episode.hpp"
+#include "common/domain/episode.hpp"
 #include "common/net/curve.hpp"
-#include "common/services/security_flags.hpp"
+#include "common/net/security_flags.hpp"
 
 namespace travel::cli {
 
@@ -32,7 +32,7 @@ struct SubmitArguments {
   std::filesystem::path out = "out/run";
   std::string run_id;  // empty: <host>-<pid>-<unix ms>
   int timeout_s = 60;
-  services::SecurityFlags security;  // CURVE to a coordinator off loopback
+  net::SecurityFlags security;  // CURVE to a coordinator off loopback
 };
 
 void add_submit_options(CLI::App& command, SubmitArguments& args);

@@ -1,0 +1,27 @@
+#pragma once
+#include <filesystem>
+#include <set>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "common/domain/episode.hpp"
+
+namespace travel {
+
+// Reads an R2R JSON file (an array of paths, each with "instructions"). An empty `scans` keeps
+// every scan. An entry with "start" instead of "path", or a "path" of its start alone, has no
+// reference (Episode::has_reference). Throws travel::Error naming the file and the offending entry.
+std::vector<Episode> load_r2r_episodes(const std::filesystem::path& file, const std::set<std::string>& scans = {});
+
+// Ground-truth paths of a file, one per R2R path (not per instruction), for building the
+// paper's train-trajectory maps.
+std::vector<Episode> load_r2r_paths(const std::filesystem::path& file, const std::set<std::string>& scans = {});
+
+// The same from JSON text; `source` stands for the file in error messages.
+std::vector<Episode> parse_r2r_episodes(std::string_view json_text, const std::string& source,
+                                        const std::set<std::string>& scans = {});
+std::vector<Episode> parse_r2r_paths(std::string_view json_text, const std::string& source,
+                                     const std::set<std::string>& scans = {});
+
+}  // namespace travel
