@@ -164,7 +164,7 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
   reader.read(services, "coordinator", "services", s.coordinator);
   reader.read(services, "evaluator", "services", s.evaluator);
   if (services && services["workers"]) {
-    reader.check_keys(services["workers"], "services.workers", {"landmarks", "retrieval", "paths", "grounding", "alignment", "rating"});
+    reader.check_keys(services["workers"], "services.workers", {kStageServices.begin(), kStageServices.end()});
     for (auto& [name, count] : s.workers) reader.read(services["workers"], name, "services.workers", count);
   }
   reader.read(services, "heartbeat_ms", "services", s.heartbeat_ms);

@@ -9,6 +9,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "common/env/data_root.hpp"
+#include "common/config/stage_services.hpp"
 #include "common/method/method_options.hpp"
 
 namespace travel {
@@ -22,7 +23,8 @@ struct ServicesConfig {
   std::string broker = "tcp://127.0.0.1:5555";       // where workers and the coordinator connect
   std::string coordinator = "tcp://127.0.0.1:5556";  // where clients submit episodes
   std::string evaluator = "tcp://127.0.0.1:5557";    // where the coordinator hands results
-  std::map<std::string, int> workers{{"landmarks", 1}, {"retrieval", 1}, {"paths", 1}, {"grounding", 2}, {"alignment", 1}, {"rating", 1}};
+  std::map<std::string, int> workers{{kLandmarksService, 1}, {kRetrievalService, 1}, {kPathsService, 1},
+                                     {kGroundingService, 2}, {kAlignmentService, 1}, {kRatingService, 1}};
   int heartbeat_ms = 1000;
   int liveness = 3;
   int request_timeout_ms = 10000;  // a stalled worker's requests go elsewhere after this long

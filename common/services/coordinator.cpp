@@ -67,8 +67,7 @@ class Coordinator::Impl {
     net::secure_server_socket(frontend_, options_.security, options_.bind, "coordinator");
     if (options_.security.enabled()) zap_.emplace(context, options_.security.allow_list, "coordinator");
     frontend_.bind(options_.bind);
-    for (const char* stage : {kLandmarksService, kRetrievalService, kPathsService, kGroundingService, kAlignmentService,
-                              kRatingService}) {
+    for (const std::string& stage : kStageServices) {
       const OptionEntries entries = stage_options(options_.run_options, stage);
       stage_options_[stage] = {options_digest(entries), {entries.begin(), entries.end()}};
     }
@@ -373,14 +372,14 @@ class Coordinator::Impl {
     switch (flow.step()) {
       case EpisodeFlow::Step::kLandmarks: {
         v1::LandmarksRequest request;
-        fill_header(request.mutable_header(), id, "landmarks");
+        fill_header(request.mutable_header(), id, kLandmarksService);
         request.set_instruction(flow.episode().instruction);
         return send(Stage::kLandmarks, id, kLandmarksService, request.SerializeAsString());
       }
       case EpisodeFlow::Step::kRetrieval: {
         const RetrievalAsk ask = flow.retrieval_ask();
         v1::RetrievalRequest request;
-        fill_header(request.mutable_header(), id, "retrieval");
+        fill_header(request.mutable_header(), id, kRetrievalService);
         request.set_scan(flow.episode().scan);
         for (const auto& l : flow.landmarks()) request.add_landmarks(l);
         request.set_k(ask.k);
@@ -390,7 +389,7 @@ class Coordinator::Impl {
       case EpisodeFlow::Step::kPaths: {
         const PathsAsk& ask = flow.paths_ask();
         v1::PathsRequest request;
-        fill_header(request.mutable_header(), id, "paths");
+        fill_header(request.mutable_header(), id, kPathsService);
         request.set_scan(flow.episode().scan);
         request.set_start(ask.start);
         request.mutable_node_scores()->Add(ask.node_scores.begin(), ask.node_scores.end());
@@ -402,7 +401,7 @@ class Coordinator::Impl {
       case EpisodeFlow::Step::kGrounding: return request_grounding_round(id);
       case EpisodeFlow::Step::kRanking: {
         v1::AlignmentRequest request;
-        fill_header(request.mutable_header(), id, "alignment");
+        fill_header(request.mutable_header(), id, kAlignmentService);
         to_proto(flow.schedule(), &request);
         request.set_repeats(options_.method.repeats);
         request.set_seed(options_.method.seed);
@@ -411,7 +410,7 @@ class Coordinator::Impl {
       }
       case EpisodeFlow::Step::kRating: {
         v1::RatingRequest request;
-        fill_header(request.mutable_header(), id, "rating");
+        fill_header(request.mutable_header(), id, kRatingService);
         request.set_scan(flow.episode().scan);
         request.set_instruction(flow.episode().instruction);
         for (const auto& l : flow.landmarks()) request.add_landmarks(l);
@@ -558,7 +557,7 @@ class Coordinator::Impl {
     const size_t batch = static_cast<size_t>(std::max(1, options_.grounding_batch_nodes));
     for (size_t offset = 0; offset < round.size(); offset += batch) {
       v1::GroundingRequest request;
-      fill_header(request.mutable_header(), id, "grounding");
+      fill_header(request.mutable_header(), id, kGroundingService);
       request.set_scan(f.flow.episode().scan);
       for (const auto& l : landmarks) request.add_landmarks(l);
       for (size_t j = offset; j < std::min(round.size(), offset + batch); ++j) request.add_nodes(round[j]);

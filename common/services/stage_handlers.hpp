@@ -4,18 +4,12 @@
 #include <string>
 #include <string_view>
 
+#include "common/config/stage_services.hpp"
 #include "common/env/world.hpp"
 #include "common/net/worker.hpp"
 #include "common/pipeline/stages.hpp"
 
 namespace travel::services {
-
-inline constexpr const char* kLandmarksService = "landmarks";
-inline constexpr const char* kRetrievalService = "retrieval";
-inline constexpr const char* kPathsService = "paths";
-inline constexpr const char* kGroundingService = "grounding";
-inline constexpr const char* kAlignmentService = "alignment";
-inline constexpr const char* kRatingService = "rating";
 
 net::RequestHandler landmarks_handler(const LandmarkExtractor& extractor);
 net::RequestHandler retrieval_handler(const World& world, const Retriever& retriever);

@@ -43,21 +43,13 @@ void install_signal_handlers() {
   signal(SIGPIPE, SIG_IGN);
 }
 
-const std::vector<std::string> kStageServices{"landmarks", "retrieval", "paths", "grounding", "alignment", "rating"};
-
-// The services a run with this ranking asks: rating (Approach II) replaces grounding + alignment.
-std::vector<std::string> services_for(travel::Ranking ranking) {
-  if (ranking == travel::Ranking::kRating) return {"landmarks", "retrieval", "paths", "rating"};
-  return {"landmarks", "retrieval", "paths", "grounding", "alignment"};
-}
-
 // "grounding=4,paths=2" (already split at the commas) over the config's counts.
 std::map<std::string, int> worker_counts(std::map<std::string, int> counts, const std::vector<std::string>& overrides,
                                          const std::vector<std::string>& used) {
   for (const auto& item : overrides) {
     const auto equals = item.find('=');
     const std::string service = item.substr(0, equals);
-    if (equals == std::string::npos || std::find(kStageServices.begin(), kStageServices.end(), service) == kStageServices.end())
+    if (equals == std::string::npos || std::find(travel::kStageServices.begin(), travel::kStageServices.end(), service) == travel::kStageServices.end())
       throw travel::Error("--workers: '" + item + "' is not SERVICE=COUNT with SERVICE one of landmarks, retrieval, paths, grounding, alignment, rating");
     try {
       size_t used = 0;
@@ -117,7 +109,7 @@ int launch(const Arguments& args) {
     coordinator_endpoint = "ipc://" + (dir / "coordinator.ipc").string();
     // The evaluator is reached through the broker, as service "evaluator"; it binds nothing.
   }
-  const std::vector<std::string> services = services_for(config.method.ranking);
+  const std::vector<std::string> services = travel::stage_services_for(config.method.ranking);
   const auto counts = worker_counts(config.services.workers, args.workers, services);
   const fs::path log_dir = fs::absolute(args.log_dir.value_or(config.services.log_dir));
   const fs::path bin_dir = args.bin_dir.value_or(own_directory());

@@ -4,7 +4,7 @@
 
 int main(int argc, char** argv) {
   using namespace travel::services;
-  return stage_worker_main(argc, argv, kAlignmentService, {.landmarks = false, .retrieval = false, .grounding = false},
+  return stage_worker_main(argc, argv, travel::kAlignmentService, {.landmarks = false, .retrieval = false, .grounding = false},
                            [](const StageContext& c) {
                              travel::MethodOptions method = c.config.method;
                              travel::prepare_method(method, c.world->data_root());

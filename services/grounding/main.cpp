@@ -4,6 +4,6 @@
 
 int main(int argc, char** argv) {
   using namespace travel::services;
-  return stage_worker_main(argc, argv, kGroundingService, {.landmarks = false, .retrieval = false, .grounding = true},
+  return stage_worker_main(argc, argv, travel::kGroundingService, {.landmarks = false, .retrieval = false, .grounding = true},
                            [](const StageContext& c) { return grounding_handler(*c.world, *c.backends.grounder); });
 }

@@ -4,6 +4,6 @@
 
 int main(int argc, char** argv) {
   using namespace travel::services;
-  return stage_worker_main(argc, argv, kLandmarksService, {.landmarks = true, .retrieval = false, .grounding = false},
+  return stage_worker_main(argc, argv, travel::kLandmarksService, {.landmarks = true, .retrieval = false, .grounding = false},
                            [](const StageContext& c) { return landmarks_handler(*c.backends.landmarks); });
 }

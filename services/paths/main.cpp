@@ -4,6 +4,6 @@
 
 int main(int argc, char** argv) {
   using namespace travel::services;
-  return stage_worker_main(argc, argv, kPathsService, {.landmarks = false, .retrieval = false, .grounding = false},
+  return stage_worker_main(argc, argv, travel::kPathsService, {.landmarks = false, .retrieval = false, .grounding = false},
                            [](const StageContext& c) { return paths_handler(*c.world, c.config.method); });
 }

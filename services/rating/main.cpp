@@ -6,7 +6,7 @@
 
 int main(int argc, char** argv) {
   using namespace travel::services;
-  return stage_worker_main(argc, argv, kRatingService,
+  return stage_worker_main(argc, argv, travel::kRatingService,
                            {.landmarks = false, .retrieval = false, .grounding = false, .rating = true},
                            [](const StageContext& c) -> travel::net::RequestHandler {
                              if (!c.backends.rater)
