@@ -17,7 +17,7 @@ namespace travel {
 std::filesystem::path default_cache_dir() {
   if (const char* dir = std::getenv("TRAVEL_CACHE_DIR"); dir && *dir) return dir;
   const char* home = std::getenv("HOME");
-  return std::filesystem::path(home ? home : ".") / ".cache" / "travel-cpp";
+  return std::filesystem::path(home && *home ? home : ".") / ".cache" / "travel-cpp";
 }
 
 bool read_cache_file(const std::filesystem::path& file, std::string& bytes) {

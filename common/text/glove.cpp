@@ -2,11 +2,11 @@
 
 #include <cerrno>
 #include <cmath>
-#include <cstdlib>
 #include <cstring>
 #include <functional>
 #include <utility>
 
+#include "common/core/cache_file.hpp"
 #include "common/core/error.hpp"
 #include "common/core/mapped_file.hpp"
 
@@ -45,16 +45,7 @@ void normalise(const float* in, float* out, int dim) {
 
 }  // namespace
 
-std::filesystem::path default_word_vectors_path() {
-  std::filesystem::path dir;
-  if (const char* cache = std::getenv("TRAVEL_CACHE_DIR"); cache && *cache) {
-    dir = cache;
-  } else {
-    const char* home = std::getenv("HOME");
-    dir = std::filesystem::path(home && *home ? home : ".") / ".cache" / "travel-cpp";
-  }
-  return dir / "glove-6B-100d.bin";
-}
+std::filesystem::path default_word_vectors_path() { return default_cache_dir() / "glove-6B-100d.bin"; }
 
 WordVectors WordVectors::open(const std::filesystem::path& path) {
   std::string why;
