@@ -62,15 +62,15 @@ int stage_worker_main(int argc, char** argv, const std::string& service, StageSe
     net::CurveSecurity curve = net::resolve_security(curve_files(context.config.services.security), security, role);
     net::require_curve_off_loopback(curve, broker.value_or(context.config.services.broker), "travel-" + service, false);
     // The backend this stage runs (none for paths, alignment and the evaluator).
-    const std::map<std::string, const BackendConfig*> backend_of{{"landmarks", &context.config.landmarks},
-                                                                 {"retrieval", &context.config.retrieval},
-                                                                 {"grounding", &context.config.grounding},
-                                                                 {"rating", &context.config.rating}};
+    const std::map<std::string, const BackendConfig*> backend_of{{kLandmarksService, &context.config.landmarks},
+                                                                 {kRetrievalService, &context.config.retrieval},
+                                                                 {kGroundingService, &context.config.grounding},
+                                                                 {kRatingService, &context.config.rating}};
     const auto found = backend_of.find(service);
     const BackendConfig* backend = found == backend_of.end() ? nullptr : found->second;
     // Only the embedded text backends (retrieval and grounding) read captions and objects.
     const bool with_observations =
-        backend && backend->kind == "embedded" && (service == "retrieval" || service == "grounding");
+        backend && backend->kind == "embedded" && (service == kRetrievalService || service == kGroundingService);
     context.world = std::make_unique<World>(run_data_root(context.config), parse_map_kind(context.config.map),
                                             with_observations);
     context.backends = make_backends(context.config, backends);
