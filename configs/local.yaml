@@ -6,7 +6,8 @@
 data_root: ../shared/data
 split: val_seen
 map: connectivity          # or train_trajectories (the paper's map from R2R train paths)
-# glove: ~/.cache/travel-cpp/glove-6B-100d.bin   # default: $TRAVEL_CACHE_DIR or ~/.cache/travel-cpp
+# cache_dir: ~/.cache/travel-cpp   # default: $TRAVEL_CACHE_DIR, else ~/.cache/travel-cpp
+# glove: ~/.cache/travel-cpp/glove-6B-100d.bin   # default: <cache_dir>/glove-6B-100d.bin
 threads: 0                 # in-process threads, 0 = one per core
 
 method:

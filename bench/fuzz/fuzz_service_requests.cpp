@@ -16,6 +16,7 @@
 #include "common/services/stage_handlers.hpp"
 #include "common/backends/backend_factory.hpp"
 #include "travel/v1/run.pb.h"
+#include "common/pipeline/prepare_method.hpp"
 
 namespace {
 
@@ -57,7 +58,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   state->world = std::make_unique<World>(DataRoot(state->config.data_root), MapKind::kConnectivity);
   state->backends = make_backends(state->config, {.landmarks = true, .retrieval = true, .grounding = true, .rating = false});
   state->method = state->config.method;
-  prepare_method(state->method, state->world->data_root());
+  prepare_method(state->method, state->world->data_root(), {});
   // run.sh names a directory it removes afterwards; each process (-fork=N starts many) has its own.
   const char* scratch = std::getenv("TRAVEL_FUZZ_SCRATCH");
   state->scratch = std::filesystem::path(scratch && *scratch ? scratch : "/tmp") / ("travel-fuzz-" + std::to_string(getpid()));

@@ -16,6 +16,8 @@
 #include "common/services/codec.hpp"
 #include "common/backends/backend_factory.hpp"
 #include "travel/v1/run.pb.h"
+#include "common/pipeline/prepare_method.hpp"
+#include "common/pipeline/planning.hpp"
 
 namespace {
 
@@ -61,7 +63,7 @@ int main(int argc, char** argv) {
   const World world(DataRoot(config.data_root), MapKind::kConnectivity);
   BackendSet backends = make_backends(config, {.landmarks = true, .retrieval = true, .grounding = true, .rating = false});
   MethodOptions method = config.method;
-  prepare_method(method, world.data_root());
+  prepare_method(method, world.data_root(), config.cache_dir);
   const InProcessPipeline pipeline(world, backends.view(), method);
 
   auto episodes = load_r2r_episodes(DataRoot(config.data_root).split(split));

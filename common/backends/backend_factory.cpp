@@ -6,6 +6,7 @@
 #include "common/backends/embedded_retriever.hpp"
 #include "common/backends/model_backends.hpp"
 #include "common/text/landmark_extractor.hpp"
+#include "common/text/lemmatizer.hpp"
 #include "common/text/phrase_matcher.hpp"
 
 namespace travel {
@@ -45,8 +46,8 @@ void read_option(const BackendConfig& backend, const std::string& stage, const s
 // mapping of the word vectors) serves both.
 EmbeddedTextOptions text_options(const Config& config, bool retrieval, bool grounding) {
   EmbeddedTextOptions options;
-  options.word_vectors = config.glove;
-  options.term_index_dir = default_cache_dir() / "term-index";
+  options.word_vectors = config.glove.empty() ? config.cache_dir / text::kWordVectorsFile : config.glove;
+  options.term_index_dir = cache_subdir(config.cache_dir, "term-index");
   if (config.grounding.kind == "embedded") {
     read_option(config.grounding, "grounding", "threshold", options.threshold);
     read_option(config.grounding, "grounding", "graded", options.graded);
@@ -94,17 +95,19 @@ EmbeddedTextOptions embedded_text_options(const Config& config) {
 
 BackendSet make_backends(const Config& config, StageSelection which) {
   BackendSet set;
+  const bool embedded_retrieval = which.retrieval && config.retrieval.kind == "embedded";
+  const bool embedded_grounding = which.grounding && config.grounding.kind == "embedded";
+  if (which.landmarks || embedded_retrieval || embedded_grounding)
+    text::Lemmatizer::instance().keep_answers_in(cache_subdir(config.cache_dir, "lemmas"));
   if (which.landmarks) {
     require_known_kind(config.landmarks, "landmarks");
     auto embedded = std::make_unique<EmbeddedLandmarkExtractor>();
     if (config.landmarks.kind == "llm")
       set.landmarks = keep_counters(
-          make_llm_landmark_extractor(config.landmarks.options, "backends.landmarks", std::move(embedded)), "landmarks", set);
+          make_llm_landmark_extractor(config.landmarks.options, "backends.landmarks", config.cache_dir, std::move(embedded)), "landmarks", set);
     else
       set.landmarks = std::move(embedded);
   }
-  const bool embedded_retrieval = which.retrieval && config.retrieval.kind == "embedded";
-  const bool embedded_grounding = which.grounding && config.grounding.kind == "embedded";
   if (which.retrieval) require_known_kind(config.retrieval, "retrieval");
   if (which.grounding) require_known_kind(config.grounding, "grounding");
   if (embedded_retrieval || embedded_grounding) {
@@ -113,15 +116,15 @@ BackendSet make_backends(const Config& config, StageSelection which) {
     if (embedded_grounding) set.grounder = std::make_unique<EmbeddedGrounder>(matcher);
   }
   if (which.retrieval && config.retrieval.kind == "embedding")
-    set.retriever = keep_counters(make_embedding_retriever(config.retrieval.options, "backends.retrieval"), "retrieval", set);
+    set.retriever = keep_counters(make_embedding_retriever(config.retrieval.options, "backends.retrieval", config.cache_dir), "retrieval", set);
   if (which.grounding && config.grounding.kind == "vlm")
-    set.grounder = keep_counters(make_vlm_grounder(config.grounding.options, "backends.grounding"), "grounding", set);
+    set.grounder = keep_counters(make_vlm_grounder(config.grounding.options, "backends.grounding", config.cache_dir), "grounding", set);
   if (which.rating) {
     require_known_kind(config.rating, "rating");
     if (config.method.ranking == Ranking::kRating && config.rating.kind == "none")
       throw Error("method.ranking: rating needs a path rater: set backends.rating.kind (this build has: vlm)");
     if (config.method.ranking == Ranking::kRating && config.rating.kind == "vlm")
-      set.rater = keep_counters(make_vlm_path_rater(config.rating.options, "backends.rating"), "rating", set);
+      set.rater = keep_counters(make_vlm_path_rater(config.rating.options, "backends.rating", config.cache_dir), "rating", set);
   }
   return set;
 }

@@ -1,7 +1,6 @@
 #include "common/backends/model_backends.hpp"
 
 #include "common/config/config.hpp"
-#include "common/core/cache_file.hpp"
 #include "common/model_client/option_reader.hpp"
 #include "common/model_client/panorama_images.hpp"
 #include "common/backends/embedding_retriever.hpp"
@@ -14,17 +13,19 @@ namespace travel {
 
 namespace {
 
-std::shared_ptr<const model::ReplyCache> read_cache(model::OptionReader& reader) {
-  const std::string file = reader.get<std::string>("cache", (default_cache_dir() / "model-replies.sqlite").string());
+std::shared_ptr<const model::ReplyCache> read_cache(model::OptionReader& reader, const std::filesystem::path& cache_dir) {
+  const std::string file =
+      reader.get<std::string>("cache", cache_dir.empty() ? "none" : (cache_dir / "model-replies.sqlite").string());
   if (file == "none") return nullptr;
   return std::make_shared<const model::ReplyCache>(model::expand_home(file));
 }
 
 // `stage` names the endpoint's counts in an episode's usage ("grounding").
 std::shared_ptr<const model::ModelEndpoint> read_endpoint(model::OptionReader& reader, const std::string& backend,
-                                                          const std::string& stage) {
+                                                          const std::string& stage,
+                                                          const std::filesystem::path& cache_dir) {
   model::ServerOptions server = model::read_server_options(reader);
-  return std::make_shared<const model::ModelEndpoint>(backend, std::move(server), read_cache(reader), stage);
+  return std::make_shared<const model::ModelEndpoint>(backend, std::move(server), read_cache(reader, cache_dir), stage);
 }
 
 // `whole_panoramas`: the images go to the model as they are (shrunk), so the faces sent and
@@ -52,30 +53,34 @@ model::PanoramaImages read_images(model::OptionReader& reader) { return model::P
 }  // namespace
 
 ModelBackend<LandmarkExtractor> make_llm_landmark_extractor(const YAML::Node& options, const std::string& path,
+                                                            const std::filesystem::path& cache_dir,
                                                             std::shared_ptr<const LandmarkExtractor> fallback) {
   model::OptionReader reader(options, path, "llm");
-  auto endpoint = read_endpoint(reader, "llm-landmarks", "landmarks");
+  auto endpoint = read_endpoint(reader, "llm-landmarks", "landmarks", cache_dir);
   reader.reject_unknown();
   return {std::make_unique<LlmLandmarkExtractor>(endpoint, std::move(fallback)), endpoint->shared_counters()};
 }
 
-ModelBackend<Grounder> make_vlm_grounder(const YAML::Node& options, const std::string& path) {
+ModelBackend<Grounder> make_vlm_grounder(const YAML::Node& options, const std::string& path,
+                                         const std::filesystem::path& cache_dir) {
   model::OptionReader reader(options, path, "vlm");
-  auto endpoint = read_endpoint(reader, "vlm-grounding", "grounding");
+  auto endpoint = read_endpoint(reader, "vlm-grounding", "grounding", cache_dir);
   auto images = read_images(reader);
   reader.reject_unknown();
   return {std::make_unique<VlmGrounder>(endpoint, std::move(images)), endpoint->shared_counters()};
 }
 
-ModelBackend<PathRater> make_vlm_path_rater(const YAML::Node& options, const std::string& path) {
+ModelBackend<PathRater> make_vlm_path_rater(const YAML::Node& options, const std::string& path,
+                                            const std::filesystem::path& cache_dir) {
   model::OptionReader reader(options, path, "vlm");
-  auto endpoint = read_endpoint(reader, "vlm-path-rating", "rating");
+  auto endpoint = read_endpoint(reader, "vlm-path-rating", "rating", cache_dir);
   auto images = read_images(reader);
   reader.reject_unknown();
   return {std::make_unique<VlmPathRater>(endpoint, std::move(images)), endpoint->shared_counters()};
 }
 
-ModelBackend<Retriever> make_embedding_retriever(const YAML::Node& options, const std::string& path) {
+ModelBackend<Retriever> make_embedding_retriever(const YAML::Node& options, const std::string& path,
+                                                 const std::filesystem::path& cache_dir) {
   model::OptionReader reader(options, path, "embedding");
   EmbeddingRetrieverOptions o;
   o.node_embeddings = model::expand_home(reader.require<std::string>("node_embeddings"));
@@ -84,7 +89,7 @@ ModelBackend<Retriever> make_embedding_retriever(const YAML::Node& options, cons
   std::shared_ptr<const model::ModelEndpoint> endpoint;
   std::shared_ptr<const model::CallCounters> counters = std::make_shared<const model::CallCounters>();
   if (reader.has("base_url")) {
-    endpoint = read_endpoint(reader, "embedding-retrieval", "retrieval");
+    endpoint = read_endpoint(reader, "embedding-retrieval", "retrieval", cache_dir);
     counters = endpoint->shared_counters();
   } else {
     for (const char* key : {"model", "api_key_env", "modality", "cache", "timeout_s", "max_concurrency", "retries"})
@@ -116,9 +121,10 @@ CaptionOptions read_caption_options(model::OptionReader& reader) {
 
 }  // namespace
 
-std::unique_ptr<VlmCaptioner> make_vlm_captioner(const YAML::Node& options, const std::string& path) {
+std::unique_ptr<VlmCaptioner> make_vlm_captioner(const YAML::Node& options, const std::string& path,
+                                                 const std::filesystem::path& cache_dir) {
   model::OptionReader reader(options, path, "vlm");
-  auto endpoint = read_endpoint(reader, "vlm-captioning", "captioning");
+  auto endpoint = read_endpoint(reader, "vlm-captioning", "captioning", cache_dir);
   auto images = read_image_options(reader, false);
   const CaptionOptions caption = read_caption_options(reader);
   reader.reject_unknown();

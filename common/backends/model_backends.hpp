@@ -14,6 +14,7 @@
 //   embedding (retrieval): node_embeddings (required), text_embeddings, text_template;
 //                        base_url/model only when texts are embedded by a server
 // Unknown keys are errors naming their path.
+#include <filesystem>
 #include <memory>
 #include <string>
 
@@ -33,19 +34,26 @@ struct ModelBackend {
   std::shared_ptr<const model::CallCounters> counters;
 };
 
-// `path` names the options in messages ("backends.grounding").
+// `path` names the options in messages ("backends.grounding"); replies are kept in
+// cache_dir/model-replies.sqlite unless the options' `cache` names another file or `none`
+// (an empty cache_dir: none).
 ModelBackend<LandmarkExtractor> make_llm_landmark_extractor(const YAML::Node& options, const std::string& path,
+                                                            const std::filesystem::path& cache_dir,
                                                             std::shared_ptr<const LandmarkExtractor> fallback);
-ModelBackend<Grounder> make_vlm_grounder(const YAML::Node& options, const std::string& path);
-ModelBackend<PathRater> make_vlm_path_rater(const YAML::Node& options, const std::string& path);
+ModelBackend<Grounder> make_vlm_grounder(const YAML::Node& options, const std::string& path,
+                                         const std::filesystem::path& cache_dir);
+ModelBackend<PathRater> make_vlm_path_rater(const YAML::Node& options, const std::string& path,
+                                            const std::filesystem::path& cache_dir);
 // `travel caption`'s backend; its counters are the endpoint's (captioner.counters()).
-std::unique_ptr<VlmCaptioner> make_vlm_captioner(const YAML::Node& options, const std::string& path);
+std::unique_ptr<VlmCaptioner> make_vlm_captioner(const YAML::Node& options, const std::string& path,
+                                                 const std::filesystem::path& cache_dir);
 // What the captioner would ask with, read without connecting (for --estimate: no API key needed).
 struct CaptionSettings {
   model::ServerOptions server;
   CaptionOptions caption;
 };
 CaptionSettings read_caption_settings(const YAML::Node& options, const std::string& path);
-ModelBackend<Retriever> make_embedding_retriever(const YAML::Node& options, const std::string& path);
+ModelBackend<Retriever> make_embedding_retriever(const YAML::Node& options, const std::string& path,
+                                                 const std::filesystem::path& cache_dir);
 
 }  // namespace travel

@@ -82,7 +82,7 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
     throw Error((source.empty() ? std::string("<config>") : source.string()) + ": malformed YAML (" + e.what() + ")");
   }
   if (!root || root.IsNull()) return c;
-  reader.check_keys(root, "", {"data_root", "observations", "split", "scans", "map", "glove", "threads", "method", "backends", "services"});
+  reader.check_keys(root, "", {"data_root", "observations", "split", "scans", "map", "glove", "cache_dir", "threads", "method", "backends", "services"});
   std::string text;
   if (root["data_root"]) {
     reader.read(root, "data_root", "", text);
@@ -98,6 +98,10 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
   if (root["glove"]) {
     reader.read(root, "glove", "", text);
     c.glove = expand_home(text);
+  }
+  if (root["cache_dir"]) {
+    reader.read(root, "cache_dir", "", text);
+    c.cache_dir = expand_home(text);
   }
   reader.read(root, "threads", "", c.threads);
 

@@ -8,6 +8,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "common/core/cache_file.hpp"
 #include "common/env/data_root.hpp"
 #include "common/config/stage_services.hpp"
 #include "common/method/method_options.hpp"
@@ -50,7 +51,9 @@ struct Config {
   std::string split = "val_seen";
   std::vector<std::string> scans;   // empty: every scan of the split
   std::string map = "connectivity"; // or train_trajectories
-  std::filesystem::path glove;      // word vectors; default: the setup script's cache
+  std::filesystem::path glove;      // word vectors; empty: cache_dir / glove-6B-100d.bin
+  // This host's caches (graphs, term indexes, lemmas, length priors, model replies).
+  std::filesystem::path cache_dir = default_cache_dir();
   int threads = 0;                  // in-process worker threads; 0 = one per core
   MethodOptions method;
   BackendConfig landmarks, retrieval, grounding;

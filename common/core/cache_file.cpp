@@ -20,6 +20,10 @@ std::filesystem::path default_cache_dir() {
   return std::filesystem::path(home && *home ? home : ".") / ".cache" / "travel-cpp";
 }
 
+std::filesystem::path cache_subdir(const std::filesystem::path& cache_dir, std::string_view kind) {
+  return cache_dir.empty() ? cache_dir : cache_dir / kind;
+}
+
 bool read_cache_file(const std::filesystem::path& file, std::string& bytes) {
   std::error_code absent;
   if (!std::filesystem::is_regular_file(file, absent)) return false;

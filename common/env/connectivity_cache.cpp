@@ -92,16 +92,12 @@ std::optional<ConnectivityGraph> decode_connectivity(std::string_view bytes) {
 
 NavGraph cached_nav_graph(const std::filesystem::path& file, const std::string& scan,
                           const std::filesystem::path& cache_dir) {
-  thread_local std::string bytes, cached_bytes;  // a world loads many scans: one buffer each
+  thread_local std::string bytes;  // a world loads many scans: one buffer each
   read_file_bytes(file, bytes);
-  const auto cached = cache_dir / (fast_content_hash({kMagic, bytes}) + ".graph");
-  std::optional<ConnectivityGraph> graph;
-  if (read_cache_file(cached, cached_bytes)) graph = decode_connectivity(cached_bytes);
-  if (!graph) {
-    graph = parse_connectivity_json(bytes, file.string());
-    store_cache_file(cached, encode_connectivity(*graph), "graph");
-  }
-  return NavGraph(scan, std::move(graph->ids), std::move(graph->positions), graph->edges);
+  ConnectivityGraph graph = read_or_build_cache(
+      cache_dir, fast_content_hash({kMagic, bytes}) + ".graph", "graph",
+      [&] { return parse_connectivity_json(bytes, file.string()); }, decode_connectivity, encode_connectivity);
+  return NavGraph(scan, std::move(graph.ids), std::move(graph.positions), graph.edges);
 }
 
 }  // namespace travel

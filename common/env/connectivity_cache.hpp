@@ -23,8 +23,8 @@ namespace travel {
 std::string encode_connectivity(const ConnectivityGraph& graph);
 std::optional<ConnectivityGraph> decode_connectivity(std::string_view bytes);
 
-// NavGraph::from_connectivity through the cache; the same errors for a bad file (nothing is
-// stored for it).
+// NavGraph::from_connectivity through the cache (empty cache_dir: none); the same errors for a
+// bad file (nothing is stored for it).
 NavGraph cached_nav_graph(const std::filesystem::path& file, const std::string& scan,
                           const std::filesystem::path& cache_dir);
 

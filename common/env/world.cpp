@@ -59,10 +59,10 @@ std::shared_ptr<const Scene> World::scene(const std::string& scan) const {
 }
 
 std::shared_ptr<const Scene> World::load(const std::string& scan) const {
-  NavGraph full = cached_nav_graph(root_.connectivity(scan), scan, default_cache_dir() / "graphs");
+  NavGraph full = cached_nav_graph(root_.connectivity(scan), scan, cache_subdir(options_.cache_dir, "graphs"));
   std::unique_ptr<NavGraph> planning;
   if (map_kind_ == MapKind::kTrainTrajectories) planning = train_map(full);
-  if (!with_observations_) return std::make_shared<const Scene>(std::move(full), std::move(planning), ObservationStore{});
+  if (!options_.with_observations) return std::make_shared<const Scene>(std::move(full), std::move(planning), ObservationStore{});
   // Read now to tell what they hold, parsed only when first used; a file that changed in
   // between is refused rather than mixed up with what the digest named.
   const auto captions = root_.captions(scan), objects = root_.objects(scan);

@@ -1,5 +1,6 @@
 #pragma once
 // Loads each scan's Scene once, on first use, and shares it between threads.
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -19,12 +20,17 @@ enum class MapKind {
 MapKind parse_map_kind(const std::string& text);  // "connectivity" | "train_trajectories"
 std::string to_string(MapKind kind);
 
-class World {
- public:
+struct WorldOptions {
   // Without observations, scenes hold graphs only: for processes that never match phrases
   // (paths, the evaluator), which then skip reading the captions and objects.
-  World(DataRoot root, MapKind map_kind, bool with_observations = true)
-      : root_(std::move(root)), map_kind_(map_kind), with_observations_(with_observations) {}
+  bool with_observations = true;
+  std::filesystem::path cache_dir;  // parsed graphs are kept in cache_dir/graphs; empty: not kept
+};
+
+class World {
+ public:
+  World(DataRoot root, MapKind map_kind, WorldOptions options = {})
+      : root_(std::move(root)), map_kind_(map_kind), options_(std::move(options)) {}
 
   const DataRoot& data_root() const { return root_; }
   MapKind map_kind() const { return map_kind_; }
@@ -45,7 +51,7 @@ class World {
 
   DataRoot root_;
   MapKind map_kind_;
-  bool with_observations_ = true;
+  WorldOptions options_;
   mutable std::mutex mutex_;
   mutable std::map<std::string, std::shared_ptr<Slot>> slots_;
   mutable std::once_flag train_paths_once_;

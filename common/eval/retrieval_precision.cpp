@@ -7,7 +7,7 @@
 
 #include "common/core/error.hpp"
 #include "common/metrics/path_metrics.hpp"
-#include "common/pipeline/stages.hpp"
+#include "common/pipeline/planning.hpp"
 
 namespace travel {
 

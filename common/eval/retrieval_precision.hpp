@@ -10,6 +10,7 @@
 #include <string>
 #include <utility>
 
+#include "common/backends/backends.hpp"
 #include "common/env/world.hpp"
 #include "common/pipeline/episode_result.hpp"
 #include "common/domain/types.hpp"

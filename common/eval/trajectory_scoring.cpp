@@ -9,6 +9,7 @@
 #include "common/core/error.hpp"
 #include "common/core/file_bytes.hpp"
 #include "common/eval/result_json.hpp"
+#include "common/pipeline/scoring.hpp"
 
 namespace travel {
 

@@ -12,8 +12,8 @@
 #include "common/domain/types.hpp"
 #include "common/domain/episode.hpp"
 #include "common/env/world.hpp"
+#include "common/method/method_options.hpp"
 #include "common/pipeline/episode_result.hpp"
-#include "common/pipeline/stages.hpp"
 
 namespace travel {
 

@@ -14,13 +14,11 @@ constexpr std::string_view kFormat = "length-prior 1";
 
 LengthPrior fitted_length_prior(const std::filesystem::path& training_file, const std::filesystem::path& cache_dir) {
   const std::string bytes = read_file_bytes(training_file);
-  const auto cached = cache_dir / (fast_content_hash({kFormat, bytes}) + ".prior");
-  std::string stored;
-  if (read_cache_file(cached, stored))
-    if (auto prior = LengthPrior::parse(stored)) return std::move(*prior);
-  LengthPrior prior = LengthPrior::fit(parse_r2r_episodes(bytes, training_file.string()));
-  store_cache_file(cached, prior.serialize(), "length prior");
-  return prior;
+  return read_or_build_cache(
+      cache_dir, fast_content_hash({kFormat, bytes}) + ".prior", "length prior",
+      [&] { return LengthPrior::fit(parse_r2r_episodes(bytes, training_file.string())); },
+      LengthPrior::parse,
+      [](const LengthPrior& prior) { return prior.serialize(); });
 }
 
 }  // namespace travel

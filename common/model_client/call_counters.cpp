@@ -3,38 +3,22 @@
 namespace travel::model {
 
 CallCountersSnapshot& CallCountersSnapshot::operator+=(const CallCountersSnapshot& o) {
-  calls += o.calls;
-  http_requests += o.http_requests;
-  retries += o.retries;
-  failures += o.failures;
-  prompt_tokens += o.prompt_tokens;
-  completion_tokens += o.completion_tokens;
-  cache_hits += o.cache_hits;
-  cache_misses += o.cache_misses;
-  malformed_replies += o.malformed_replies;
-  fallbacks += o.fallbacks;
-  cost_nano_usd += o.cost_nano_usd;
+  for (const auto& f : kCallCounterFields) this->*f.value += o.*f.value;
   return *this;
 }
 
 bool CallCountersSnapshot::empty() const {
-  return calls == 0 && http_requests == 0 && retries == 0 && failures == 0 && prompt_tokens == 0 &&
-         completion_tokens == 0 && cache_hits == 0 && cache_misses == 0 && malformed_replies == 0 && fallbacks == 0 &&
-         cost_nano_usd == 0;
+  for (const auto& f : kCallCounterFields)
+    if (this->*f.value != 0) return false;
+  return true;
 }
 
 nlohmann::json to_json(const CallCountersSnapshot& c) {
-  return {{"calls", c.calls},
-          {"http_requests", c.http_requests},
-          {"retries", c.retries},
-          {"failures", c.failures},
-          {"prompt_tokens", c.prompt_tokens},
-          {"completion_tokens", c.completion_tokens},
-          {"cache_hits", c.cache_hits},
-          {"cache_misses", c.cache_misses},
-          {"malformed_replies", c.malformed_replies},
-          {"fallbacks", c.fallbacks},
-          {"cost_usd", static_cast<double>(c.cost_nano_usd) * 1e-9}};
+  nlohmann::json out = nlohmann::json::object();
+  for (const auto& f : kCallCounterFields)
+    if (f.value != &CallCountersSnapshot::cost_nano_usd) out[f.name] = c.*f.value;
+  out["cost_usd"] = static_cast<double>(c.cost_nano_usd) * 1e-9;
+  return out;
 }
 
 namespace {
@@ -66,17 +50,7 @@ UsageSink* UsageScope::current() { return current_sink; }
 
 CallCountersSnapshot CallCounters::snapshot() const {
   CallCountersSnapshot s;
-  s.calls = calls.load();
-  s.http_requests = http_requests.load();
-  s.retries = retries.load();
-  s.failures = failures.load();
-  s.prompt_tokens = prompt_tokens.load();
-  s.completion_tokens = completion_tokens.load();
-  s.cache_hits = cache_hits.load();
-  s.cache_misses = cache_misses.load();
-  s.malformed_replies = malformed_replies.load();
-  s.fallbacks = fallbacks.load();
-  s.cost_nano_usd = cost_nano_usd.load();
+  for (const auto& f : kCallCounterFields) s.*f.value = (this->*f.counter).load();
   return s;
 }
 

@@ -60,6 +60,27 @@ class CallCounters {
 };
 
 // The counts of one unit of work (an episode), by stage; safe to add to from many threads.
+// Every counter once: its name (the proto's ModelCalls field and the JSON key; cost_nano_usd is
+// written as cost_usd, in USD) and where it lives in each struct.
+struct CallCounterField {
+  const char* name;
+  int64_t CallCountersSnapshot::*value;
+  CallCounters::Field counter;
+};
+inline constexpr CallCounterField kCallCounterFields[] = {
+    {"calls", &CallCountersSnapshot::calls, &CallCounters::calls},
+    {"http_requests", &CallCountersSnapshot::http_requests, &CallCounters::http_requests},
+    {"retries", &CallCountersSnapshot::retries, &CallCounters::retries},
+    {"failures", &CallCountersSnapshot::failures, &CallCounters::failures},
+    {"prompt_tokens", &CallCountersSnapshot::prompt_tokens, &CallCounters::prompt_tokens},
+    {"completion_tokens", &CallCountersSnapshot::completion_tokens, &CallCounters::completion_tokens},
+    {"cache_hits", &CallCountersSnapshot::cache_hits, &CallCounters::cache_hits},
+    {"cache_misses", &CallCountersSnapshot::cache_misses, &CallCounters::cache_misses},
+    {"malformed_replies", &CallCountersSnapshot::malformed_replies, &CallCounters::malformed_replies},
+    {"fallbacks", &CallCountersSnapshot::fallbacks, &CallCounters::fallbacks},
+    {"cost_nano_usd", &CallCountersSnapshot::cost_nano_usd, &CallCounters::cost_nano_usd},
+};
+
 class UsageSink {
  public:
   void add(const std::string& stage, CallCounters::Field field, int64_t n);

@@ -4,6 +4,7 @@
 #include <limits>
 
 #include "common/core/error.hpp"
+#include "common/pipeline/planning.hpp"
 
 namespace travel {
 

@@ -7,10 +7,12 @@
 #include <string>
 #include <vector>
 
+#include "common/backends/backends.hpp"
 #include "common/env/world.hpp"
 #include "common/pipeline/episode_result.hpp"
 #include "common/pipeline/grounding_schedule.hpp"
-#include "common/pipeline/stages.hpp"
+#include "common/pipeline/ranking.hpp"
+#include "common/pipeline/scoring.hpp"
 
 namespace travel {
 

@@ -5,10 +5,10 @@
 #include <vector>
 
 #include "common/domain/episode.hpp"
+#include "common/domain/types.hpp"
 #include "common/method/hypotheses.hpp"
 #include "common/metrics/path_metrics.hpp"
 #include "common/pipeline/episode_usage.hpp"
-#include "common/backends/backends.hpp"
 
 namespace travel {
 
@@ -34,20 +34,14 @@ struct EpisodeResult {
   // The path chosen in repeat r: the hypothesis, or the start alone when there was none.
   Path chosen_path(size_t repeat = 0) const;
 
-  // Grounding counts, for Approach I. The pipeline calls count_grounding with
-  // how many nodes it asked the grounder about and how many path nodes all its hypotheses
-  // have (a node shared by hypotheses counted for each), before anything trims the
-  // hypotheses; where it did not (a pipeline that does not count), they are worked out from
-  // the result. All 0 when nothing was grounded (Approach II rates whole paths instead).
+  // Grounding counts (Approach I; all 0 when nothing was grounded): the pipeline reports the
+  // distinct nodes it asked about and its hypotheses' path nodes before any trim; a result
+  // without them has them worked out from what it holds.
   void count_grounding(size_t grounded_nodes, size_t path_nodes);
-  // The grounding cells the paper's procedure asks for: every hypothesis's path nodes x the
-  // landmarks (a node shared by hypotheses counted for each).
-  int64_t grounding_cells_naive() const;
-  // The nodes the grounder is asked about (with landmarks to ground), each once with all its
-  // landmarks: the distinct nodes of all hypotheses.
-  int64_t grounding_nodes() const;
-  // The model calls made for grounding, cache hits excluded; with a grounder that asks no
-  // model (the embedded one), what a VLM grounder would have been asked: one call per node.
+  int64_t grounding_cells_naive() const;  // every hypothesis's path nodes x the landmarks
+  int64_t grounding_nodes() const;        // the distinct nodes, each asked once with all landmarks
+  // Model calls made for grounding, cache hits excluded; an embedded grounder counts the one
+  // call per node a VLM grounder would make.
   int64_t grounding_calls() const;
 };
 

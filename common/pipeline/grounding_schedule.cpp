@@ -5,6 +5,7 @@
 #include <numeric>
 
 #include "common/core/error.hpp"
+#include "common/pipeline/ranking.hpp"
 
 // How lazy grounding keeps the result exact.
 //

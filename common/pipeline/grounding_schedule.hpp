@@ -12,7 +12,7 @@
 
 #include "common/method/hypothesis_table.hpp"
 #include "common/method/instruction_cues.hpp"
-#include "common/pipeline/stages.hpp"
+#include "common/method/method_options.hpp"
 
 namespace travel {
 

@@ -4,6 +4,8 @@
 
 #include "common/core/error.hpp"
 #include "common/pipeline/episode_flow.hpp"
+#include "common/pipeline/ranking.hpp"
+#include "common/pipeline/scoring.hpp"
 
 namespace travel {
 

@@ -2,8 +2,9 @@
 // The whole TRAVEL procedure for one episode in this process: the baseline the service
 // pipeline is compared against, result for result.
 #include "common/env/world.hpp"
+#include "common/method/method_options.hpp"
 #include "common/pipeline/episode_result.hpp"
-#include "common/pipeline/stages.hpp"
+#include "common/backends/backends.hpp"
 
 namespace travel {
 

@@ -148,6 +148,12 @@ nlohmann::json options_summary_fields(const OptionEntries& run) {
   return fields;
 }
 
+nlohmann::json run_summary_fields(const Config& config) {
+  nlohmann::json fields = options_summary_fields(run_options(config));
+  fields["data_root"] = std::filesystem::absolute(config.data_root).string();
+  return fields;
+}
+
 std::string describe_differences(const OptionEntries& here, const OptionEntries& run) {
   std::set<std::string> keys;
   for (const auto& [key, value] : here) keys.insert(key);

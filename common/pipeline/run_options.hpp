@@ -28,6 +28,9 @@ std::string options_digest(const OptionEntries& entries);
 // What summary.json says of them: `options` (every entry), `options_digest`, and the method
 // fields a reader looks for first (map, seed, top_k, hypotheses, ranking).
 nlohmann::json options_summary_fields(const OptionEntries& run);
+// What every summary.json of a run with `config` says of it, in either mode: the fields above
+// and `data_root` (absolute: where `travel report` finds the maps).
+nlohmann::json run_summary_fields(const Config& config);
 
 // "backends.grounding.threshold is 0.5 here, 0.6 in the run; method.x is unset here, ...".
 std::string describe_differences(const OptionEntries& here, const OptionEntries& run);

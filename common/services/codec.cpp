@@ -1,5 +1,10 @@
 #include "common/services/codec.hpp"
 
+#include <google/protobuf/descriptor.h>
+#include <google/protobuf/message.h>
+
+#include <vector>
+
 #include "common/core/error.hpp"
 #include "common/net/service_error.hpp"
 
@@ -177,20 +182,32 @@ RankingInputs from_proto(const v1::AlignmentRequest& m) {
   return in;
 }
 
+namespace {
+
+// The ModelCalls field of each counter, by name (kCallCounterFields names the proto's fields).
+const std::vector<const google::protobuf::FieldDescriptor*>& model_calls_fields() {
+  static const auto fields = [] {
+    std::vector<const google::protobuf::FieldDescriptor*> out;
+    for (const auto& f : model::kCallCounterFields) {
+      const auto* field = v1::EpisodeResult::ModelCalls::descriptor()->FindFieldByName(f.name);
+      if (!field || field->cpp_type() != google::protobuf::FieldDescriptor::CPPTYPE_INT64)
+        throw Error(std::string("travel.v1.EpisodeResult.ModelCalls has no int64 field ") + f.name);
+      out.push_back(field);
+    }
+    return out;
+  }();
+  return fields;
+}
+
+}  // namespace
+
 void to_proto(const EpisodeUsage& u, v1::EpisodeResult::Usage* usage) {
+  const auto& fields = model_calls_fields();
   for (const auto& [stage, c] : u.stages) {
     auto& calls = (*usage->mutable_stages())[stage];
-    calls.set_calls(c.calls);
-    calls.set_http_requests(c.http_requests);
-    calls.set_retries(c.retries);
-    calls.set_failures(c.failures);
-    calls.set_prompt_tokens(c.prompt_tokens);
-    calls.set_completion_tokens(c.completion_tokens);
-    calls.set_cache_hits(c.cache_hits);
-    calls.set_cache_misses(c.cache_misses);
-    calls.set_malformed_replies(c.malformed_replies);
-    calls.set_fallbacks(c.fallbacks);
-    calls.set_cost_nano_usd(c.cost_nano_usd);
+    const auto* reflection = calls.GetReflection();
+    for (size_t i = 0; i < fields.size(); ++i)
+      reflection->SetInt64(&calls, fields[i], c.*model::kCallCounterFields[i].value);
   }
   usage->set_grounding_counted(u.grounding_counted);
   usage->set_grounding_nodes(u.grounding_nodes);
@@ -198,20 +215,12 @@ void to_proto(const EpisodeUsage& u, v1::EpisodeResult::Usage* usage) {
 }
 
 EpisodeUsage from_proto(const v1::EpisodeResult::Usage& m) {
+  const auto& fields = model_calls_fields();
   EpisodeUsage u;
   for (const auto& [stage, calls] : m.stages()) {
     auto& c = u.stages[stage];
-    c.calls = calls.calls();
-    c.http_requests = calls.http_requests();
-    c.retries = calls.retries();
-    c.failures = calls.failures();
-    c.prompt_tokens = calls.prompt_tokens();
-    c.completion_tokens = calls.completion_tokens();
-    c.cache_hits = calls.cache_hits();
-    c.cache_misses = calls.cache_misses();
-    c.malformed_replies = calls.malformed_replies();
-    c.fallbacks = calls.fallbacks();
-    c.cost_nano_usd = calls.cost_nano_usd();
+    const auto* reflection = calls.GetReflection();
+    for (size_t i = 0; i < fields.size(); ++i) c.*model::kCallCounterFields[i].value = reflection->GetInt64(calls, fields[i]);
   }
   u.grounding_counted = m.grounding_counted();
   u.grounding_nodes = m.grounding_nodes();

@@ -16,7 +16,6 @@
 
 #include "common/net/client.hpp"
 #include "common/pipeline/run_options.hpp"
-#include "common/pipeline/stages.hpp"
 
 namespace travel::services {
 

@@ -59,15 +59,6 @@ EpisodeResult summary_part(EpisodeResult&& r) {
 
 }  // namespace
 
-nlohmann::json Evaluator::report_fields(const Config& config) {
-  return {{"data_root", std::filesystem::absolute(config.data_root).string()},  // where `travel report` finds the maps
-          {"map", config.map},
-          {"seed", config.method.seed},
-          {"top_k", config.method.top_k},
-          {"hypotheses", to_string(config.method.hypotheses)},
-          {"ranking", to_string(config.method.ranking)}};
-}
-
 std::string Evaluator::handle(std::string_view body) {
   std::lock_guard lock(mutex_);
   return handle_locked(body, nullptr);

@@ -23,22 +23,19 @@
 #include "common/eval/summary.hpp"
 #include "common/pipeline/episode_result.hpp"
 #include "common/pipeline/run_options.hpp"
-#include "common/pipeline/stages.hpp"
 #include "common/services/result_spool.hpp"
 
 namespace travel::services {
 
 class Evaluator {
  public:
-  // `report_fields` go into every run's summary.json, as `travel run` writes them in-process
-  // (map, seed, top_k, hypotheses, ranking); the run's split comes from its RunOptions.
+  // `report_fields` (run_summary_fields of the service config) go into every run's
+  // summary.json, updated with the run's own options where it sent them.
   static constexpr size_t kDefaultKeptBudgetBytes = size_t{16} << 20;  // ~4,500 episodes of val seen
   Evaluator(const World& world, MethodOptions method, nlohmann::json report_fields = nlohmann::json::object(),
             size_t kept_budget_bytes = kDefaultKeptBudgetBytes)
       : world_(world), method_(method), report_fields_(std::move(report_fields)), kept_budget_(kept_budget_bytes) {}
 
-  // The fields above for a service config.
-  static nlohmann::json report_fields(const Config& config);
   // A run whose options (RunOptions.method_options) disagree with these on what the evaluator
   // reads (stage_options(.., "evaluator")) is refused with FAILED_PRECONDITION; `who` names
   // this evaluator in the refusal. Unset: not checked.

@@ -9,6 +9,7 @@
 #include "common/pipeline/episode_usage.hpp"
 #include "common/services/codec.hpp"
 #include "travel/v1/pipeline.pb.h"
+#include "common/pipeline/ranking.hpp"
 
 namespace travel::services {
 

@@ -7,7 +7,8 @@
 #include "common/config/stage_services.hpp"
 #include "common/env/world.hpp"
 #include "common/net/worker.hpp"
-#include "common/pipeline/stages.hpp"
+#include "common/backends/backends.hpp"
+#include "common/pipeline/ranking.hpp"
 
 namespace travel::services {
 

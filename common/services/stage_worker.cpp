@@ -72,7 +72,7 @@ int stage_worker_main(int argc, char** argv, const std::string& service, StageSe
     const bool with_observations =
         backend && backend->kind == "embedded" && (service == kRetrievalService || service == kGroundingService);
     context.world = std::make_unique<World>(run_data_root(context.config), parse_map_kind(context.config.map),
-                                            with_observations);
+                                            WorldOptions{with_observations, context.config.cache_dir});
     context.backends = make_backends(context.config, backends);
 
     net::WorkerOptions options;

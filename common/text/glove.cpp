@@ -45,7 +45,7 @@ void normalise(const float* in, float* out, int dim) {
 
 }  // namespace
 
-std::filesystem::path default_word_vectors_path() { return default_cache_dir() / "glove-6B-100d.bin"; }
+std::filesystem::path default_word_vectors_path() { return default_cache_dir() / kWordVectorsFile; }
 
 WordVectors WordVectors::open(const std::filesystem::path& path) {
   std::string why;

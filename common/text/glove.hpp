@@ -28,7 +28,8 @@ namespace travel::text {
 inline constexpr char kWordVectorsMagic[8] = {'T', 'R', 'V', 'L', 'G', 'L', 'V', '1'};
 
 // Where setup.sh / tools/glove_convert/fetch_glove.sh put the converted GloVe 6B 100-d vectors:
-// ${TRAVEL_CACHE_DIR:-$HOME/.cache/travel-cpp}/glove-6B-100d.bin
+// kWordVectorsFile in a cache directory, by default ${TRAVEL_CACHE_DIR:-$HOME/.cache/travel-cpp}.
+inline constexpr const char* kWordVectorsFile = "glove-6B-100d.bin";
 std::filesystem::path default_word_vectors_path();
 
 class WordVectors {

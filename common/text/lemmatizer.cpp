@@ -10,7 +10,6 @@
 #include <unordered_set>
 #include <vector>
 
-#include "common/core/cache_file.hpp"
 #include "common/core/error.hpp"
 #include "common/text/lemma_answers.hpp"
 
@@ -91,20 +90,30 @@ const std::filesystem::path& open_wordnet() {
 }  // namespace
 
 Lemmatizer& Lemmatizer::instance() {
-  static Lemmatizer lemmatizer(default_cache_dir() / "lemmas");
+  static Lemmatizer lemmatizer({});
   return lemmatizer;
 }
 
 Lemmatizer::Lemmatizer(const std::filesystem::path& answers_dir) {
+  {
+    std::lock_guard lock(wordnet_mutex());
+    open_wordnet();
+  }
+  keep_answers_in(answers_dir);
+}
+
+void Lemmatizer::keep_answers_in(const std::filesystem::path& answers_dir) {
   std::lock_guard lock(wordnet_mutex());
-  const auto& dictionary = open_wordnet();
-  if (answers_dir.empty()) return;
-  answers_key_ = lemma_answers_key(dictionary);
-  answers_file_ = lemma_answers_file(answers_dir, answers_key_);
+  const std::string key = answers_dir.empty() ? "" : lemma_answers_key(open_wordnet());
+  const std::filesystem::path file = answers_dir.empty() ? "" : lemma_answers_file(answers_dir, key);
+  if (file == answers_file_) return;
+  save_answers_locked();
+  answers_key_ = key;
+  answers_file_ = file;
   LemmaAnswers stored;
-  if (read_lemma_answers(answers_file_, answers_key_, stored)) {
-    senses_ = std::move(stored.senses);
-    noun_lemmas_ = std::move(stored.noun_lemmas);
+  if (!file.empty() && read_lemma_answers(file, key, stored)) {
+    senses_.merge(stored.senses);
+    noun_lemmas_.merge(stored.noun_lemmas);
   }
 }
 

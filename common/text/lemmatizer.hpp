@@ -24,9 +24,12 @@ struct WordSenses {
 
 class Lemmatizer {
  public:
-  // The process-wide instance, its answers kept in default_cache_dir() / "lemmas"; the first
-  // call opens the WordNet dictionary and throws travel::Error if it cannot be found.
+  // The process-wide instance, its answers in memory until keep_answers_in(); the first call
+  // opens the WordNet dictionary and throws travel::Error if it cannot be found.
   static Lemmatizer& instance();
+  // From now on reads answers from and saves them to `answers_dir` (after saving what is
+  // unsaved to the previous one); empty: kept in memory only.
+  void keep_answers_in(const std::filesystem::path& answers_dir);
   // One whose answers are read from and saved to `answers_dir` (lemma_answers.hpp; empty: kept
   // in memory only). Every instance shares the one WordNet of the process.
   explicit Lemmatizer(const std::filesystem::path& answers_dir);

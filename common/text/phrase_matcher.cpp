@@ -8,6 +8,7 @@
 #include <string_view>
 #include <unordered_map>
 
+#include "common/core/cache_file.hpp"
 #include "common/core/error.hpp"
 #include "common/text/lemmatizer.hpp"
 #include "common/text/term_blocks.hpp"
@@ -230,40 +231,36 @@ TermIndex PhraseMatcher::index_terms(const Scene& scene) const {
 }
 
 std::shared_ptr<const PhraseMatcher::SceneTerms> PhraseMatcher::build_terms(const Scene& scene) const {
-  std::optional<TermIndex> index;
-  std::string key;
-  if (!options_.term_index_dir.empty()) {
-    key = term_index_key(scene, options_.use_captions, options_.use_objects);
-    index = read_term_index(options_.term_index_dir, scene.scan(), key);
-  }
-  if (!index) {
-    index = index_terms(scene);
-    if (!key.empty()) write_term_index(options_.term_index_dir, scene.scan(), key, *index);
-  }
+  const std::string key =
+      options_.term_index_dir.empty() ? "" : term_index_key(scene, options_.use_captions, options_.use_objects);
+  TermIndex index = read_or_build_cache(
+      options_.term_index_dir, term_index_file_name(scene.scan(), key), "term index", [&] { return index_terms(scene); },
+      [&](std::string_view text) { return decode_term_index(text, key); },
+      [&](const TermIndex& built) { return encode_term_index(built, key); });
   auto terms = std::make_shared<SceneTerms>();
   terms->ids = scene.full_graph().ids();
-  for (auto& [viewpoint, sources] : index->sources) terms->sources[viewpoint] = std::move(sources);
+  for (auto& [viewpoint, sources] : index.sources) terms->sources[viewpoint] = std::move(sources);
   const size_t dim = static_cast<size_t>(vectors_->dim());
-  const size_t count = index->terms.size(), padded = (count + kLanes - 1) / kLanes * kLanes;
+  const size_t count = index.terms.size(), padded = (count + kLanes - 1) / kLanes * kLanes;
   const TermBlocks::Shape shape{count, padded * dim, static_cast<uint32_t>(kLanes), static_cast<uint32_t>(dim)};
   std::filesystem::path blocks_file;
   std::optional<TermBlocks> mapped;
   if (!key.empty()) {
     blocks_file = TermBlocks::file(options_.term_index_dir, scene.scan(),
-                                   TermBlocks::key(vectors_->identity(), shape, index->terms));
+                                   TermBlocks::key(vectors_->identity(), shape, index.terms));
     mapped = TermBlocks::map(blocks_file, shape);
   }
   terms->terms.reserve(count);
   if (mapped) {
     terms->blocks = std::move(*mapped);
     for (size_t t = 0; t < count; ++t)
-      terms->terms.push_back({join(index->terms[t], 0, index->terms[t].size()), terms->blocks.has_vector()[t] != 0});
+      terms->terms.push_back({join(index.terms[t], 0, index.terms[t].size()), terms->blocks.has_vector()[t] != 0});
   } else {
     terms->blocks = TermBlocks(shape);
     for (size_t t = 0; t < padded; ++t) {
       PhraseVector v;
       if (t < count) {
-        v = embed_lemmas(index->terms[t]);
+        v = embed_lemmas(index.terms[t]);
         terms->blocks.has_vector_to_fill()[t] = v.vector.empty() ? 0 : 1;
         terms->terms.push_back({std::move(v.lemmas), !v.vector.empty()});
       }

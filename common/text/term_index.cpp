@@ -5,7 +5,6 @@
 #include <sstream>
 #include <string_view>
 
-#include "common/core/cache_file.hpp"
 #include "common/core/stable_hash.hpp"
 
 namespace travel {
@@ -15,10 +14,6 @@ namespace {
 // Bump when the tokenizer, the lemmatizer's use or the way terms are formed changes.
 constexpr int kFormat = 1;
 constexpr std::string_view kMagic = "travel-term-index";
-
-std::filesystem::path file_of(const std::filesystem::path& dir, const std::string& scan, const std::string& key) {
-  return dir / (scan + "-" + key + ".terms");
-}
 
 // The next line of `rest` (without its '\n') into `line`; false at the end.
 bool next_line(std::string_view& rest, std::string_view& line) {
@@ -78,10 +73,11 @@ std::string term_index_key(const Scene& scene, bool use_captions, bool use_objec
 
 // Lines: the header, "terms N", N lines of space-separated lemmas, "sources V", V lines of
 // "<viewpoint>\t<source count>\t<id,id,...>;<id,...>;...", "end".
-std::optional<TermIndex> read_term_index(const std::filesystem::path& dir, const std::string& scan,
-                                         const std::string& key) {
-  std::string text;
-  if (!read_cache_file(file_of(dir, scan, key), text)) return std::nullopt;
+std::string term_index_file_name(const std::string& scan, const std::string& key) {
+  return scan + "-" + key + ".terms";
+}
+
+std::optional<TermIndex> decode_term_index(std::string_view text, const std::string& key) {
   std::string_view rest = text, line;
   const std::string header = std::string(kMagic) + " " + std::to_string(kFormat) + " " + key;
   if (!next_line(rest, line) || line != header) return std::nullopt;
@@ -115,8 +111,7 @@ std::optional<TermIndex> read_term_index(const std::filesystem::path& dir, const
   return index;
 }
 
-void write_term_index(const std::filesystem::path& dir, const std::string& scan, const std::string& key,
-                      const TermIndex& index) {
+std::string encode_term_index(const TermIndex& index, const std::string& key) {
   std::ostringstream out;
   out << kMagic << ' ' << kFormat << ' ' << key << '\n' << "terms " << index.terms.size() << '\n';
   for (const auto& term : index.terms) {
@@ -133,7 +128,7 @@ void write_term_index(const std::filesystem::path& dir, const std::string& scan,
     out << '\n';
   }
   out << "end\n";
-  store_cache_file(file_of(dir, scan, key), out.str(), "term index");
+  return out.str();
 }
 
 }  // namespace travel

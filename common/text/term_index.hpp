@@ -10,12 +10,11 @@
 //                               for a World's scene, of the observation files' bytes, so a
 //                               process that finds the file never parses the observations)
 //
-// A file that is missing, unreadable or of another key is ignored and written anew; files are
-// written to a temporary name and renamed, so a reader never sees half a file.
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -32,11 +31,10 @@ struct TermIndex {
 // What the index of `scene` depends on, as a hex string (options: use_captions, use_objects).
 std::string term_index_key(const Scene& scene, bool use_captions, bool use_objects);
 
-// The index stored for `scene` under `key`, or nullopt (no file, or one that does not parse).
-std::optional<TermIndex> read_term_index(const std::filesystem::path& dir, const std::string& scan,
-                                         const std::string& key);
-// Stores it; failures (a read-only cache, a full disk) are logged and otherwise ignored.
-void write_term_index(const std::filesystem::path& dir, const std::string& scan, const std::string& key,
-                      const TermIndex& index);
+// The cache file of a scan's index under `key`, and its text (written and read by
+// read_or_build_cache); decoding gives nullopt for text that does not parse or has another key.
+std::string term_index_file_name(const std::string& scan, const std::string& key);
+std::string encode_term_index(const TermIndex& index, const std::string& key);
+std::optional<TermIndex> decode_term_index(std::string_view text, const std::string& key);
 
 }  // namespace travel

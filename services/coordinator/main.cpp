@@ -7,6 +7,7 @@
 #include <iostream>
 #include <optional>
 
+#include "common/pipeline/prepare_method.hpp"
 #include "common/config/config.hpp"
 #include "common/net/termination_signal.hpp"
 #include "common/services/coordinator.hpp"
@@ -46,7 +47,8 @@ int main(int argc, char** argv) {
     options.method = config.method;
     options.run_options = travel::run_options(config);
     // Lazy grounding bounds the combined score, which needs the length prior.
-    if (options.method.lazy_grounding) travel::prepare_method(options.method, travel::DataRoot(data.value_or(config.data_root.string())));
+    if (options.method.lazy_grounding) travel::prepare_method(options.method, travel::DataRoot(data.value_or(config.data_root.string())),
+                                                                config.cache_dir);
     options.security = travel::net::resolve_security(curve_files(config.services.security), security, role);
     zmq::context_t context;
     travel::services::Coordinator coordinator(context, options);

@@ -10,7 +10,7 @@ int main(int argc, char** argv) {
   std::shared_ptr<Evaluator> evaluator;
   return stage_worker_main(argc, argv, kEvaluatorService, {.landmarks = false, .retrieval = false, .grounding = false},
                            [&evaluator](const StageContext& c) -> travel::net::BatchHandler {
-                             evaluator = std::make_shared<Evaluator>(*c.world, c.config.method, Evaluator::report_fields(c.config));
+                             evaluator = std::make_shared<Evaluator>(*c.world, c.config.method, travel::run_summary_fields(c.config));
                              evaluator->check_options(travel::run_options(c.config),
                                                       "travel-evaluator (config " + c.config.source.string() + ")");
                              return [evaluator](const std::vector<std::string_view>& bodies) {

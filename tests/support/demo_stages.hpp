@@ -7,7 +7,7 @@
 
 #include "common/config/config.hpp"
 #include "common/env/world.hpp"
-#include "common/pipeline/stages.hpp"
+#include "common/pipeline/prepare_method.hpp"
 #include "common/backends/backend_factory.hpp"
 
 #ifndef TRAVEL_SOURCE_DIR
@@ -29,7 +29,7 @@ struct DemoStages {
         world(DataRoot(demo_root()), MapKind::kConnectivity),
         backends(make_backends(config, {.landmarks = true, .retrieval = true, .grounding = true, .rating = false})),
         method(config.method) {
-    prepare_method(method, world.data_root());
+    prepare_method(method, world.data_root(), config.cache_dir);
   }
 
   Config config;

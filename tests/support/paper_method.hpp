@@ -1,7 +1,7 @@
 #pragma once
 // The paper's procedure (configs/paper.yaml's method) for tests that pin its behaviour: the
 // built-in defaults are configs/local.yaml's.
-#include "common/pipeline/stages.hpp"
+#include "common/method/method_options.hpp"
 
 namespace travel::testing {
 

@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <functional>
+#include <optional>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -33,6 +36,52 @@ TEST(CacheFile, AnUnwritableDirectoryOnlyCostsTheCache) {
   EXPECT_FALSE(store_cache_file(blocker / "scan.graph", "bytes", "test"));
   EXPECT_FALSE(std::filesystem::exists(blocker / "scan.graph"));
   EXPECT_EQ(read_file_bytes(blocker), "x");
+}
+
+// A cached value of the read-or-build helper: a number stored as its decimal text.
+struct CountingBuilds {
+  int builds = 0;
+  int value = 42;
+  int operator()() { return ++builds, value; }
+  static std::optional<int> decode(std::string_view text) {
+    if (text.empty() || text.find_first_not_of("0123456789") != std::string_view::npos) return std::nullopt;
+    return std::stoi(std::string(text));
+  }
+  static std::string encode(int value) { return std::to_string(value); }
+};
+
+TEST(CacheFile, ReadOrBuildStoresOnceAndReadsAfter) {
+  testing::TempDir dir;
+  CountingBuilds build;
+  const auto get = [&] {
+    return read_or_build_cache(dir.path() / "kind", "key.n", "test", std::ref(build), CountingBuilds::decode,
+                               CountingBuilds::encode);
+  };
+  EXPECT_EQ(get(), 42);
+  EXPECT_EQ(read_file_bytes(dir.path() / "kind" / "key.n"), "42");
+  build.value = 7;  // what a build would give now: the stored value is read instead
+  EXPECT_EQ(get(), 42);
+  EXPECT_EQ(build.builds, 1);
+}
+
+TEST(CacheFile, ReadOrBuildReplacesAFileThatDoesNotDecode) {
+  testing::TempDir dir;
+  const auto file = dir.write("key.n", "torn");
+  CountingBuilds build;
+  EXPECT_EQ(read_or_build_cache(dir.path(), "key.n", "test", std::ref(build), CountingBuilds::decode,
+                                CountingBuilds::encode),
+            42);
+  EXPECT_EQ(build.builds, 1);
+  EXPECT_EQ(read_file_bytes(file), "42");
+}
+
+TEST(CacheFile, ReadOrBuildWithoutADirectoryKeepsNothing) {
+  CountingBuilds build;
+  for (int i = 0; i < 2; ++i)
+    EXPECT_EQ(read_or_build_cache({}, "key.n", "test", std::ref(build), CountingBuilds::decode, CountingBuilds::encode),
+              42);
+  EXPECT_EQ(build.builds, 2);
+  EXPECT_FALSE(std::filesystem::exists("key.n")) << "stored relative to the current directory";
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "common/core/error.hpp"
+#include "common/pipeline/planning.hpp"
 
 namespace travel {
 namespace {

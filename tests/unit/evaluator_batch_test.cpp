@@ -12,6 +12,7 @@
 #include "common/services/evaluator.hpp"
 #include "tests/support/temp_dir.hpp"
 #include "travel/v1/run.pb.h"
+#include "common/pipeline/scoring.hpp"
 
 namespace travel {
 namespace {

@@ -21,6 +21,8 @@
 #include "common/pipeline/run_episodes.hpp"
 #include "common/backends/backend_factory.hpp"
 #include "tests/support/temp_dir.hpp"
+#include "common/pipeline/prepare_method.hpp"
+#include "common/pipeline/ranking.hpp"
 
 namespace travel {
 namespace {
@@ -276,7 +278,7 @@ FiveScanRun run_five_scans(const std::string& config_name, bool lazy) {
   World world(root, MapKind::kConnectivity);
   const BackendSet backends = make_backends(config);
   MethodOptions method = config.method;
-  prepare_method(method, root);
+  prepare_method(method, root, config.cache_dir);
   const InProcessPipeline pipeline(world, backends.view(), method);
   FiveScanRun run;
   run.results = run_episodes(pipeline, episodes, 2);

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "common/pipeline/stages.hpp"
+#include "common/pipeline/ranking.hpp"
 
 namespace travel {
 namespace {

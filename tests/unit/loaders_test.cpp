@@ -8,7 +8,7 @@
 #include "common/env/nav_graph.hpp"
 #include "common/env/observations.hpp"
 #include "common/env/world.hpp"
-#include "common/pipeline/stages.hpp"
+#include "common/pipeline/scoring.hpp"
 #include "tests/support/error_of.hpp"
 #include "tests/support/temp_dir.hpp"
 

@@ -1,7 +1,7 @@
 // Per-episode model usage: counts reach the episode that made them and no other (thread-local
 // sinks, parallel_for helpers included), survive a failed episode, travel through the
-// EpisodeResult message, and add up in summary.json; and the grounding counts of the
-// Performance issue (naive cells against calls sent), which are deterministic.
+// EpisodeResult message, and add up in summary.json; and the grounding counts (naive cells
+// against calls sent), which are deterministic.
 #include <gtest/gtest.h>
 
 #include <thread>
@@ -236,6 +236,33 @@ TEST(ModelUsage, UsageTravelsInTheEpisodeResultMessage) {
   EXPECT_EQ(back.grounding_calls(), 2);
   EXPECT_EQ(usage_to_json(back)["stages"]["grounding"]["completion_tokens"], 6);
   EXPECT_EQ(usage_to_json(back)["landmark_fallback"], true);
+}
+
+TEST(ModelUsage, EveryCounterHasItsOwnProtoFieldAndJsonKey) {
+  const auto* calls = v1::EpisodeResult::ModelCalls::descriptor();
+  EXPECT_EQ(static_cast<size_t>(calls->field_count()), std::size(model::kCallCounterFields))
+      << "a ModelCalls field no counter fills, or a counter the wire drops";
+  EpisodeResult r;
+  r.episode.id = "7_1";
+  r.episode.scan = "s";
+  r.episode.reference = {"a"};
+  int64_t distinct = 1;
+  for (const auto& f : model::kCallCounterFields) r.usage.stages["rating"].*f.value = distinct++;
+  const EpisodeResult back = services::from_proto(services::to_proto(r, 1));
+  for (const auto& f : model::kCallCounterFields)
+    EXPECT_EQ(back.usage.stages.at("rating").*f.value, r.usage.stages.at("rating").*f.value) << f.name;
+  const auto json = model::to_json(r.usage.stages.at("rating"));
+  EXPECT_EQ(json.size(), std::size(model::kCallCounterFields));
+  EXPECT_EQ(json["calls"], 1);
+  EXPECT_DOUBLE_EQ(json["cost_usd"].get<double>(), 11e-9);
+  CallCounters counters("rating");
+  for (const auto& f : model::kCallCounterFields) counters.add(f.counter, 5);
+  model::CallCountersSnapshot sum = counters.snapshot();
+  sum += r.usage.stages.at("rating");
+  distinct = 1;
+  for (const auto& f : model::kCallCounterFields) EXPECT_EQ(sum.*f.value, 5 + distinct++) << f.name;
+  EXPECT_FALSE(sum.empty());
+  EXPECT_TRUE(model::CallCountersSnapshot{}.empty());
 }
 
 }  // namespace

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "common/pipeline/stages.hpp"
+#include "common/pipeline/planning.hpp"
 
 namespace travel {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "common/pipeline/stages.hpp"
+#include "common/pipeline/scoring.hpp"
 #include "tests/support/line_world.hpp"
 #include "tests/support/temp_dir.hpp"
 

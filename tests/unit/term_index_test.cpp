@@ -75,13 +75,14 @@ TEST_F(TermIndexCache, WrittenIndexReadsBackTheSame) {
   TermIndex index;
   index.terms = {{"kitchen"}, {"kitchen", "cabinet"}, {}, {"long", "hallway"}};
   index.sources = {{"a", {{0, 1}, {}}}, {"b", {}}, {"c", {{}}}, {"d", {{3}, {2, 0}}}};
-  write_term_index(dir_.path(), "tiny", "0123456789abcdef", index);
-  const auto back = read_term_index(dir_.path(), "tiny", "0123456789abcdef");
+  const std::string text = encode_term_index(index, "0123456789abcdef");
+  const auto back = decode_term_index(text, "0123456789abcdef");
   ASSERT_TRUE(back);
   EXPECT_EQ(back->terms, index.terms);
   EXPECT_EQ(back->sources, index.sources);
-  EXPECT_FALSE(read_term_index(dir_.path(), "tiny", "fedcba9876543210")) << "another key's file was read";
-  EXPECT_FALSE(read_term_index(dir_.path(), "other", "0123456789abcdef"));
+  EXPECT_FALSE(decode_term_index(text, "fedcba9876543210")) << "another key's text was read";
+  EXPECT_NE(term_index_file_name("tiny", "0123456789abcdef"), term_index_file_name("other", "0123456789abcdef"));
+  EXPECT_NE(term_index_file_name("tiny", "0123456789abcdef"), term_index_file_name("tiny", "fedcba9876543210"));
 }
 
 TEST_F(TermIndexCache, KeyFollowsTheObservationsAndTheOptions) {
@@ -96,22 +97,12 @@ TEST_F(TermIndexCache, DamagedFilesAreNotUsed) {
   TermIndex index;
   index.terms = {{"kitchen"}};
   index.sources = {{"a", {{0}}}};
-  write_term_index(dir_.path(), "tiny", "k", index);
-  const auto file = dir_.path() / "tiny-k.terms";
-  std::string text;
-  {
-    std::ifstream in(file);
-    text.assign(std::istreambuf_iterator<char>(in), {});
-  }
-  auto write = [&](const std::string& content) { std::ofstream(file, std::ios::trunc) << content; };
-  write(text.substr(0, text.size() - 4));  // torn before "end"
-  EXPECT_FALSE(read_term_index(dir_.path(), "tiny", "k"));
+  const std::string text = encode_term_index(index, "k");
+  EXPECT_FALSE(decode_term_index(text.substr(0, text.size() - 4), "k"));  // torn before "end"
   std::string bad_id = text;
   bad_id.replace(bad_id.find("\t1\t0"), 4, "\t1\t7");  // a term id out of range
-  write(bad_id);
-  EXPECT_FALSE(read_term_index(dir_.path(), "tiny", "k"));
-  write(text);
-  EXPECT_TRUE(read_term_index(dir_.path(), "tiny", "k"));
+  EXPECT_FALSE(decode_term_index(bad_id, "k"));
+  EXPECT_TRUE(decode_term_index(text, "k"));
 }
 
 TEST_F(TermIndexCache, MatchingFromTheCacheGivesTheSameBitsAndAStaleFileIsReplaced) {

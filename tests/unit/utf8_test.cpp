@@ -8,7 +8,7 @@
 
 #include "common/eval/result_json.hpp"
 #include "common/net/status.hpp"
-#include "common/pipeline/stages.hpp"
+#include "common/pipeline/scoring.hpp"
 
 namespace travel {
 namespace {

@@ -76,7 +76,7 @@ int caption_command(const CaptionArguments& args) {
     throw Error(config.source.string() + ": backends.captioning must be {kind: vlm, ...} (the model that captions), not '" +
                 config.captioning.kind + "'");
   const DataRoot root(config.data_root);
-  const World world(root, parse_map_kind(config.map), false);
+  const World world(root, parse_map_kind(config.map), {.with_observations = false, .cache_dir = config.cache_dir});
 
   std::vector<Target> targets;
   const std::vector<std::string> scans = selected_scans(args, config, root);
@@ -92,7 +92,7 @@ int caption_command(const CaptionArguments& args) {
                 e.priced ? fmt::format("{:.2f}", e.cost_usd).c_str() : "not priced");
     return 0;
   }
-  const auto captioner = make_vlm_captioner(config.captioning.options, "backends.captioning");
+  const auto captioner = make_vlm_captioner(config.captioning.options, "backends.captioning", config.cache_dir);
   spdlog::info("captioning {} viewpoints of {} scans, {} requests each ({} views per request)", targets.size(),
                scans.size(), captioner->requests_per_viewpoint(), 24 / captioner->requests_per_viewpoint());
 

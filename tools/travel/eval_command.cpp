@@ -4,6 +4,7 @@
 
 #include <set>
 
+#include "common/core/cache_file.hpp"
 #include "common/core/error.hpp"
 #include "common/env/r2r_episodes.hpp"
 #include "common/eval/predictions.hpp"
@@ -33,7 +34,7 @@ int eval_command(const EvalArguments& args) {
   const auto episodes = load_r2r_episodes(root.split(args.split), scans);
   if (episodes.empty()) throw Error("no episodes in " + root.split(args.split).string() + " for the selected scans");
   const auto trajectories = read_trajectories(args.predictions);
-  const World world(root, MapKind::kConnectivity);
+  const World world(root, MapKind::kConnectivity, {.cache_dir = default_cache_dir()});
   MethodOptions options;
   const ScoredTrajectories scored = score_trajectories(world, episodes, trajectories, options);
   if (!scored.unknown.empty() && !args.ignore_unknown) {

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <fstream>
 
+#include "common/pipeline/prepare_method.hpp"
 #include "common/eval/result_json.hpp"
 #include "common/pipeline/in_process_pipeline.hpp"
 #include "common/backends/backend_factory.hpp"
@@ -14,8 +15,8 @@ namespace travel::cli {
 
 struct Navigator::InProcess {
   explicit InProcess(const Config& config, const DataRoot& root)
-      : world(root, parse_map_kind(config.map)), backends(make_backends(config)), method(config.method) {
-    prepare_method(method, root);
+      : world(root, parse_map_kind(config.map), {.cache_dir = config.cache_dir}), backends(make_backends(config)), method(config.method) {
+    prepare_method(method, root, config.cache_dir);
     pipeline = std::make_unique<InProcessPipeline>(world, backends.view(), method);
   }
   World world;
@@ -26,12 +27,14 @@ struct Navigator::InProcess {
 
 Navigator::Navigator(const Config& config)
     : root_(run_data_root(config)),
-      graphs_(std::make_unique<World>(root_, parse_map_kind(config.map), false)),
+      graphs_(std::make_unique<World>(root_, parse_map_kind(config.map),
+                                         WorldOptions{.with_observations = false, .cache_dir = config.cache_dir})),
       in_process_(std::make_unique<InProcess>(config, root_)) {}
 
 Navigator::Navigator(const Config& config, std::string coordinator, net::CurveSecurity security)
     : root_(run_data_root(config)),
-      graphs_(std::make_unique<World>(root_, parse_map_kind(config.map), false)),
+      graphs_(std::make_unique<World>(root_, parse_map_kind(config.map),
+                                         WorldOptions{.with_observations = false, .cache_dir = config.cache_dir})),
       coordinator_(std::move(coordinator)),
       security_(std::move(security)) {}
 

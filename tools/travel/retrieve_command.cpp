@@ -40,7 +40,7 @@ int retrieve_command(const RetrieveArguments& args) {
   StageSelection which;
   which.landmarks = which.grounding = which.rating = false;
   if (args.episodes) {
-    const World world(root, parse_map_kind(config.map));
+    const World world(root, parse_map_kind(config.map), {.cache_dir = config.cache_dir});
     const BackendSet backends = make_backends(config, which);
     auto queries = retrieval_queries(*args.episodes);
     if (!args.scan.empty()) std::erase_if(queries, [&](const auto& q) { return q.first.first != args.scan; });
@@ -55,7 +55,7 @@ int retrieve_command(const RetrieveArguments& args) {
   if (!std::filesystem::exists(root.connectivity(args.scan)))
     throw Error("no scan '" + args.scan + "' under " + root.root().string() + ": " +
                 root.connectivity(args.scan).string() + " does not exist");
-  const World world(root, parse_map_kind(config.map));
+  const World world(root, parse_map_kind(config.map), {.cache_dir = config.cache_dir});
   const auto scene = world.scene(args.scan);
   const BackendSet backends = make_backends(config, which);
   const auto ranked = backends.retriever->retrieve(*scene, {args.landmark}, args.top_k);

@@ -10,6 +10,7 @@
 #include <set>
 
 #include "command_config.hpp"
+#include "common/pipeline/prepare_method.hpp"
 #include "common/config/config.hpp"
 #include "common/pipeline/run_options.hpp"
 #include "common/core/error.hpp"
@@ -138,12 +139,13 @@ class ServicesRun {
     std::filesystem::remove_all(dir_, ignored);
   }
 
-  // The user's config with this run's data root, split, scans, map and seed written in.
+  // The user's config with this run's data root, cache, split, scans, map and seed written in.
   static void write_config(const Config& config, const std::filesystem::path& file) {
     YAML::Node root = YAML::LoadFile(config.source.string());
     if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
     root["data_root"] = std::filesystem::absolute(config.data_root).string();
     if (!config.observations.empty()) root["observations"] = std::filesystem::absolute(config.observations).string();
+    root["cache_dir"] = std::filesystem::absolute(config.cache_dir).string();
     root["split"] = config.split;
     root["map"] = config.map;
     if (!config.scans.empty()) root["scans"] = config.scans;
@@ -205,7 +207,7 @@ int run_services(const RunArguments& args, const Config& config, const std::vect
 }
 
 int print_estimate(const Config& config, const DataRoot& root, const std::vector<Episode>& episodes) {
-  const World world(root, parse_map_kind(config.map), false);
+  const World world(root, parse_map_kind(config.map), {.with_observations = false, .cache_dir = config.cache_dir});
   const CallEstimate estimate = estimate_calls(config, world, episodes);
   std::printf("upper bound for %d episodes of %s (map %s), asking nothing: every node grounded, no cache hits, every "
               "reply max_tokens long (common/backends/call_estimate.hpp)\n",
@@ -244,10 +246,10 @@ int run_command(const RunArguments& args) {
   if (args.mode == "services") return run_services(args, config, episodes);
 
   const auto start = std::chrono::steady_clock::now();
-  World world(root, parse_map_kind(config.map));
+  World world(root, parse_map_kind(config.map), {.cache_dir = config.cache_dir});
   const BackendSet backends = make_backends(config);
   MethodOptions method = config.method;
-  prepare_method(method, root);
+  prepare_method(method, root, config.cache_dir);
   const InProcessPipeline pipeline(world, backends.view(), method);
   std::set<std::string> episode_scans;
   for (const auto& episode : episodes) episode_scans.insert(episode.scan);
@@ -266,9 +268,8 @@ int run_command(const RunArguments& args) {
   Summary summary = summarize(results, config.method.repeats, config.method.success_ndtw);
   summary.observations_missing = observations_missing;
   summary.retrieval_precision = precision_of_results(world, results);
-  nlohmann::json extra = options_summary_fields(run_options(config));
-  extra.update(nlohmann::json{{"mode", args.mode}, {"split", config.split}, {"wall_seconds", seconds},
-                              {"data_root", std::filesystem::absolute(config.data_root).string()}});
+  nlohmann::json extra = run_summary_fields(config);
+  extra.update(nlohmann::json{{"mode", args.mode}, {"split", config.split}, {"wall_seconds", seconds}});
   extra["model_calls"] = backends.model_calls_json();  // run-wide, by stage; {} with embedded backends only
   extra["timing"] = timing_json(seconds, results.size(), latency_seconds);
   extra["timing"]["startup_seconds"] = seconds - processing_seconds;  // world, backends

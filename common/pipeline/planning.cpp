@@ -1,0 +1,66 @@
+#include "common/pipeline/planning.hpp"
+
+#include <unordered_map>
+#include <unordered_set>
+
+#include "common/core/error.hpp"
+
+namespace travel {
+
+std::vector<ViewpointId> distinct_nodes(const std::vector<Hypothesis>& hypotheses) {
+  std::vector<ViewpointId> nodes;
+  std::unordered_set<ViewpointId> seen;
+  for (const auto& h : hypotheses)
+    for (const auto& vp : h.path)
+      if (seen.insert(vp).second) nodes.push_back(vp);
+  return nodes;
+}
+
+std::vector<GroundingMatrix> hypothesis_matrices(const std::vector<Hypothesis>& hypotheses,
+                                                 const std::vector<ViewpointId>& nodes,
+                                                 const GroundingMatrix& node_matrix) {
+  std::unordered_map<ViewpointId, size_t> column;
+  for (size_t j = 0; j < nodes.size(); ++j) column.emplace(nodes[j], j);
+  std::vector<GroundingMatrix> out;
+  out.reserve(hypotheses.size());
+  for (const auto& h : hypotheses) {
+    GroundingMatrix m(node_matrix.size(), std::vector<double>(h.path.size(), 0.0));
+    for (size_t i = 0; i < node_matrix.size(); ++i)
+      for (size_t j = 0; j < h.path.size(); ++j) {
+        auto it = column.find(h.path[j]);
+        if (it == column.end()) throw Error("grounding reply lacks node " + h.path[j]);
+        m[i][j] = node_matrix[i].at(it->second);
+      }
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
+std::vector<ViewpointId> take_retrieved_last(std::vector<ScoredNode>& ranking, const MethodOptions& options) {
+  std::vector<ViewpointId> top;
+  for (size_t i = 0; i < ranking.size() && i < static_cast<size_t>(kRetrievedLast); ++i) top.push_back(ranking[i].id);
+  if (options.hypotheses == HypothesisMode::kTopK && ranking.size() > static_cast<size_t>(options.top_k))
+    ranking.resize(static_cast<size_t>(options.top_k));
+  return top;
+}
+
+HypothesisPlan plan_stage(const NavGraph& map, const ViewpointId& start, double heading,
+                          const std::vector<ScoredNode>& goals, size_t landmark_count, const MethodOptions& options) {
+  if (options.hypotheses == HypothesisMode::kAllNodes)
+    return plan_stage(map, start, heading, node_scores(map, goals), options);
+  HypothesisSet set = plan_hypotheses(map, start, goals, landmark_count);
+  HypothesisPlan plan{HypothesisTable::of(set.hypotheses), std::move(set.problem), set.kept_short};
+  describe_geometry(map, heading, plan.table);
+  return plan;
+}
+
+HypothesisPlan plan_stage(const NavGraph& map, const ViewpointId& start, double heading,
+                          const std::vector<double>& node_scores, const MethodOptions& options) {
+  if (options.hypotheses != HypothesisMode::kAllNodes)
+    throw Error("node scores plan every node's hypothesis (hypotheses: all_nodes), not top_k");
+  HypothesisPlan plan = plan_all_hypotheses(map, start, node_scores, options.max_hops);
+  describe_geometry(map, heading, plan.table);
+  return plan;
+}
+
+}  // namespace travel

@@ -1,0 +1,43 @@
+#pragma once
+// Steps 2 and 3 between the stages: the retriever's goals cut to what is planned, the
+// hypotheses planned to them, and the grounding of their distinct nodes cut back per path.
+#include <cstddef>
+#include <vector>
+
+#include "common/domain/types.hpp"
+#include "common/env/nav_graph.hpp"
+#include "common/method/hypotheses.hpp"
+#include "common/method/hypothesis_table.hpp"
+#include "common/method/method_options.hpp"
+
+namespace travel {
+
+// The top of the retriever's ranking a result keeps (retrieved_last): the paper's Table 1
+// scores last-landmark retrieval at 10.
+inline constexpr int kRetrievedLast = 10;
+
+// The first kRetrievedLast ids of the retriever's ranking, best first; under top_k the ranking
+// is then cut to the top_k goals that paths are planned to.
+std::vector<ViewpointId> take_retrieved_last(std::vector<ScoredNode>& ranking, const MethodOptions& options);
+
+// Step 3 with the configured mode, and the geometry the combined ranking reads.
+HypothesisPlan plan_stage(const NavGraph& map, const ViewpointId& start, double heading,
+                          const std::vector<ScoredNode>& goals, size_t landmark_count, const MethodOptions& options);
+// all_nodes from every planning-map node's score in map order (node_scores); throws
+// travel::Error under top_k or when the scores do not fit the map.
+HypothesisPlan plan_stage(const NavGraph& map, const ViewpointId& start, double heading,
+                          const std::vector<double>& node_scores, const MethodOptions& options);
+
+// The note of an episode whose hypotheses were all shorter than its landmark list.
+inline constexpr const char* kKeptShortNote = "every hypothesis is shorter than the landmark list; all kept";
+
+// The distinct nodes of all hypotheses, in first-seen order: each is grounded once however
+// many hypotheses share it.
+std::vector<ViewpointId> distinct_nodes(const std::vector<Hypothesis>& hypotheses);
+
+// Cuts each hypothesis's matrix out of one matrix over `nodes` (landmarks x nodes).
+std::vector<GroundingMatrix> hypothesis_matrices(const std::vector<Hypothesis>& hypotheses,
+                                                 const std::vector<ViewpointId>& nodes,
+                                                 const GroundingMatrix& node_matrix);
+
+}  // namespace travel

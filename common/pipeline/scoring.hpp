@@ -1,0 +1,30 @@
+#pragma once
+// An episode's result checked against its scan and scored, and the record of one that failed.
+#include <string>
+
+#include "common/domain/episode.hpp"
+#include "common/env/scene.hpp"
+#include "common/env/world.hpp"
+#include "common/method/method_options.hpp"
+#include "common/pipeline/episode_result.hpp"
+
+namespace travel {
+
+// An error record: the episode, the reason (made valid UTF-8: it may quote a model server's
+// reply, and episodes.jsonl and the wire take only UTF-8), nothing else.
+EpisodeResult failed_result(const Episode& episode, std::string error);
+
+// Throws travel::Error naming the episode and viewpoint when the episode's start or reference
+// is not in the scan's navigation graph.
+void validate_episode(const Scene& scene, const Episode& episode);
+
+// Metrics of every repeat's chosen path and of the hypotheses, on the full graph.
+void evaluate_episode(const Scene& scene, const MethodOptions& options, EpisodeResult& result);
+
+// The failed episode (failed_result) scored as the agent that never moved, as the field scores a
+// missing prediction: every repeat's path is [start] (SR 0, NE the start's distance to the goal,
+// TL 0), no hypothesis close. Left unscored (no metrics) when its scan or path cannot be read.
+EpisodeResult failed_as_never_moved(const World& world, const MethodOptions& options, const Episode& episode,
+                                    std::string error);
+
+}  // namespace travel
