@@ -19,7 +19,7 @@ import itertools
 BASE = {
     "method": {"hypotheses": "all_nodes", "ranking": "combined", "max_hops": 7,
                "weights": {"goal": 1.0, "alignment": 2.0, "length_prior": 0.25, "direction": 0.3, "floor": 0.5,
-                           "penultimate": 0.0}},
+                           "penultimate": 0.0, "goal_room": 0.0}},
     "backends": {"landmarks": {"kind": "embedded"},
                  "retrieval": {"kind": "embedded", "support_weight": 1.0},
                  "grounding": {"kind": "embedded", "graded": True, "graded_floor": 0.6}},
@@ -36,6 +36,7 @@ KNOBS = [
     (("backends", "retrieval", "support_weight"), [0.5, 1.0, 2.0]),
     (("method", "max_hops"), [7, 9, 11]),
     (("method", "weights", "penultimate"), [0.0, 0.25, 0.5, 1.0]),
+    (("method", "weights", "goal_room"), [0.0, 0.5, 1.0, 1.5]),
 ]
 
 

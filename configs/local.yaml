@@ -27,6 +27,7 @@ method:
     direction: 0.3
     floor: 0.5
     penultimate: 0.25
+    goal_room: 1.0         # all_nodes: goal score + this x the goal's room evidence
 
 backends:
   landmarks:

@@ -108,7 +108,10 @@ BackendSet make_backends(const Config& config, StageSelection which) {
     else
       set.landmarks = std::move(embedded);
   }
-  if (which.retrieval) require_known_kind(config.retrieval, "retrieval");
+  if (which.retrieval) {
+    require_known_kind(config.retrieval, "retrieval");
+    set.rooms = std::make_unique<RoomEvidence>(cache_subdir(config.cache_dir, "rooms"));
+  }
   if (which.grounding) require_known_kind(config.grounding, "grounding");
   if (embedded_retrieval || embedded_grounding) {
     const auto matcher = std::make_shared<const PhraseMatcher>(text_options(config, embedded_retrieval, embedded_grounding));

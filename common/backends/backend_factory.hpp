@@ -17,10 +17,11 @@ struct BackendSet {
   std::unique_ptr<Retriever> retriever;
   std::unique_ptr<Grounder> grounder;
   std::unique_ptr<PathRater> rater;  // only for method.ranking: rating
+  std::unique_ptr<RoomEvidence> rooms;  // with the retriever
   // What each model-server backend did, by stage ("landmarks", "grounding", ...).
   std::map<std::string, std::shared_ptr<const model::CallCounters>> model_calls;
 
-  Backends view() const { return {landmarks.get(), retriever.get(), grounder.get(), rater.get()}; }
+  Backends view() const { return {landmarks.get(), retriever.get(), grounder.get(), rater.get(), rooms.get()}; }
   // {"grounding": {"calls": .., "cache_hits": .., ...}, ...}; empty for embedded backends only.
   nlohmann::json model_calls_json() const;
 };

@@ -9,6 +9,7 @@
 #include "common/domain/types.hpp"
 #include "common/backends/path_rater.hpp"
 #include "common/env/scene.hpp"
+#include "common/method/room_evidence.hpp"
 
 namespace travel {
 
@@ -36,6 +37,7 @@ struct Backends {
   const Retriever* retriever = nullptr;
   const Grounder* grounder = nullptr;
   const PathRater* rater = nullptr;  // needed for method.ranking: rating only
+  const RoomEvidence* rooms = nullptr;  // with the retriever: the goal-room term of node scores
 };
 
 }  // namespace travel

@@ -26,6 +26,9 @@ struct RankingWeights {
   double direction = 0.3;
   double floor = 0.5;
   double penultimate = 0.25;
+  // all_nodes: added to each goal's score, times the evidence that the goal is in the room the
+  // instruction ends in (room_cues.hpp).
+  double goal_room = 1.0;
 };
 
 // Thresholds of the geometric cues.

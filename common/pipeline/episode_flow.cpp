@@ -4,12 +4,13 @@
 #include <limits>
 
 #include "common/core/error.hpp"
+#include "common/method/room_cues.hpp"
 #include "common/pipeline/planning.hpp"
 
 namespace travel {
 
-RetrievalAnswer retrieve_goals(const Scene& scene, const Retriever& retriever, const std::vector<std::string>& landmarks,
-                               const RetrievalAsk& ask) {
+RetrievalAnswer retrieve_goals(const Scene& scene, const Retriever& retriever, const RoomEvidence* rooms,
+                               const std::vector<std::string>& landmarks, const RetrievalAsk& ask) {
   RetrievalAnswer answer;
   if (!ask.node_scores) {
     answer.goals = retriever.retrieve(scene, landmarks, ask.k);
@@ -17,6 +18,10 @@ RetrievalAnswer retrieve_goals(const Scene& scene, const Retriever& retriever, c
   }
   answer.goals = retriever.retrieve(scene, landmarks, std::numeric_limits<int>::max());
   answer.node_scores = node_scores(scene.planning_map(), answer.goals);
+  if (!ask.goal_room.empty() && ask.goal_room_weight != 0) {
+    if (!rooms) throw Error("a goal room was asked for without room evidence");
+    rooms->add_to(scene, ask.goal_room, ask.goal_room_weight, answer.node_scores);
+  }
   answer.goals.resize(std::min(answer.goals.size(), static_cast<size_t>(std::max(0, ask.k))));
   return answer;
 }
@@ -73,7 +78,12 @@ void EpisodeFlow::take_landmarks(std::vector<std::string> landmarks) {
 
 // The top_k goals the result writes and at least the kRetrievedLast it keeps for Table 1.
 RetrievalAsk EpisodeFlow::retrieval_ask() const {
-  return {std::max(options_->top_k, kRetrievedLast), options_->hypotheses == HypothesisMode::kAllNodes};
+  RetrievalAsk ask{std::max(options_->top_k, kRetrievedLast), options_->hypotheses == HypothesisMode::kAllNodes};
+  if (ask.node_scores && options_->weights.goal_room != 0) {
+    ask.goal_room = goal_room(result_.episode.instruction);
+    ask.goal_room_weight = options_->weights.goal_room;
+  }
+  return ask;
 }
 
 void EpisodeFlow::take_retrieval(RetrievalAnswer answer) {

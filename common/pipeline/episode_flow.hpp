@@ -20,14 +20,18 @@ namespace travel {
 struct RetrievalAsk {
   int k = 0;                 // the best goals it returns
   bool node_scores = false;  // also every planning-map node's score, in map order (all_nodes)
+  // With node scores: the room the instruction ends in ("" none), whose evidence at each node,
+  // times the weight, is added to its score.
+  std::string goal_room;
+  double goal_room_weight = 0;
 };
 struct RetrievalAnswer {
   std::vector<ScoredNode> goals;  // best first, at most k
   std::vector<double> node_scores;
 };
 // Step 2 as both modes run it.
-RetrievalAnswer retrieve_goals(const Scene& scene, const Retriever& retriever, const std::vector<std::string>& landmarks,
-                               const RetrievalAsk& ask);
+RetrievalAnswer retrieve_goals(const Scene& scene, const Retriever& retriever, const RoomEvidence* rooms,
+                               const std::vector<std::string>& landmarks, const RetrievalAsk& ask);
 
 // What step 3 plans from: node scores under all_nodes, else the top_k goals.
 struct PathsAsk {

@@ -94,6 +94,7 @@ OptionEntries run_options(const Config& config) {
   out["method.weights.direction"] = number_text(m.weights.direction);
   out["method.weights.floor"] = number_text(m.weights.floor);
   out["method.weights.penultimate"] = number_text(m.weights.penultimate);
+  out["method.weights.goal_room"] = number_text(m.weights.goal_room);
   const EmbeddedTextOptions text = embedded_text_options(config);
   add_backend(config.landmarks, "landmarks", text, out);
   add_backend(config.retrieval, "retrieval", text, out);

@@ -384,6 +384,8 @@ class Coordinator::Impl {
         for (const auto& l : flow.landmarks()) request.add_landmarks(l);
         request.set_k(ask.k);
         request.set_node_scores(ask.node_scores);
+        request.set_goal_room(ask.goal_room);
+        request.set_goal_room_weight(ask.goal_room_weight);
         return send(Stage::kRetrieval, id, kRetrievalService, request.SerializeAsString());
       }
       case EpisodeFlow::Step::kPaths: {

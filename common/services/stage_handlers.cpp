@@ -59,12 +59,22 @@ net::RequestHandler landmarks_handler(const LandmarkExtractor& extractor) {
       });
 }
 
-net::RequestHandler retrieval_handler(const World& world, const Retriever& retriever) {
+net::RequestHandler retrieval_handler(const World& world, const Retriever& retriever, const RoomEvidence& rooms) {
   return handler<v1::RetrievalRequest, v1::RetrievalReply>(
-      [&world, &retriever](const v1::RetrievalRequest& request, v1::RetrievalReply& reply) {
+      [&world, &retriever, &rooms](const v1::RetrievalRequest& request, v1::RetrievalReply& reply) {
+        if (!request.goal_room().empty() && !request.node_scores())
+          throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT, "RetrievalRequest: goal_room needs node_scores");
+        if (!request.goal_room().empty()) {
+          try {
+            room_kind_index(request.goal_room());
+          } catch (const Error& e) {
+            throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT, std::string("RetrievalRequest.goal_room: ") + e.what());
+          }
+        }
         const auto scene = world.scene(request.scan());
         const RetrievalAnswer answer =
-            retrieve_goals(*scene, retriever, to_vector(request.landmarks()), {request.k(), request.node_scores()});
+            retrieve_goals(*scene, retriever, &rooms, to_vector(request.landmarks()),
+                           {request.k(), request.node_scores(), request.goal_room(), request.goal_room_weight()});
         to_proto(answer.goals, reply.mutable_goals());
         for (double s : answer.node_scores) reply.add_node_scores(s);
       });

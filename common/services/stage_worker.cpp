@@ -68,9 +68,9 @@ int stage_worker_main(int argc, char** argv, const std::string& service, StageSe
                                                                  {kRatingService, &context.config.rating}};
     const auto found = backend_of.find(service);
     const BackendConfig* backend = found == backend_of.end() ? nullptr : found->second;
-    // Only the embedded text backends (retrieval and grounding) read captions and objects.
+    // Retrieval reads captions for the goal-room term, an embedded grounder its captions and objects.
     const bool with_observations =
-        backend && backend->kind == "embedded" && (service == kRetrievalService || service == kGroundingService);
+        service == kRetrievalService || (backend && backend->kind == "embedded" && service == kGroundingService);
     context.world = std::make_unique<World>(run_data_root(context.config), parse_map_kind(context.config.map),
                                             WorldOptions{with_observations, context.config.cache_dir});
     context.backends = make_backends(context.config, backends);

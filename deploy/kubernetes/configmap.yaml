@@ -29,6 +29,7 @@ data:
         direction: 0.3
         floor: 0.5
         penultimate: 0.25
+        goal_room: 1.0
     
     backends:
       landmarks:

@@ -25,6 +25,7 @@ method:
     direction: 0.3
     floor: 0.5
     penultimate: 0.25
+    goal_room: 1.0
 
 backends:
   landmarks:

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <tuple>
+
 #include "common/config/config.hpp"
 #include "common/net/service_error.hpp"
 #include "common/services/codec.hpp"
@@ -32,14 +34,16 @@ class AllNodesHandlers : public ::testing::Test {
     backends_ = make_backends(config_, {.landmarks = false, .retrieval = true, .grounding = false, .rating = false});
   }
 
-  v1::RetrievalReply retrieve(bool node_scores, int k) const {
+  v1::RetrievalReply retrieve(bool node_scores, int k, const std::string& goal_room = "") const {
     v1::RetrievalRequest request;
     request.set_scan("demo_house");
     request.add_landmarks("bathroom sink");
     request.set_k(k);
     request.set_node_scores(node_scores);
+    request.set_goal_room(goal_room);
+    request.set_goal_room_weight(goal_room.empty() ? 0.0 : 1.0);
     v1::RetrievalReply reply;
-    EXPECT_TRUE(reply.ParseFromString(retrieval_handler(*world_, *backends_.retriever)(request.SerializeAsString())));
+    EXPECT_TRUE(reply.ParseFromString(retrieval_handler(*world_, *backends_.retriever, *backends_.rooms)(request.SerializeAsString())));
     return reply;
   }
 
@@ -74,6 +78,31 @@ TEST_F(AllNodesHandlers, NodeScoresPlanTheSameHypothesesAsEveryScoredNode) {
   ASSERT_TRUE(b.ParseFromString(paths_handler(*world_, method)(by_goals.SerializeAsString())));
   EXPECT_GT(a.hypotheses().path_ends_size(), 3);
   EXPECT_EQ(a.SerializeAsString(), b.SerializeAsString());
+}
+
+TEST_F(AllNodesHandlers, TheGoalRoomRaisesTheNodesWhoseCaptionsShowIt) {
+  const v1::RetrievalReply plain = retrieve(true, 3), kitchen = retrieve(true, 3, "kitchen");
+  const auto& map = world_->scene("demo_house")->planning_map();
+  ASSERT_EQ(kitchen.node_scores_size(), map.size());
+  const auto at = [&map](const v1::RetrievalReply& reply, const std::string& id) {
+    return reply.node_scores(map.index_of(id));
+  };
+  EXPECT_GT(at(kitchen, "kitchen_1"), at(plain, "kitchen_1"));
+  EXPECT_EQ(at(kitchen, "bed_1"), at(plain, "bed_1")) << "no kitchen in a bedroom's captions";
+  for (int i = 0; i < 3; ++i) EXPECT_EQ(kitchen.goals(i).id(), plain.goals(i).id()) << "the retriever's goals stay";
+}
+
+TEST_F(AllNodesHandlers, AGoalRoomWithoutNodeScoresOrUnknownIsRefused) {
+  for (const auto& [node_scores, room, expected] :
+       {std::tuple{false, "kitchen", "needs node_scores"}, std::tuple{true, "ballroom", "RetrievalRequest.goal_room"}}) {
+    try {
+      (void)retrieve(node_scores, 3, room);
+      ADD_FAILURE() << room << " was retrieved";
+    } catch (const net::ServiceError& e) {
+      EXPECT_EQ(e.code(), v1::STATUS_CODE_INVALID_ARGUMENT);
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST_F(AllNodesHandlers, NodeScoresToATopKWorkerAreRefused) {
