@@ -3,7 +3,12 @@
 R2R val seen (all 1,021 episodes and the paper's five scans). Nothing here is tuned: the
 weights are configs/local.yaml's, chosen on train by bench/tune_combined.py.
 
-    python3 bench/ablation.py --travel build/bin/travel --data ../shared/data
+    python3 bench/ablation.py --travel build/bin/travel --data ../shared/data [--perception]
+
+--perception: instead, what each source of perception brings to configs/local.yaml: captions
+and object labels, each alone, and without the goal-room term (which reads captions). The 2-D
+object boxes are not read by the method (the stop probes that tried them found no gain), so
+"with boxes" is the same as without.
 """
 import argparse
 import copy
@@ -15,11 +20,14 @@ import tempfile
 from tune_combined import to_yaml
 
 FIVE = "8WUmhLawc2A,JeFG25nYj2p,mJXqzFtmKg4,r1Q1Z4BcV1o,sT4fr6TAbpF"
+# configs/paper.yaml's method (the built-in defaults are configs/local.yaml's, so it says all).
 PAPER = {"method": {"hypotheses": "top_k", "ranking": "alignment", "top_k": 3},
-         "backends": {"landmarks": {"kind": "embedded"}, "retrieval": {"kind": "embedded"},
-                      "grounding": {"kind": "embedded", "threshold": 0.6}}}
-ZERO = {"goal": 0.0, "alignment": 0.0, "length_prior": 0.0, "direction": 0.0, "floor": 0.0, "penultimate": 0.0}
-TUNED = {"goal": 1.0, "alignment": 2.0, "length_prior": 0.25, "direction": 0.3, "floor": 0.5, "penultimate": 0.25}
+         "backends": {"landmarks": {"kind": "embedded"}, "retrieval": {"kind": "embedded", "support_weight": 0.5},
+                      "grounding": {"kind": "embedded", "threshold": 0.6, "graded": False}}}
+ZERO = {"goal": 0.0, "alignment": 0.0, "length_prior": 0.0, "direction": 0.0, "floor": 0.0, "penultimate": 0.0,
+        "goal_room": 0.0}
+TUNED = {"goal": 1.0, "alignment": 2.0, "length_prior": 0.25, "direction": 0.3, "floor": 0.5, "penultimate": 0.25,
+         "goal_room": 1.0}
 
 
 def combined(weights):
@@ -40,9 +48,21 @@ def rows():
                        ("alignment", "+ landmark coverage along the path"),
                        ("floor", "+ floor change agrees with up/down stairs"),
                        ("direction", "+ first turn agrees with left/right/around"),
-                       ("penultimate", "+ second-to-last landmark at the goal (= configs/local.yaml)")]:
+                       ("penultimate", "+ second-to-last landmark at the goal"),
+                       ("goal_room", "+ the goal in the room the instruction ends in (= configs/local.yaml)")]:
         weights[key] = TUNED[key]
         yield label, combined(dict(weights))
+
+
+def perception_rows():
+    def local(goal_room=1.0, captions=True, objects=True):
+        config = combined(dict(TUNED, goal_room=goal_room))
+        config["backends"]["retrieval"].update({"use_captions": captions, "use_objects": objects})
+        return config
+    yield "captions and object labels (= configs/local.yaml)", local()
+    yield "captions and object labels, no goal-room term", local(goal_room=0.0)
+    yield "captions only", local(objects=False)
+    yield "object labels only (no goal-room term: it reads captions)", local(goal_room=0.0, captions=False)
 
 
 def run(travel, data, config, scans, workdir):
@@ -62,11 +82,12 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--travel", default="build/bin/travel")
     parser.add_argument("--data", default="../shared/data")
+    parser.add_argument("--perception", action="store_true", help="the perception sources' table instead")
     args = parser.parse_args()
     print("| change | five scans: hyp. acc. | five scans: accuracy | five scans: nDTW | val seen SR | val seen SPL | val seen nDTW |")
     print("|---|---|---|---|---|---|---|")
     with tempfile.TemporaryDirectory() as workdir:
-        for label, config in rows():
+        for label, config in (perception_rows() if args.perception else rows()):
             five = run(args.travel, args.data, config, FIVE, workdir)
             full = run(args.travel, args.data, config, None, workdir)
             print(f"| {label} | {100*five['hypothesis_accuracy']:.1f} | {100*five['accuracy']:.1f} ± {100*five['accuracy_std']:.1f} "
