@@ -51,7 +51,6 @@ w = 1.0, v = 0; on B (6,980 episodes, 30 scans) SR +141 net (+2.02 %: 245 gained
 exact goal +51 (+0.73 %), nDTW +0.013. Any start-room penalty (v > 0) hurts. The control (the
 same bonus for the wrong room class) loses ~2 % SR, so the gain is room-specific.
 """
-import heapq
 import json
 import math
 import os
@@ -59,7 +58,7 @@ import re
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools", "verify_metrics"))
-from verify_metrics import load_graph  # noqa: E402  (the independent check's graph reader)
+from verify_metrics import Distances, load_graph  # noqa: E402  (the independent check's graph reader)
 
 # Instruction side: room class -> regex of its names (lower case, word-bounded).
 ROOMS = {
@@ -157,8 +156,7 @@ CAPTION_RES = {"names": compile_caption_res(False), "objects": compile_caption_r
 class Scan:
     def __init__(self, data, scan):
         self.pos, adj = load_graph(data, scan)
-        self.adj = adj
-        self.rows = {}
+        self.distances = Distances(self.pos, adj)
         captions = json.load(open(f"{data}/observations/captions/{scan}.json"))
         self.evidence = {}  # (evidence kind, viewpoint) -> {class: count}
         for vp, text in captions.items():
@@ -167,19 +165,7 @@ class Scan:
                 self.evidence[(kind, vp)] = {c: sum(1 for ln in lines if r.search(ln)) for c, r in res.items()}
 
     def dist(self, a, b):
-        if a not in self.rows:
-            dist, queue = {a: 0.0}, [(0.0, a)]
-            while queue:
-                d, u = heapq.heappop(queue)
-                if d > dist[u]:
-                    continue
-                for v in self.adj[u]:
-                    nd = d + math.dist(self.pos[u], self.pos[v])
-                    if nd < dist.get(v, math.inf):
-                        dist[v] = nd
-                        heapq.heappush(queue, (nd, v))
-            self.rows[a] = dist
-        return self.rows[a].get(b, math.inf)
+        return self.distances(a, b)
 
     def count(self, kind, vp, cls):
         return self.evidence.get((kind, vp), {}).get(cls, 0)

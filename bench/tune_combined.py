@@ -4,7 +4,7 @@
 Each step changes one setting, runs `travel run --split train` on a fixed subset of the train
 scans, and keeps the change if SR + nDTW improved. Prints every trial and the best config.
 
-    python3 bench/tune_combined.py --travel build/bin/travel --data ../shared/data [--scans 20] [--rounds 2]
+    python3 bench/tune_combined.py --travel build/bin/travel --data ../shared/data [--scans 20] [--rounds 2] [--from-default]
 """
 import argparse
 import copy
@@ -26,6 +26,9 @@ BASE = {
 }
 # The starting point is the best of an earlier search from alignment 2, length_prior 0.5,
 # direction 0.3, floor 1, graded_floor 0.5, max_hops 9 (BENCHMARKS.md has its log).
+# configs/local.yaml's values: a later search starts from them (--from-default).
+DEFAULT = copy.deepcopy(BASE)
+DEFAULT["method"]["weights"].update({"penultimate": 0.25, "goal_room": 1.0})
 # (path in the config, candidate values)
 KNOBS = [
     (("method", "weights", "alignment"), [1.0, 2.0, 3.0, 4.0]),
@@ -85,11 +88,12 @@ def main():
     parser.add_argument("--data", default="../shared/data")
     parser.add_argument("--scans", type=int, default=20, help="how many train scans (every third, sorted)")
     parser.add_argument("--rounds", type=int, default=2)
+    parser.add_argument("--from-default", action="store_true", help="start from configs/local.yaml's values")
     args = parser.parse_args()
     with open(os.path.join(args.data, "r2r", "R2R_train.json")) as f:
         all_scans = sorted({p["scan"] for p in json.load(f)})
     scans = all_scans[::3][: args.scans]
-    best = copy.deepcopy(BASE)
+    best = copy.deepcopy(DEFAULT if args.from_default else BASE)
     with tempfile.TemporaryDirectory() as workdir:
         result = evaluate(args, best, scans, workdir)
         objective = lambda r: r["sr"] + r["ndtw"]
