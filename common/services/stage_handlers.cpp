@@ -1,6 +1,7 @@
 #include "common/services/stage_handlers.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "common/core/error.hpp"
 #include "common/model_client/model_errors.hpp"
@@ -64,6 +65,8 @@ net::RequestHandler retrieval_handler(const World& world, const Retriever& retri
       [&world, &retriever, &rooms](const v1::RetrievalRequest& request, v1::RetrievalReply& reply) {
         if (!request.goal_room().empty() && !request.node_scores())
           throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT, "RetrievalRequest: goal_room needs node_scores");
+        if (!std::isfinite(request.goal_room_weight()))
+          throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT, "RetrievalRequest.goal_room_weight is not a number");
         if (!request.goal_room().empty()) {
           try {
             room_kind_index(request.goal_room());

@@ -34,14 +34,15 @@ class AllNodesHandlers : public ::testing::Test {
     backends_ = make_backends(config_, {.landmarks = false, .retrieval = true, .grounding = false, .rating = false});
   }
 
-  v1::RetrievalReply retrieve(bool node_scores, int k, const std::string& goal_room = "") const {
+  v1::RetrievalReply retrieve(bool node_scores, int k, const std::string& goal_room = "",
+                              double weight = 1.0) const {
     v1::RetrievalRequest request;
     request.set_scan("demo_house");
     request.add_landmarks("bathroom sink");
     request.set_k(k);
     request.set_node_scores(node_scores);
     request.set_goal_room(goal_room);
-    request.set_goal_room_weight(goal_room.empty() ? 0.0 : 1.0);
+    request.set_goal_room_weight(goal_room.empty() ? 0.0 : weight);
     v1::RetrievalReply reply;
     EXPECT_TRUE(reply.ParseFromString(retrieval_handler(*world_, *backends_.retriever, *backends_.rooms)(request.SerializeAsString())));
     return reply;
@@ -92,11 +93,12 @@ TEST_F(AllNodesHandlers, TheGoalRoomRaisesTheNodesWhoseCaptionsShowIt) {
   for (int i = 0; i < 3; ++i) EXPECT_EQ(kitchen.goals(i).id(), plain.goals(i).id()) << "the retriever's goals stay";
 }
 
-TEST_F(AllNodesHandlers, AGoalRoomWithoutNodeScoresOrUnknownIsRefused) {
-  for (const auto& [node_scores, room, expected] :
-       {std::tuple{false, "kitchen", "needs node_scores"}, std::tuple{true, "ballroom", "RetrievalRequest.goal_room"}}) {
+TEST_F(AllNodesHandlers, AGoalRoomThatCannotApplyIsRefused) {
+  for (const auto& [node_scores, room, weight, expected] :
+       {std::tuple{false, "kitchen", 1.0, "needs node_scores"}, std::tuple{true, "ballroom", 1.0, "RetrievalRequest.goal_room"},
+        std::tuple{true, "kitchen", std::numeric_limits<double>::quiet_NaN(), "goal_room_weight"}}) {
     try {
-      (void)retrieve(node_scores, 3, room);
+      (void)retrieve(node_scores, 3, room, weight);
       ADD_FAILURE() << room << " was retrieved";
     } catch (const net::ServiceError& e) {
       EXPECT_EQ(e.code(), v1::STATUS_CODE_INVALID_ARGUMENT);
