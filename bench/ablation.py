@@ -25,9 +25,9 @@ PAPER = {"method": {"hypotheses": "top_k", "ranking": "alignment", "top_k": 3},
          "backends": {"landmarks": {"kind": "embedded"}, "retrieval": {"kind": "embedded", "support_weight": 0.5},
                       "grounding": {"kind": "embedded", "threshold": 0.6, "graded": False}}}
 ZERO = {"goal": 0.0, "alignment": 0.0, "length_prior": 0.0, "direction": 0.0, "floor": 0.0, "penultimate": 0.0,
-        "goal_room": 0.0}
+        "goal_room": 0.0, "per_hop": 0.0}
 TUNED = {"goal": 1.0, "alignment": 2.0, "length_prior": 0.25, "direction": 0.3, "floor": 0.5, "penultimate": 0.25,
-         "goal_room": 1.0}
+         "goal_room": 1.0, "per_hop": 0.2}
 
 
 def combined(weights):
@@ -49,7 +49,8 @@ def rows():
                        ("floor", "+ floor change agrees with up/down stairs"),
                        ("direction", "+ first turn agrees with left/right/around"),
                        ("penultimate", "+ second-to-last landmark at the goal"),
-                       ("goal_room", "+ the goal in the room the instruction ends in (= configs/local.yaml)")]:
+                       ("goal_room", "+ the goal in the room the instruction ends in"),
+                       ("per_hop", "+ a cost per step of the path (= configs/local.yaml)")]:
         weights[key] = TUNED[key]
         yield label, combined(dict(weights))
 

@@ -19,7 +19,7 @@ import itertools
 BASE = {
     "method": {"hypotheses": "all_nodes", "ranking": "combined", "max_hops": 7,
                "weights": {"goal": 1.0, "alignment": 2.0, "length_prior": 0.25, "direction": 0.3, "floor": 0.5,
-                           "penultimate": 0.0, "goal_room": 0.0}},
+                           "penultimate": 0.0, "goal_room": 0.0, "per_hop": 0.0}},
     "backends": {"landmarks": {"kind": "embedded"},
                  "retrieval": {"kind": "embedded", "support_weight": 1.0},
                  "grounding": {"kind": "embedded", "graded": True, "graded_floor": 0.6}},
@@ -28,7 +28,7 @@ BASE = {
 # direction 0.3, floor 1, graded_floor 0.5, max_hops 9 (BENCHMARKS.md has its log).
 # configs/local.yaml's values: a later search starts from them (--from-default).
 DEFAULT = copy.deepcopy(BASE)
-DEFAULT["method"]["weights"].update({"penultimate": 0.25, "goal_room": 1.0})
+DEFAULT["method"]["weights"].update({"penultimate": 0.25, "goal_room": 1.0, "per_hop": 0.2})
 # (path in the config, candidate values)
 KNOBS = [
     (("method", "weights", "alignment"), [1.0, 2.0, 3.0, 4.0]),
@@ -40,6 +40,7 @@ KNOBS = [
     (("method", "max_hops"), [7, 9, 11]),
     (("method", "weights", "penultimate"), [0.0, 0.25, 0.5, 1.0]),
     (("method", "weights", "goal_room"), [0.0, 0.5, 1.0, 1.5]),
+    (("method", "weights", "per_hop"), [0.0, 0.05, 0.1, 0.15, 0.2]),
 ]
 
 

@@ -28,6 +28,7 @@ method:
     floor: 0.5
     penultimate: 0.25
     goal_room: 1.0         # all_nodes: goal score + this x the goal's room evidence
+    per_hop: 0.2           # subtracted per step of the path
 
 backends:
   landmarks:

@@ -49,7 +49,7 @@ double combined_score(const PathFeatures& path, const GroundingMatrix& a, const 
   if (turn_agrees(cues.first_turn, path.first_turn_deg)) s += w.direction;
   if (floor_agrees(cues.vertical, path.rise)) s += w.floor;
   if (a.size() >= 2 && !a[a.size() - 2].empty()) s += w.penultimate * a[a.size() - 2].back();
-  return s;
+  return s - w.per_hop * path.hops;
 }
 
 std::vector<double> combined_scores(const std::vector<PathFeatures>& paths,

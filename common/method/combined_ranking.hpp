@@ -29,6 +29,7 @@ struct RankingWeights {
   // all_nodes: added to each goal's score, times the evidence that the goal is in the room the
   // instruction ends in (room_cues.hpp).
   double goal_room = 1.0;
+  double per_hop = 0.2;  // subtracted for each step of the path
 };
 
 // Thresholds of the geometric cues.

@@ -78,7 +78,9 @@ void EpisodeFlow::take_landmarks(std::vector<std::string> landmarks) {
 
 // The top_k goals the result writes and at least the kRetrievedLast it keeps for Table 1.
 RetrievalAsk EpisodeFlow::retrieval_ask() const {
-  RetrievalAsk ask{std::max(options_->top_k, kRetrievedLast), options_->hypotheses == HypothesisMode::kAllNodes};
+  RetrievalAsk ask;
+  ask.k = std::max(options_->top_k, kRetrievedLast);
+  ask.node_scores = options_->hypotheses == HypothesisMode::kAllNodes;
   if (ask.node_scores && options_->weights.goal_room != 0) {
     ask.goal_room = goal_room(result_.episode.instruction);
     ask.goal_room_weight = options_->weights.goal_room;

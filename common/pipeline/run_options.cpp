@@ -95,6 +95,7 @@ OptionEntries run_options(const Config& config) {
   out["method.weights.floor"] = number_text(m.weights.floor);
   out["method.weights.penultimate"] = number_text(m.weights.penultimate);
   out["method.weights.goal_room"] = number_text(m.weights.goal_room);
+  out["method.weights.per_hop"] = number_text(m.weights.per_hop);
   const EmbeddedTextOptions text = embedded_text_options(config);
   add_backend(config.landmarks, "landmarks", text, out);
   add_backend(config.retrieval, "retrieval", text, out);

@@ -26,6 +26,7 @@ method:
     floor: 0.5
     penultimate: 0.25
     goal_room: 1.0
+    per_hop: 0.2
 
 backends:
   landmarks:

@@ -53,13 +53,14 @@ TEST(CombinedScores, AddsTheWeightedTerms) {
   const LengthPrior prior = LengthPrior::fit({e});  // P(1 hop | bin 0) = 1
   Hypothesis left{"b", 0.4, {"a", "b"}, -80.0, 0.0};
   Hypothesis right{"c", 0.9, {"a", "c", "d"}, 80.0, 0.0};
-  const RankingWeights w{1.0, 2.0, 0.5, 0.3, 1.0, 0.0};
+  const RankingWeights w{.goal = 1.0, .alignment = 2.0, .length_prior = 0.5, .direction = 0.3, .floor = 1.0,
+                         .penultimate = 0.0, .goal_room = 0.0, .per_hop = 0.1};
   const auto scores = combined_scores(path_features({left, right}), {{{0, 1}}, {{0, 0, 0}}}, read_cues(e.instruction), prior, w);
   ASSERT_EQ(scores.size(), 2u);
-  // left: goal 0.4 + coverage 2 * 1 + prior 0.5 * log 1 + direction 0.3 + level floor 1.0
-  EXPECT_NEAR(scores[0], 0.4 + 2.0 + 0.0 + 0.3 + 1.0, 1e-12);
-  // right: goal 0.9 + coverage 0 + prior 0.5 * log(1e-4) + no direction + level floor 1.0
-  EXPECT_NEAR(scores[1], 0.9 + 0.5 * std::log(LengthPrior::kFloor) + 1.0, 1e-12);
+  // left: goal 0.4 + coverage 2 * 1 + prior 0.5 * log 1 + direction 0.3 + level floor 1.0 - 1 hop x 0.1
+  EXPECT_NEAR(scores[0], 0.4 + 2.0 + 0.0 + 0.3 + 1.0 - 0.1, 1e-12);
+  // right: goal 0.9 + coverage 0 + prior 0.5 * log(1e-4) + no direction + level floor 1.0 - 2 hops x 0.1
+  EXPECT_NEAR(scores[1], 0.9 + 0.5 * std::log(LengthPrior::kFloor) + 1.0 - 0.2, 1e-12);
 }
 
 TEST(CombinedScores, PenultimateLandmarkAtTheGoal) {
@@ -68,7 +69,8 @@ TEST(CombinedScores, PenultimateLandmarkAtTheGoal) {
   e.reference = {"a", "b"};
   const LengthPrior prior = LengthPrior::fit({e});
   const Hypothesis h{"b", 0.0, {"a", "b"}};
-  RankingWeights only_penultimate{0, 0, 0, 0, 0, 2.0};
+  const RankingWeights only_penultimate{.goal = 0, .alignment = 0, .length_prior = 0, .direction = 0, .floor = 0,
+                                       .penultimate = 2.0, .goal_room = 0, .per_hop = 0};
   // Rows: kitchen, fridge; the kitchen is seen at the goal with 0.5.
   const auto scores = combined_scores(path_features(std::vector<Hypothesis>{h}), {{{0, 0.5}, {0, 1}}}, read_cues(e.instruction), prior, only_penultimate);
   EXPECT_DOUBLE_EQ(scores[0], 1.0);
