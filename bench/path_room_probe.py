@@ -51,7 +51,7 @@ import sys
 from collections import Counter
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from room_transition_probe import (CLASSES, LazyNdtw, Scan, goal_room, room_mentions,  # noqa: E402
+from room_transition_probe import (CLASSES, LazyNdtw, Scan, changes, goal_room, room_mentions,  # noqa: E402
                                    start_room)
 
 WS = (0.05, 0.1, 0.2, 0.3, 0.5, 0.75, 1.0, 1.5, 2.0)
@@ -127,11 +127,8 @@ def evaluate(eps, variant, w):
         if p["goal"][best] == p["goal"][c]:
             continue
         moves += 1
-        sg += p["sr"][best] and not p["sr"][c]
-        sl += p["sr"][c] and not p["sr"][best]
-        eg += p["exact"][best] and not p["exact"][c]
-        el += p["exact"][c] and not p["exact"][best]
-        dn += p["ndtw"][best] - p["ndtw"][c]
+        a, b, x, y, d = changes(p, best, c)
+        sg, sl, eg, el, dn = sg + a, sl + b, eg + x, el + y, dn + d
     return moves, sg, sl, eg, el, dn
 
 

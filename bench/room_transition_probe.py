@@ -195,6 +195,13 @@ class LazyNdtw:
         return self.cache[h]
 
 
+def changes(p, best, c):
+    """What choosing hypothesis `best` instead of `c` does: SR gained, lost, exact gained, lost, nDTW change."""
+    return (p["sr"][best] and not p["sr"][c], p["sr"][c] and not p["sr"][best],
+            p["exact"][best] and not p["exact"][c], p["exact"][c] and not p["exact"][best],
+            p["ndtw"][best] - p["ndtw"][c])
+
+
 def normalize(counts, norm):
     if norm == "frac":
         return [c / 24.0 for c in counts]
@@ -224,11 +231,8 @@ def evaluate(eps, key, norm, w, v):
         if p["goal"][best] == p["goal"][c]:
             continue
         moves += 1
-        sg += p["sr"][best] and not p["sr"][c]
-        sl += p["sr"][c] and not p["sr"][best]
-        eg += p["exact"][best] and not p["exact"][c]
-        el += p["exact"][c] and not p["exact"][best]
-        dn += p["ndtw"][best] - p["ndtw"][c]
+        a, b, x, y, d = changes(p, best, c)
+        sg, sl, eg, el, dn = sg + a, sl + b, eg + x, el + y, dn + d
     return moves, sg, sl, eg, el, dn
 
 
