@@ -21,17 +21,18 @@ from tune_combined import to_yaml
 
 FIVE = "8WUmhLawc2A,JeFG25nYj2p,mJXqzFtmKg4,r1Q1Z4BcV1o,sT4fr6TAbpF"
 # configs/paper.yaml's method (the built-in defaults are configs/local.yaml's, so it says all).
-PAPER = {"method": {"hypotheses": "top_k", "ranking": "alignment", "top_k": 3},
+PAPER = {"method": {"hypotheses": "top_k", "routes": "steps", "ranking": "alignment", "top_k": 3},
          "backends": {"landmarks": {"kind": "embedded"}, "retrieval": {"kind": "embedded", "support_weight": 0.5},
                       "grounding": {"kind": "embedded", "threshold": 0.6, "graded": False}}}
 ZERO = {"goal": 0.0, "alignment": 0.0, "length_prior": 0.0, "direction": 0.0, "floor": 0.0, "penultimate": 0.0,
         "goal_room": 0.0, "per_hop": 0.0}
-TUNED = {"goal": 1.0, "alignment": 2.0, "length_prior": 0.25, "direction": 0.3, "floor": 0.5, "penultimate": 0.25,
-         "goal_room": 1.0, "per_hop": 0.2}
+TUNED = {"goal": 1.0, "alignment": 2.0, "length_prior": 0.15, "direction": 0.3, "floor": 0.5, "penultimate": 0.25,
+         "goal_room": 1.0, "per_hop": 0.1}
 
 
-def combined(weights):
-    return {"method": {"hypotheses": "all_nodes", "ranking": "combined", "max_hops": 7, "weights": weights},
+def combined(weights, routes="metres"):
+    return {"method": {"hypotheses": "all_nodes", "routes": routes, "ranking": "combined", "max_hops": 7,
+                       "weights": weights},
             "backends": {"landmarks": {"kind": "embedded"},
                          "retrieval": {"kind": "embedded", "support_weight": 1.0},
                          "grounding": {"kind": "embedded", "graded": True, "graded_floor": 0.6}}}
@@ -43,16 +44,17 @@ def rows():
     paper_graded["backends"]["grounding"] = {"kind": "embedded", "graded": True, "graded_floor": 0.6}
     yield "+ graded grounding", paper_graded
     weights = dict(ZERO, goal=1.0)
-    yield "all-node hypotheses, ranked by goal retrieval alone", combined(dict(weights))
+    yield "all-node hypotheses (BFS paths), ranked by goal retrieval alone", combined(dict(weights), "steps")
     for key, label in [("length_prior", "+ length prior P(hops given words), fitted on train"),
                        ("alignment", "+ landmark coverage along the path"),
                        ("floor", "+ floor change agrees with up/down stairs"),
                        ("direction", "+ first turn agrees with left/right/around"),
                        ("penultimate", "+ second-to-last landmark at the goal"),
                        ("goal_room", "+ the goal in the room the instruction ends in"),
-                       ("per_hop", "+ a cost per step of the path (= configs/local.yaml)")]:
+                       ("per_hop", "+ a cost per step of the path")]:
         weights[key] = TUNED[key]
-        yield label, combined(dict(weights))
+        yield label, combined(dict(weights), "steps")
+    yield "+ paths shortest in metres, as R2R's (= configs/local.yaml)", combined(dict(weights))
 
 
 def perception_rows():

@@ -28,11 +28,11 @@ BASE = {
 # direction 0.3, floor 1, graded_floor 0.5, max_hops 9 (BENCHMARKS.md has its log).
 # configs/local.yaml's values: a later search starts from them (--from-default).
 DEFAULT = copy.deepcopy(BASE)
-DEFAULT["method"]["weights"].update({"penultimate": 0.25, "goal_room": 1.0, "per_hop": 0.2})
+DEFAULT["method"]["weights"].update({"length_prior": 0.15, "penultimate": 0.25, "goal_room": 1.0, "per_hop": 0.1})
 # (path in the config, candidate values)
 KNOBS = [
     (("method", "weights", "alignment"), [1.0, 2.0, 3.0, 4.0]),
-    (("method", "weights", "length_prior"), [0.25, 0.5, 0.75, 1.0]),
+    (("method", "weights", "length_prior"), [0.1, 0.15, 0.25, 0.5, 0.75, 1.0]),
     (("method", "weights", "direction"), [0.0, 0.3, 0.6, 1.0]),
     (("method", "weights", "floor"), [0.5, 1.0, 2.0]),
     (("backends", "grounding", "graded_floor"), [0.4, 0.5, 0.6]),

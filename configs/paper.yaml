@@ -1,5 +1,5 @@
 # The paper's procedure (TRAVEL Approach I) on the embedded backends: top-k = 3 goals for the
-# last landmark, one shortest-path hypothesis each, binary grounding, Pano2Land alignment.
+# last landmark, one shortest-path hypothesis each (fewest steps), binary grounding, Pano2Land alignment.
 # configs/local.yaml (the built-in defaults) goes beyond it; this file states what differs.
 # BENCHMARKS.md compares the two.
 data_root: ../shared/data
@@ -8,6 +8,7 @@ map: connectivity
 
 method:
   hypotheses: top_k
+  routes: steps            # the paper's BFS paths (edges weight 1)
   ranking: alignment
   top_k: 3
   repeats: 3

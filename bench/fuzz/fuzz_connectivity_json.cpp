@@ -21,10 +21,12 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       for (int j : graph.neighbours(i)) TRAVEL_FUZZ_CHECK(j >= 0 && j < graph.size() && j != i);
     }
     if (graph.size() > 0) {
-      const auto tree = graph.bfs(0);
       const int last = graph.size() - 1;
-      const auto path = graph.path_to(tree, last);
-      TRAVEL_FUZZ_CHECK(path.empty() == (tree.hops[last] < 0));
+      for (const auto& tree : {graph.shortest_routes(0), graph.bfs(0)}) {
+        const auto path = graph.path_to(tree, last);
+        TRAVEL_FUZZ_CHECK(path.empty() == (tree.hops[last] < 0));
+        TRAVEL_FUZZ_CHECK(path.empty() || static_cast<int>(path.size()) == tree.hops[last] + 1);
+      }
       TRAVEL_FUZZ_CHECK(!(graph.distance(0, last) < 0));
     }
   } catch (const travel::Error&) {

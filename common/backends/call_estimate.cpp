@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "common/core/error.hpp"
+#include "common/method/hypotheses.hpp"
 #include "common/model_client/option_reader.hpp"
 #include "common/model_client/panorama_images.hpp"
 #include "common/model_client/server_options.hpp"
@@ -147,7 +148,7 @@ CallEstimate estimate_calls(const Config& config, const World& world, const std:
       continue;
     }
 
-    const auto tree = map.bfs(start);
+    const auto tree = route_tree(map, start, config.method.routes);
     int eccentricity = 0;
     int64_t within_reach = 0, within_hops = 0;
     for (const int hops : tree.hops) {

@@ -106,8 +106,8 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
   reader.read(root, "threads", "", c.threads);
 
   const YAML::Node method = root["method"];
-  reader.check_keys(method, "method", {"top_k", "repeats", "seed", "success_ndtw", "ranking", "hypotheses", "max_hops",
-                                       "keep_hypotheses", "weights", "lazy_grounding", "lazy_round_nodes"});
+  reader.check_keys(method, "method", {"top_k", "repeats", "seed", "success_ndtw", "ranking", "hypotheses", "routes",
+                                       "max_hops", "keep_hypotheses", "weights", "lazy_grounding", "lazy_round_nodes"});
   reader.read(method, "top_k", "method", c.method.top_k);
   reader.read(method, "repeats", "method", c.method.repeats);
   reader.read(method, "seed", "method", c.method.seed);
@@ -126,6 +126,14 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
       c.method.hypotheses = parse_hypothesis_mode(text);
     } catch (const Error& e) {
       reader.fail("method.hypotheses", e.what());
+    }
+  }
+  if (method && method["routes"]) {
+    reader.read(method, "routes", "method", text);
+    try {
+      c.method.routes = parse_routes(text);
+    } catch (const Error& e) {
+      reader.fail("method.routes", e.what());
     }
   }
   reader.read(method, "max_hops", "method", c.method.max_hops);

@@ -88,32 +88,52 @@ double NavGraph::distance(const ViewpointId& a, const ViewpointId& b) const {
 
 const std::vector<double>& NavGraph::distances_from(int start) const {
   const auto s = static_cast<size_t>(start);
-  std::call_once(distances_->once[s], [this, s] {
-    const double inf = std::numeric_limits<double>::infinity();
-    auto& row = distances_->rows[s];
-    row.assign(ids_.size(), inf);
-    using Item = std::pair<double, int>;
-    std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
-    row[s] = 0.0;
-    queue.emplace(0.0, static_cast<int>(s));
-    while (!queue.empty()) {
-      auto [d, u] = queue.top();
-      queue.pop();
-      if (d > row[u]) continue;
-      for (int v : adjacency_[u]) {
-        const double nd = d + (positions_[u] - positions_[v]).norm();
-        if (nd < row[v]) {
-          row[v] = nd;
-          queue.emplace(nd, v);
-        }
-      }
-    }
-  });
+  std::call_once(distances_->once[s], [this, start, s] { distances_->rows[s] = dijkstra(start, nullptr); });
   return distances_->rows[s];
 }
 
-NavGraph::BfsTree NavGraph::bfs(int start) const {
-  BfsTree tree;
+std::vector<double> NavGraph::dijkstra(int start, std::vector<int>* parent) const {
+  std::vector<double> row(ids_.size(), std::numeric_limits<double>::infinity());
+  if (parent) parent->assign(ids_.size(), -1);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  row[static_cast<size_t>(start)] = 0.0;
+  queue.emplace(0.0, start);
+  while (!queue.empty()) {
+    auto [d, u] = queue.top();
+    queue.pop();
+    if (d > row[u]) continue;
+    for (int v : adjacency_[u]) {
+      const double nd = d + (positions_[u] - positions_[v]).norm();
+      if (nd < row[v]) {
+        row[v] = nd;
+        if (parent) (*parent)[v] = u;
+        queue.emplace(nd, v);
+      }
+    }
+  }
+  return row;
+}
+
+NavGraph::RouteTree NavGraph::shortest_routes(int start) const {
+  RouteTree tree;
+  tree.start = start;
+  dijkstra(start, &tree.parent);
+  tree.hops.assign(ids_.size(), -1);
+  tree.hops[start] = 0;
+  std::vector<int> chain;
+  for (int v = 0; v < size(); ++v) {
+    chain.clear();
+    int u = v;
+    for (; tree.hops[u] < 0 && tree.parent[u] >= 0; u = tree.parent[u]) chain.push_back(u);
+    if (tree.hops[u] < 0) continue;  // unreachable
+    for (auto w = chain.rbegin(); w != chain.rend(); ++w) tree.hops[*w] = tree.hops[tree.parent[*w]] + 1;
+  }
+  return tree;
+}
+
+NavGraph::RouteTree NavGraph::bfs(int start) const {
+  RouteTree tree;
   tree.start = start;
   tree.parent.assign(ids_.size(), -1);
   tree.hops.assign(ids_.size(), -1);
@@ -133,7 +153,7 @@ NavGraph::BfsTree NavGraph::bfs(int start) const {
   return tree;
 }
 
-Path NavGraph::path_to(const BfsTree& tree, int goal) const {
+Path NavGraph::path_to(const RouteTree& tree, int goal) const {
   if (goal < 0 || goal >= size() || tree.hops[goal] < 0) return {};
   Path path;
   for (int v = goal; v >= 0; v = tree.parent[v]) path.push_back(ids_[v]);

@@ -51,21 +51,26 @@ class NavGraph {
 
   // Geodesic distance in metres (shortest path over Euclidean edge lengths); +inf if unreachable.
   // Each start's distances to every node are computed at its first call (only the metrics need
-  // them, from the nodes of predicted and reference paths; planning uses bfs).
+  // them, from the nodes of predicted and reference paths).
   double distance(int a, int b) const { return distances_from(a)[static_cast<size_t>(b)]; }
   double distance(const ViewpointId& a, const ViewpointId& b) const;
 
-  // Breadth-first search with unit edge weights from `start`: parent[i] is the predecessor of i
-  // on the shortest path found first when neighbours are visited in ascending index order
-  // (-1 for the start and for unreachable nodes); hops[i] is the hop count (-1 if unreachable).
-  struct BfsTree {
+  // The shortest routes in metres from `start` (Dijkstra over Euclidean edge lengths), the
+  // routes R2R's reference paths take: parent[i] is i's predecessor on its route (-1 for the
+  // start and for unreachable nodes), hops[i] the route's steps (-1 if unreachable). Of equally
+  // long routes, the one settled from the lower node index first wins, so the tree is
+  // deterministic.
+  struct RouteTree {
     int start = -1;
     std::vector<int> parent;
     std::vector<int> hops;
   };
-  BfsTree bfs(int start) const;
+  RouteTree shortest_routes(int start) const;
+  // The same with unit edge weights (breadth-first): the routes of fewest steps, of equally few
+  // the one found first when neighbours are visited in ascending index order.
+  RouteTree bfs(int start) const;
   // The viewpoints from the tree's start to `goal`, both included; empty if unreachable.
-  Path path_to(const BfsTree& tree, int goal) const;
+  Path path_to(const RouteTree& tree, int goal) const;
 
  private:
   struct DistanceTable {
@@ -74,6 +79,8 @@ class NavGraph {
     std::vector<std::vector<double>> rows;   // per start, filled at its first use
   };
   const std::vector<double>& distances_from(int start) const;
+  // Dijkstra from `start`: metres to every node, and each node's predecessor where `parent` is set.
+  std::vector<double> dijkstra(int start, std::vector<int>* parent) const;
 
   std::string scan_;
   std::vector<ViewpointId> ids_;

@@ -22,14 +22,14 @@ namespace travel {
 struct RankingWeights {
   double goal = 1.0;
   double alignment = 2.0;
-  double length_prior = 0.25;
+  double length_prior = 0.15;
   double direction = 0.3;
   double floor = 0.5;
   double penultimate = 0.25;
   // all_nodes: added to each goal's score, times the evidence that the goal is in the room the
   // instruction ends in (room_cues.hpp).
   double goal_room = 1.0;
-  double per_hop = 0.2;  // subtracted for each step of the path
+  double per_hop = 0.1;  // subtracted for each step of the path
 };
 
 // Thresholds of the geometric cues.

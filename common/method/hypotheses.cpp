@@ -29,11 +29,23 @@ HypothesisSet keep_long_enough(std::vector<Hypothesis> reachable, size_t landmar
 
 }  // namespace
 
+Routes parse_routes(const std::string& text) {
+  if (text == "metres") return Routes::kMetres;
+  if (text == "steps") return Routes::kSteps;
+  throw Error("routes '" + text + "' is not known (metres | steps)");
+}
+
+std::string to_string(Routes routes) { return routes == Routes::kSteps ? "steps" : "metres"; }
+
+NavGraph::RouteTree route_tree(const NavGraph& map, int start, Routes routes) {
+  return routes == Routes::kSteps ? map.bfs(start) : map.shortest_routes(start);
+}
+
 HypothesisSet plan_hypotheses(const NavGraph& map, const ViewpointId& start, const std::vector<ScoredNode>& goals,
-                              size_t landmark_count) {
+                              size_t landmark_count, Routes routes) {
   const int from = map.index_of(start);
   if (from < 0) return {{}, "start " + start + " is not on the planning map", false};
-  const NavGraph::BfsTree tree = map.bfs(from);
+  const NavGraph::RouteTree tree = route_tree(map, from, routes);
   std::vector<Hypothesis> reachable;
   for (const ScoredNode& goal : goals) {
     Path path = map.path_to(tree, map.index_of(goal.id));

@@ -1,7 +1,6 @@
 #pragma once
-// Step 3: one path hypothesis per retrieved goal, the BFS shortest path (unit edges) on the
-// planning map from the start to the goal. Ties between equally short paths go to the path
-// whose nodes come first in the map's order (NavGraph::bfs), so the result is deterministic.
+// Step 3: one path hypothesis per retrieved goal, the shortest path on the planning map from the
+// start to the goal, shortest in metres or in steps (Routes); deterministic either way.
 #include <string>
 #include <vector>
 
@@ -9,6 +8,15 @@
 #include "common/domain/hypothesis.hpp"
 
 namespace travel {
+
+// What "shortest" means for a hypothesis's path: the route shortest in metres, the one R2R's
+// reference paths take (every one of R2R train's), or the paper's BFS path of fewest steps
+// (edges weight 1; of equally few, the one through nodes first in the map's order).
+enum class Routes { kMetres, kSteps };
+Routes parse_routes(const std::string& text);  // "metres" | "steps"
+std::string to_string(Routes routes);
+// The tree of every node's route from `start` under `routes`.
+NavGraph::RouteTree route_tree(const NavGraph& map, int start, Routes routes);
 
 // What the ranking reads of a hypothesis besides its grounding: the goal's retrieval score,
 // the path's length and geometry (the path's nodes are the grounding matrix's columns).
@@ -38,7 +46,7 @@ struct HypothesisSet {
 // are dropped, unless that would drop them all (then all are kept and `kept_short` is set:
 // choosing among short paths beats standing still).
 HypothesisSet plan_hypotheses(const NavGraph& map, const ViewpointId& start, const std::vector<ScoredNode>& goals,
-                              size_t landmark_count);
+                              size_t landmark_count, Routes routes);
 
 // Every node's score in map order: its first entry in `goals`, 0 where it has none.
 std::vector<double> node_scores(const NavGraph& map, const std::vector<ScoredNode>& goals);

@@ -79,7 +79,7 @@ std::string HypothesisTable::problem() const {
 }
 
 HypothesisPlan plan_all_hypotheses(const NavGraph& map, const ViewpointId& start, const std::vector<double>& scores,
-                                   int max_hops) {
+                                   int max_hops, Routes routes) {
   if (scores.size() != static_cast<size_t>(map.size()))
     throw Error(std::to_string(scores.size()) + " node scores for the " + std::to_string(map.size()) +
                 " nodes of the planning map of " + map.scan());
@@ -89,7 +89,7 @@ HypothesisPlan plan_all_hypotheses(const NavGraph& map, const ViewpointId& start
     plan.problem = "start " + start + " is not on the planning map";
     return plan;
   }
-  const NavGraph::BfsTree tree = map.bfs(from);
+  const NavGraph::RouteTree tree = route_tree(map, from, routes);
   HypothesisTable& t = plan.table;
   std::vector<int32_t> column(static_cast<size_t>(map.size()), -1);  // map index -> index into t.nodes
   std::vector<int> path;                                              // goal ... start, as map indices

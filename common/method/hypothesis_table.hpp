@@ -41,15 +41,15 @@ struct HypothesisPlan {
   bool kept_short = false;
 };
 
-// Beyond the paper (method.hypotheses: all_nodes): every node within 1..max_hops hops of the
-// start is a goal, in map order, with its score from `scores` (one per node of `map` in map
-// order, as node_scores gives), so no good goal is lost to a poor top-k. Short paths are kept:
-// the length prior, not the landmark count, judges length there. One BFS tree serves every
-// goal, and the table is written straight from it (no id string per path node): it equals
-// HypothesisTable::of the hypotheses those shortest paths make. Throws travel::Error when there
-// is not one score per node.
+// Beyond the paper (method.hypotheses: all_nodes): every node within 1..max_hops steps of the
+// start (along its route under `routes`) is a goal, in map order, with its score from
+// `scores` (one per node of `map` in map order, as node_scores gives), so no good goal is lost to
+// a poor top-k. Short paths are kept: the length prior, not the landmark count, judges length
+// there. One tree of shortest routes serves every goal, and the table is written straight from
+// it (no id string per path node): it equals HypothesisTable::of the hypotheses those routes
+// make. Throws travel::Error when there is not one score per node.
 HypothesisPlan plan_all_hypotheses(const NavGraph& map, const ViewpointId& start, const std::vector<double>& scores,
-                                   int max_hops);
+                                   int max_hops, Routes routes);
 // describe_geometry for every hypothesis of `table`, each distinct node looked up once.
 void describe_geometry(const NavGraph& map, double heading, HypothesisTable& table);
 

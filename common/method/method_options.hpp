@@ -29,6 +29,7 @@ struct MethodOptions {
   double success_ndtw = 0.87;  // the paper's "accuracy" threshold on nDTW
   Ranking ranking = Ranking::kCombined;
   HypothesisMode hypotheses = HypothesisMode::kAllNodes;
+  Routes routes = Routes::kMetres;
   int max_hops = 7;          // all_nodes: goals at most this many steps away
   int keep_hypotheses = 3;   // all_nodes: hypotheses kept in the result (the best ones)
   RankingWeights weights;    // combined ranking

@@ -48,7 +48,7 @@ HypothesisPlan plan_stage(const NavGraph& map, const ViewpointId& start, double 
                           const std::vector<ScoredNode>& goals, size_t landmark_count, const MethodOptions& options) {
   if (options.hypotheses == HypothesisMode::kAllNodes)
     return plan_stage(map, start, heading, node_scores(map, goals), options);
-  HypothesisSet set = plan_hypotheses(map, start, goals, landmark_count);
+  HypothesisSet set = plan_hypotheses(map, start, goals, landmark_count, options.routes);
   HypothesisPlan plan{HypothesisTable::of(set.hypotheses), std::move(set.problem), set.kept_short};
   describe_geometry(map, heading, plan.table);
   return plan;
@@ -58,7 +58,7 @@ HypothesisPlan plan_stage(const NavGraph& map, const ViewpointId& start, double 
                           const std::vector<double>& node_scores, const MethodOptions& options) {
   if (options.hypotheses != HypothesisMode::kAllNodes)
     throw Error("node scores plan every node's hypothesis (hypotheses: all_nodes), not top_k");
-  HypothesisPlan plan = plan_all_hypotheses(map, start, node_scores, options.max_hops);
+  HypothesisPlan plan = plan_all_hypotheses(map, start, node_scores, options.max_hops, options.routes);
   describe_geometry(map, heading, plan.table);
   return plan;
 }

@@ -84,6 +84,7 @@ OptionEntries run_options(const Config& config) {
   out["method.success_ndtw"] = number_text(m.success_ndtw);
   out["method.ranking"] = to_string(m.ranking);
   out["method.hypotheses"] = to_string(m.hypotheses);
+  out["method.routes"] = to_string(m.routes);
   out["method.max_hops"] = std::to_string(m.max_hops);
   out["method.keep_hypotheses"] = std::to_string(m.keep_hypotheses);
   out["method.lazy_grounding"] = bool_text(m.lazy_grounding);
@@ -110,7 +111,7 @@ OptionEntries stage_options(const OptionEntries& run, const std::string& stage) 
       {"landmarks", {"backends.landmarks."}},
       // The embedded retriever counts support at the embedded grounding's threshold.
       {"retrieval", {"map", "backends.retrieval.", "backends.grounding.kind", "backends.grounding.threshold"}},
-      {"paths", {"map", "method.hypotheses", "method.max_hops"}},
+      {"paths", {"map", "method.hypotheses", "method.routes", "method.max_hops"}},
       {"grounding", {"backends.grounding."}},
       {"alignment", {"method.ranking", "method.weights."}},
       {"rating", {"backends.rating."}},

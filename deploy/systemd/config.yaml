@@ -10,6 +10,7 @@ threads: 0                 # in-process threads, 0 = one per core
 
 method:
   hypotheses: all_nodes    # top_k: the paper's one hypothesis per retrieved goal
+  routes: metres           # a path is the shortest route in metres, as R2R's; steps: the paper's BFS
   ranking: combined        # alignment: the paper's Pano2Land; rating: Approach II (needs a VLM)
   max_hops: 7              # goals at most this many steps from the start
   keep_hypotheses: 3       # hypotheses written per episode (the best ones and the chosen)
@@ -21,12 +22,12 @@ method:
   weights:                 # of the combined ranking, tuned on train
     goal: 1.0
     alignment: 2.0
-    length_prior: 0.25
+    length_prior: 0.15
     direction: 0.3
     floor: 0.5
     penultimate: 0.25
     goal_room: 1.0
-    per_hop: 0.2
+    per_hop: 0.1
 
 backends:
   landmarks:

@@ -66,6 +66,19 @@ TEST(Config, LazyGroundingIsOnByDefaultAndItsRoundSizeIsChecked) {
   EXPECT_THROW(parse_config("method: {lazy_grounding: maybe}", "c.yaml"), Error);
 }
 
+TEST(Config, RoutesAreInMetresUnlessThePaperSaysSteps) {
+  EXPECT_EQ(parse_config("", "").method.routes, Routes::kMetres);
+  EXPECT_EQ(parse_config("method: {routes: steps}", "c.yaml").method.routes, Routes::kSteps);
+  EXPECT_EQ(load_config(std::filesystem::path(TRAVEL_SOURCE_DIR) / "configs/paper.yaml").method.routes, Routes::kSteps);
+  try {
+    parse_config("method: {routes: hops}", "c.yaml");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("method.routes"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("metres | steps"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Config, ShippedConfigsParse) {
   for (const char* name : {"configs/local.yaml", "configs/paper.yaml"})
     EXPECT_NO_THROW(load_config(std::filesystem::path(TRAVEL_SOURCE_DIR) / name)) << name;

@@ -56,8 +56,8 @@ Outcome rank(const std::vector<Hypothesis>& hypotheses, const Answers& answers, 
   return {a.scores, a.chosen, schedule.result_matrices(), schedule.grounded().size()};
 }
 
-// Hypotheses as shortest paths of a random tree rooted at "s" (they share prefixes like BFS
-// paths do), each node's column drawn at random: binary, or graded with many zeros.
+// Hypotheses as shortest paths of a random tree rooted at "s" (they share prefixes as the
+// shortest routes of one start do), each node's column drawn at random: binary, or graded with many zeros.
 struct RandomEpisode {
   std::vector<Hypothesis> hypotheses;
   Answers answers;

@@ -21,7 +21,7 @@ NavGraph diamond() {
 
 TEST(Hypotheses, ShortestPathPerGoal) {
   const NavGraph g = diamond();
-  const auto set = plan_hypotheses(g, "a", {{"d", 0.9}, {"f", 0.5}}, 2);
+  const auto set = plan_hypotheses(g, "a", {{"d", 0.9}, {"f", 0.5}}, 2, Routes::kMetres);
   ASSERT_EQ(set.hypotheses.size(), 2u);
   EXPECT_EQ(set.hypotheses[0].path, (Path{"a", "b", "c", "d"}));
   EXPECT_EQ(set.hypotheses[1].path, (Path{"a", "e", "f"}));
@@ -29,16 +29,44 @@ TEST(Hypotheses, ShortestPathPerGoal) {
 }
 
 TEST(Hypotheses, TiesGoToLowerIndexedNodes) {
-  // a->c: a-b-c and a-e-c are both 2 hops; b comes before e in the map's order.
+  // a->c: a-b-c and a-e-c are both 2 hops and 2 m; b comes before e in the map's order.
   NavGraph g("s", {"a", "b", "e", "c"}, {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}}, {{0, 1}, {0, 2}, {1, 3}, {2, 3}});
-  const auto set = plan_hypotheses(g, "a", {{"c", 1.0}}, 1);
-  ASSERT_EQ(set.hypotheses.size(), 1u);
-  EXPECT_EQ(set.hypotheses[0].path, (Path{"a", "b", "c"}));
+  for (const Routes routes : {Routes::kMetres, Routes::kSteps}) {
+    const auto set = plan_hypotheses(g, "a", {{"c", 1.0}}, 1, routes);
+    ASSERT_EQ(set.hypotheses.size(), 1u);
+    EXPECT_EQ(set.hypotheses[0].path, (Path{"a", "b", "c"})) << to_string(routes);
+  }
+}
+
+// a->d: over x it is 2 steps but 10.77 m, over b and c 3 steps and 4.24 m (R2R's reference
+// paths are the latter kind: shortest in metres).
+NavGraph detour() {
+  return NavGraph("s", {"a", "x", "d", "b", "c"}, {{0, 0, 0}, {2, 5, 0}, {4, 0, 0}, {1, 0.5, 0}, {3, 0.5, 0}},
+                  {{0, 1}, {1, 2}, {0, 3}, {3, 4}, {4, 2}});
+}
+
+TEST(Hypotheses, RoutesAreShortestInMetresOrInSteps) {
+  const NavGraph g = detour();
+  EXPECT_EQ(plan_hypotheses(g, "a", {{"d", 1.0}}, 1, Routes::kMetres).hypotheses.at(0).path,
+            (Path{"a", "b", "c", "d"}));
+  EXPECT_EQ(plan_hypotheses(g, "a", {{"d", 1.0}}, 1, Routes::kSteps).hypotheses.at(0).path, (Path{"a", "x", "d"}));
+  // all_nodes counts max_hops in the steps of each node's route: d is 3 steps away in metres.
+  const std::vector<double> scores(static_cast<size_t>(g.size()), 0.0);
+  const auto goals = [&](Routes routes) {
+    std::vector<std::string> out;
+    for (const auto& h : plan_all_hypotheses(g, "a", scores, 2, routes).table.hypotheses()) out.push_back(h.goal);
+    return out;
+  };
+  EXPECT_EQ(goals(Routes::kMetres), (std::vector<std::string>{"x", "b", "c"}));
+  EXPECT_EQ(goals(Routes::kSteps), (std::vector<std::string>{"x", "d", "b", "c"}));
+  EXPECT_EQ(parse_routes("steps"), Routes::kSteps);
+  EXPECT_EQ(parse_routes(to_string(Routes::kMetres)), Routes::kMetres);
+  EXPECT_THROW(parse_routes("hops"), Error);
 }
 
 TEST(Hypotheses, DropsPathsShorterThanTheLandmarks) {
   const NavGraph g = diamond();
-  const auto set = plan_hypotheses(g, "a", {{"d", 0.9}, {"b", 0.8}}, 3);
+  const auto set = plan_hypotheses(g, "a", {{"d", 0.9}, {"b", 0.8}}, 3, Routes::kMetres);
   ASSERT_EQ(set.hypotheses.size(), 1u);
   EXPECT_EQ(set.hypotheses[0].goal, "d");
   EXPECT_FALSE(set.kept_short);
@@ -46,16 +74,16 @@ TEST(Hypotheses, DropsPathsShorterThanTheLandmarks) {
 
 TEST(Hypotheses, KeepsShortPathsWhenAllAreShort) {
   const NavGraph g = diamond();
-  const auto set = plan_hypotheses(g, "a", {{"b", 0.8}}, 5);
+  const auto set = plan_hypotheses(g, "a", {{"b", 0.8}}, 5, Routes::kMetres);
   ASSERT_EQ(set.hypotheses.size(), 1u);
   EXPECT_TRUE(set.kept_short);
 }
 
 TEST(Hypotheses, UnreachableGoalsAndStartsOffTheMap) {
   const NavGraph g = diamond();
-  EXPECT_TRUE(plan_hypotheses(g, "a", {{"island", 1.0}}, 1).hypotheses.empty());
-  EXPECT_FALSE(plan_hypotheses(g, "a", {{"island", 1.0}}, 1).problem.empty());
-  EXPECT_NE(plan_hypotheses(g, "nowhere", {{"d", 1.0}}, 1).problem.find("nowhere"), std::string::npos);
+  EXPECT_TRUE(plan_hypotheses(g, "a", {{"island", 1.0}}, 1, Routes::kMetres).hypotheses.empty());
+  EXPECT_FALSE(plan_hypotheses(g, "a", {{"island", 1.0}}, 1, Routes::kMetres).problem.empty());
+  EXPECT_NE(plan_hypotheses(g, "nowhere", {{"d", 1.0}}, 1, Routes::kMetres).problem.find("nowhere"), std::string::npos);
 }
 
 }  // namespace
@@ -66,7 +94,7 @@ namespace {
 
 TEST(AllNodeHypotheses, EveryNodeWithinReachIsAGoal) {
   const NavGraph g = diamond();
-  const auto plan = plan_all_hypotheses(g, "a", node_scores(g, {{"d", 0.9}}), 2);
+  const auto plan = plan_all_hypotheses(g, "a", node_scores(g, {{"d", 0.9}}), 2, Routes::kMetres);
   EXPECT_TRUE(plan.problem.empty());
   EXPECT_FALSE(plan.kept_short);
   // Within 2 hops of a: b, c, e, f (d is 3 hops away, island unreachable).
@@ -74,13 +102,13 @@ TEST(AllNodeHypotheses, EveryNodeWithinReachIsAGoal) {
   for (const auto& h : plan.table.hypotheses()) goals.push_back(h.goal);
   EXPECT_EQ(goals, (std::vector<std::string>{"b", "c", "e", "f"}));
   EXPECT_DOUBLE_EQ(plan.table.goal_scores[0], 0.0);
-  const auto with_d = plan_all_hypotheses(g, "a", node_scores(g, {{"d", 0.9}}), 3);
+  const auto with_d = plan_all_hypotheses(g, "a", node_scores(g, {{"d", 0.9}}), 3, Routes::kMetres);
   const std::vector<Hypothesis> hypotheses = with_d.table.hypotheses();
   ASSERT_EQ(hypotheses.size(), 5u);
   EXPECT_EQ(hypotheses[2].goal, "d");  // map order
   EXPECT_DOUBLE_EQ(hypotheses[2].goal_score, 0.9);
   EXPECT_EQ(hypotheses[2].path, (Path{"a", "b", "c", "d"}));
-  const NavGraph::BfsTree tree = g.bfs(g.index_of("a"));
+  const NavGraph::RouteTree tree = g.shortest_routes(g.index_of("a"));
   for (const auto& h : hypotheses) EXPECT_EQ(h.path, g.path_to(tree, g.index_of(h.goal))) << h.goal;
   // Written straight from the tree, it is the table of() makes of those hypotheses.
   const HypothesisTable of = HypothesisTable::of(hypotheses);
@@ -94,14 +122,14 @@ TEST(AllNodeHypotheses, EveryNodeWithinReachIsAGoal) {
 TEST(AllNodeHypotheses, AStartOffTheMapOrAloneHasNoHypotheses) {
   const NavGraph g = diamond();
   const std::vector<double> scores(static_cast<size_t>(g.size()), 0.5);
-  const auto nowhere = plan_all_hypotheses(g, "nowhere", scores, 3);
+  const auto nowhere = plan_all_hypotheses(g, "nowhere", scores, 3, Routes::kMetres);
   EXPECT_EQ(nowhere.table.size(), 0u);
   EXPECT_NE(nowhere.problem.find("nowhere"), std::string::npos);
-  const auto alone = plan_all_hypotheses(g, "island", scores, 3);
+  const auto alone = plan_all_hypotheses(g, "island", scores, 3, Routes::kMetres);
   EXPECT_EQ(alone.table.size(), 0u);
   EXPECT_FALSE(alone.problem.empty());
   EXPECT_TRUE(alone.table.problem().empty());
-  EXPECT_THROW(plan_all_hypotheses(g, "a", std::vector<double>{0.5}, 3), Error);
+  EXPECT_THROW(plan_all_hypotheses(g, "a", std::vector<double>{0.5}, 3, Routes::kMetres), Error);
 }
 
 TEST(AllNodeHypotheses, NodeScoresInMapOrder) {
@@ -120,7 +148,7 @@ TEST(AllNodeHypotheses, NodeScoresInMapOrder) {
 // hypothesis's own describe_geometry agrees with it to the bit.
 TEST(AllNodeHypotheses, TheTableHasEachHypothesisGeometry) {
   NavGraph g("s", {"a", "b", "c", "d"}, {{0, 0, 0}, {1, 0, 0}, {0, 1, 3}, {1, 2, -1}}, {{0, 1}, {0, 2}, {2, 3}});
-  auto plan = plan_all_hypotheses(g, "a", std::vector<double>(4, 0.0), 3);
+  auto plan = plan_all_hypotheses(g, "a", std::vector<double>(4, 0.0), 3, Routes::kMetres);
   const double heading_deg = 0.3 * 180.0 / M_PI;  // 17.19 degrees clockwise of +y
   describe_geometry(g, 0.3, plan.table);
   std::vector<Hypothesis> hypotheses = plan.table.hypotheses();

@@ -11,12 +11,37 @@
 namespace travel {
 namespace {
 
-TEST(NavGraph, LineGraphDistancesAndBfs) {
+TEST(NavGraph, LineGraphDistancesAndBothRouteTrees) {
   NavGraph g("s", {"a", "b", "c"}, {{0, 0, 0}, {3, 0, 0}, {3, 4, 0}}, {{0, 1}, {1, 2}});
   EXPECT_EQ(g.edge_count(), 2);
   EXPECT_DOUBLE_EQ(g.distance("a", "c"), 7.0);
-  auto tree = g.bfs(0);
-  EXPECT_EQ(g.path_to(tree, 2), (Path{"a", "b", "c"}));
+  for (const auto& tree : {g.shortest_routes(0), g.bfs(0)}) {
+    EXPECT_EQ(g.path_to(tree, 2), (Path{"a", "b", "c"}));
+    EXPECT_EQ(tree.hops, (std::vector<int>{0, 1, 2}));
+  }
+}
+
+// R2R's reference paths are the shortest routes in metres, not the fewest steps: from "a" to
+// "d" the two steps over "x" take 2 sqrt(29) = 10.77 m, the three over "b" and "c" 4.24 m.
+TEST(NavGraph, RoutesAreShortestInMetresNotInSteps) {
+  NavGraph g("s", {"a", "x", "d", "b", "c"}, {{0, 0, 0}, {2, 5, 0}, {4, 0, 0}, {1, 0.5, 0}, {3, 0.5, 0}},
+             {{0, 1}, {1, 2}, {0, 3}, {3, 4}, {4, 2}});
+  const auto tree = g.shortest_routes(0);
+  EXPECT_EQ(g.path_to(tree, 2), (Path{"a", "b", "c", "d"}));
+  EXPECT_EQ(tree.hops[2], 3);
+  EXPECT_NEAR(g.distance("a", "d"), 2 + 2 * std::sqrt(1.25), 1e-12);
+  EXPECT_EQ(g.path_to(tree, 1), (Path{"a", "x"}));
+  EXPECT_EQ(tree.parent[0], -1);
+  EXPECT_EQ(g.path_to(g.bfs(0), 2), (Path{"a", "x", "d"}));
+}
+
+TEST(NavGraph, AnUnreachableNodeHasNoRoute) {
+  NavGraph g("s", {"a", "b", "c"}, {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}}, {{0, 1}});
+  for (const auto& tree : {g.shortest_routes(0), g.bfs(0)}) {
+    EXPECT_EQ(tree.hops[2], -1);
+    EXPECT_EQ(tree.parent[2], -1);
+    EXPECT_TRUE(g.path_to(tree, 2).empty());
+  }
 }
 
 // A 6 x 6 grid with jittered positions, a few edges missing and one node cut off.

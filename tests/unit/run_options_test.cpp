@@ -52,7 +52,10 @@ TEST(RunOptions, EachStageReadsItsOwn) {
   EXPECT_EQ(grounding.count("method.ranking"), 0u);
   EXPECT_EQ(grounding.count("map"), 0u);
   const auto paths = stage_options(run, "paths");
-  EXPECT_EQ(paths, (OptionEntries{{"map", "connectivity"}, {"method.hypotheses", "all_nodes"}, {"method.max_hops", "7"}}));
+  EXPECT_EQ(paths, (OptionEntries{{"map", "connectivity"},
+                                  {"method.hypotheses", "all_nodes"},
+                                  {"method.max_hops", "7"},
+                                  {"method.routes", "metres"}}));
   // The alignment worker does not care about a grounding worker's threshold, and vice versa.
   const auto other = options_of("backends: {grounding: {threshold: 0.5}}");
   EXPECT_EQ(stage_options(other, "alignment"), stage_options(run, "alignment"));
