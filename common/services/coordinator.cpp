@@ -265,6 +265,7 @@ class Coordinator::Impl {
     if (run.journal->resumed())
       spdlog::info("run {} resumed from {}: {} episodes finished ({} in error)", id, run.journal->file().string(),
                    run.finished, run.errors);
+    run.options.set_finished_before(run.finished);
     v1::EvaluatorMessage open;
     *open.mutable_open_run() = run.options;
     runs_[id] = std::move(run);

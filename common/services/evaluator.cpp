@@ -98,6 +98,9 @@ std::string Evaluator::handle_locked(std::string_view body, std::string* unsynce
         return error_reply(v1::STATUS_CODE_INVALID_ARGUMENT, "run " + options.run_id() + " has no out_dir")
             .SerializeAsString();
       if (runs_.count(options.run_id())) return ok_reply().SerializeAsString();  // a retried open
+      // A restarted coordinator resumes a run closed here before it heard the answer: the close
+      // it sends again gets that answer.
+      if (options.finished_before() > 0 && closed_.count(options.run_id())) return ok_reply().SerializeAsString();
       forget_closed(options.run_id());  // the id is used again: a new run
       Run run;
       run.out_dir = options.out_dir();

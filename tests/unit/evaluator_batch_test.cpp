@@ -88,6 +88,43 @@ TEST(EvaluatorBatch, EachMessageGetsItsOwnAnswerAndTheResultsAreJournaledBeforeT
   EXPECT_EQ(reply.errors(), 5u);
 }
 
+// A coordinator killed after the evaluator closed its run, but before it heard the answer,
+// opens the run again from its journal (finished_before > 0) and closes it again: it gets the
+// same answer, not an empty new run. An open without finished_before is a new run of that id.
+TEST(EvaluatorBatch, ARestartedCoordinatorsResumedOpenOfAClosedRunKeepsTheCloseAnswer) {
+  const fs::path demo = fs::path(TRAVEL_SOURCE_DIR) / "data" / "demo";
+  if (!fs::exists(demo)) GTEST_SKIP() << "no demo world at " << demo << " (python3 tools/demo_world/make_demo_world.py data/demo)";
+  const World world(DataRoot(demo), MapKind::kConnectivity);
+  services::Evaluator evaluator(world, MethodOptions{});
+  testing::TempDir out;
+  const auto answer = [&](const std::string& body) {
+    v1::EvaluatorReply reply;
+    EXPECT_TRUE(reply.ParseFromString(evaluator.handle(body)));
+    return reply;
+  };
+  ASSERT_EQ(answer(open_message("r1", out.path())).status().code(), v1::STATUS_CODE_OK);
+  for (uint64_t s = 0; s < 3; ++s) ASSERT_EQ(answer(failed_result("r1", s)).status().code(), v1::STATUS_CODE_OK);
+  v1::EvaluatorMessage close;
+  close.mutable_close_run()->set_run_id("r1");
+  close.mutable_close_run()->set_episodes(3);
+  const std::string first = evaluator.handle(close.SerializeAsString());
+  v1::EvaluatorReply first_reply;
+  ASSERT_TRUE(first_reply.ParseFromString(first));
+  ASSERT_EQ(first_reply.status().code(), v1::STATUS_CODE_OK) << first_reply.status().message();
+  EXPECT_FALSE(first_reply.summary_json().empty());
+
+  v1::EvaluatorMessage resumed;
+  resumed.ParseFromString(open_message("r1", out.path()));
+  resumed.mutable_open_run()->set_finished_before(3);
+  ASSERT_EQ(answer(resumed.SerializeAsString()).status().code(), v1::STATUS_CODE_OK);
+  EXPECT_EQ(evaluator.handle(close.SerializeAsString()), first);
+
+  ASSERT_EQ(answer(open_message("r1", out.path())).status().code(), v1::STATUS_CODE_OK);
+  const auto fresh = answer(close.SerializeAsString());
+  EXPECT_EQ(fresh.status().code(), v1::STATUS_CODE_INVALID_ARGUMENT);
+  EXPECT_NE(fresh.status().message().find("0 results arrived"), std::string::npos) << fresh.status().message();
+}
+
 // The run's options come with its opening: the evaluator refuses a run whose map, repeats or
 // success threshold it does not share, and writes the run's options into summary.json.
 TEST(EvaluatorBatch, ARunWhoseEvaluatorOptionsDifferIsRefusedAndTheRunsOptionsAreWritten) {
