@@ -35,6 +35,20 @@ class Reader {
     }
   }
 
+  // A named choice: `parse` turns its text into the value or throws travel::Error saying why.
+  template <typename T, typename Parse>
+  void read_choice(const YAML::Node& node, const std::string& key, const std::string& path, Parse parse,
+                   T& out) const {
+    if (!node || !node[key]) return;
+    std::string text;
+    read(node, key, path, text);
+    try {
+      out = parse(text);
+    } catch (const Error& e) {
+      fail(path + "." + key, e.what());
+    }
+  }
+
   [[noreturn]] void fail(const std::string& key, const std::string& what) const {
     throw Error(source_ + ": '" + key + "' " + what);
   }
@@ -112,30 +126,9 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
   reader.read(method, "repeats", "method", c.method.repeats);
   reader.read(method, "seed", "method", c.method.seed);
   reader.read(method, "success_ndtw", "method", c.method.success_ndtw);
-  if (method && method["ranking"]) {
-    reader.read(method, "ranking", "method", text);
-    try {
-      c.method.ranking = parse_ranking(text);
-    } catch (const Error& e) {
-      reader.fail("method.ranking", e.what());
-    }
-  }
-  if (method && method["hypotheses"]) {
-    reader.read(method, "hypotheses", "method", text);
-    try {
-      c.method.hypotheses = parse_hypothesis_mode(text);
-    } catch (const Error& e) {
-      reader.fail("method.hypotheses", e.what());
-    }
-  }
-  if (method && method["routes"]) {
-    reader.read(method, "routes", "method", text);
-    try {
-      c.method.routes = parse_routes(text);
-    } catch (const Error& e) {
-      reader.fail("method.routes", e.what());
-    }
-  }
+  reader.read_choice(method, "ranking", "method", parse_ranking, c.method.ranking);
+  reader.read_choice(method, "hypotheses", "method", parse_hypothesis_mode, c.method.hypotheses);
+  reader.read_choice(method, "routes", "method", parse_routes, c.method.routes);
   reader.read(method, "max_hops", "method", c.method.max_hops);
   reader.read(method, "keep_hypotheses", "method", c.method.keep_hypotheses);
   reader.read(method, "lazy_grounding", "method", c.method.lazy_grounding);
