@@ -55,19 +55,19 @@ class NavGraph {
   double distance(int a, int b) const { return distances_from(a)[static_cast<size_t>(b)]; }
   double distance(const ViewpointId& a, const ViewpointId& b) const;
 
-  // The shortest routes in metres from `start` (Dijkstra over Euclidean edge lengths), the
-  // routes R2R's reference paths take: parent[i] is i's predecessor on its route (-1 for the
-  // start and for unreachable nodes), hops[i] the route's steps (-1 if unreachable). Of equally
-  // long routes, the one settled from the lower node index first wins, so the tree is
-  // deterministic.
+  // A route from `start` to every node: parent[i] is i's predecessor on its route (-1 for the
+  // start and for unreachable nodes), hops[i] the route's steps (-1 if unreachable).
   struct RouteTree {
     int start = -1;
     std::vector<int> parent;
     std::vector<int> hops;
   };
+  // The shortest routes in metres (Dijkstra over Euclidean edge lengths), the routes R2R's
+  // reference paths take. Of equally long routes, the one settled from the lower node index
+  // first wins, so the tree is deterministic.
   RouteTree shortest_routes(int start) const;
-  // The same with unit edge weights (breadth-first): the routes of fewest steps, of equally few
-  // the one found first when neighbours are visited in ascending index order.
+  // The routes of fewest steps (breadth-first, unit edge weights); of equally few, the one found
+  // first when neighbours are visited in ascending index order.
   RouteTree bfs(int start) const;
   // The viewpoints from the tree's start to `goal`, both included; empty if unreachable.
   Path path_to(const RouteTree& tree, int goal) const;
