@@ -51,8 +51,8 @@ import sys
 from collections import Counter
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from room_transition_probe import (CLASSES, LazyNdtw, Scan, changes, goal_room, room_mentions,  # noqa: E402
-                                   start_room)
+from room_transition_probe import (CLASSES, LazyNdtw, Scan, goal_room, room_mentions, start_room,  # noqa: E402
+                                   rankable, tally)
 
 WS = (0.05, 0.1, 0.2, 0.3, 0.5, 0.75, 1.0, 1.5, 2.0)
 WS_PENALTY = (0.01, 0.02, 0.05, 0.1, 0.2, 0.3, 0.5)  # its term counts kinds (0, -1, -2, ...)
@@ -116,20 +116,8 @@ def frontier(scores, term, chosen):
 
 
 def evaluate(eps, variant, w):
-    moves = sg = sl = eg = el = 0
-    dn = 0.0
-    for p in eps:
-        fr = p["front"].get(variant)
-        if not fr:
-            continue
-        c = p["chosen"]
-        best = max(fr, key=lambda x: (x[1] + w * x[0], x[2], x[1], -x[3]))[3]
-        if p["goal"][best] == p["goal"][c]:
-            continue
-        moves += 1
-        a, b, x, y, d = changes(p, best, c)
-        sg, sl, eg, el, dn = sg + a, sl + b, eg + x, el + y, dn + d
-    return moves, sg, sl, eg, el, dn
+    return tally((p, max(p["front"][variant], key=lambda x: (x[1] + w * x[0], x[2], x[1], -x[3]))[3])
+                 for p in eps if p["front"].get(variant))
 
 
 def terms(p, pre, variant):
@@ -177,13 +165,9 @@ VARIANTS = ([(fam, ev, thr, opt, False) for fam in ("set", "order") for ev in ("
 
 def main(run, data):
     scans, eps = {}, []
-    total = skipped = mismatched = 0
-    for line in open(f"{run}/episodes.jsonl"):
-        e = json.loads(line)
-        total += 1
-        if e["error"] or not e["hypotheses"] or e["chosen_per_repeat"][0] < 0:
-            skipped += 1
-            continue
+    counts = Counter()
+    mismatched = 0
+    for e in rankable(run, counts):
         if e["scan"] not in scans:
             scans[e["scan"]] = (Scan(data, e["scan"]),)
             scans[e["scan"]] += (Masks(scans[e["scan"]][0]),)
@@ -231,7 +215,7 @@ def main(run, data):
                 p["front"][variant] = frontier(p["scores"], t, c)
         eps.append(p)
     n = len(eps)
-    print(f"{total} episodes in {run}; {skipped} skipped; {n} considered; chosen NE/SR/exact differ from"
+    print(f"{counts['total']} episodes in {run}; {counts['skipped']} skipped; {n} considered; chosen NE/SR/exact differ from"
           f" metrics_per_repeat[0] in {mismatched}")
     sr0 = sum(p["sr"][p["chosen"]] for p in eps)
     ex0 = sum(p["exact"][p["chosen"]] for p in eps)

@@ -56,6 +56,7 @@ import math
 import os
 import re
 import sys
+from collections import Counter
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "tools", "verify_metrics"))
 from verify_metrics import Distances, load_graph  # noqa: E402  (the independent check's graph reader)
@@ -195,11 +196,23 @@ class LazyNdtw:
         return self.cache[h]
 
 
-def changes(p, best, c):
-    """What choosing hypothesis `best` instead of `c` does: SR gained, lost, exact gained, lost, nDTW change."""
-    return (p["sr"][best] and not p["sr"][c], p["sr"][c] and not p["sr"][best],
-            p["exact"][best] and not p["exact"][c], p["exact"][c] and not p["exact"][best],
-            p["ndtw"][best] - p["ndtw"][c])
+def tally(choices):
+    """Totals of choosing hypothesis `best` instead of each episode's chosen one, over (episode,
+    best) pairs (a best with the chosen one's goal changes nothing): moves, SR gained, lost,
+    exact gained, lost, nDTW change."""
+    moves = sg = sl = eg = el = 0
+    dn = 0.0
+    for p, best in choices:
+        c = p["chosen"]
+        if p["goal"][best] == p["goal"][c]:
+            continue
+        moves += 1
+        sg += p["sr"][best] and not p["sr"][c]
+        sl += p["sr"][c] and not p["sr"][best]
+        eg += p["exact"][best] and not p["exact"][c]
+        el += p["exact"][c] and not p["exact"][best]
+        dn += p["ndtw"][best] - p["ndtw"][c]
+    return moves, sg, sl, eg, el, dn
 
 
 def normalize(counts, norm):
@@ -213,8 +226,10 @@ def normalize(counts, norm):
 
 def evaluate(eps, key, norm, w, v):
     """Totals over eps of the re-ranking with weights w, v: moves, sr+, sr-, exact+, exact-, dndtw."""
-    moves = sg = sl = eg = el = 0
-    dn = 0.0
+    return tally(reranked(eps, key, norm, w, v))
+
+
+def reranked(eps, key, norm, w, v):
     for p in eps:
         gc, sc = p[key]
         if gc is None and sc is None:
@@ -227,25 +242,26 @@ def evaluate(eps, key, norm, w, v):
             for h, x in enumerate(normalize(sc, norm)):
                 bonus[h] -= v * x
         c = p["chosen"]
-        best = max(range(len(bonus)), key=lambda h: (p["scores"][h] + bonus[h], h == c, p["scores"][h], -h))
-        if p["goal"][best] == p["goal"][c]:
+        yield p, max(range(len(bonus)), key=lambda h: (p["scores"][h] + bonus[h], h == c, p["scores"][h], -h))
+
+
+def rankable(run, counts):
+    """The episodes of run/episodes.jsonl with a choice a re-ranking can change; counts["total"]
+    counts every line, counts["skipped"] those without (an error or no hypothesis)."""
+    for line in open(f"{run}/episodes.jsonl"):
+        e = json.loads(line)
+        counts["total"] += 1
+        if e["error"] or not e["hypotheses"] or e["chosen_per_repeat"][0] < 0:
+            counts["skipped"] += 1
             continue
-        moves += 1
-        a, b, x, y, d = changes(p, best, c)
-        sg, sl, eg, el, dn = sg + a, sl + b, eg + x, el + y, dn + d
-    return moves, sg, sl, eg, el, dn
+        yield e
 
 
 def main(run, data, tsv):
     scans, eps = {}, []
-    total = skipped = 0
+    counts = Counter()
     checked = mismatched = 0
-    for line in open(f"{run}/episodes.jsonl"):
-        e = json.loads(line)
-        total += 1
-        if e["error"] or not e["hypotheses"] or e["chosen_per_repeat"][0] < 0:
-            skipped += 1
-            continue
+    for e in rankable(run, counts):
         if e["scan"] not in scans:
             scans[e["scan"]] = Scan(data, e["scan"])
         s = scans[e["scan"]]
@@ -276,7 +292,7 @@ def main(run, data, tsv):
         p["scan_obj"] = s
         eps.append(p)
     n = len(eps)
-    print(f"{total} episodes in {run}; {skipped} skipped (error or no hypothesis); {n} considered;"
+    print(f"{counts['total']} episodes in {run}; {counts['skipped']} skipped (error or no hypothesis); {n} considered;"
           f" this script's NE/SR/exact/nDTW of the chosen path differ from metrics_per_repeat[0] in"
           f" {mismatched} of {checked}")
     print(f"written hypotheses per episode: mean {sum(len(p['goal']) for p in eps) / n:.1f}")
@@ -295,7 +311,6 @@ def main(run, data, tsv):
         print(f"  ... of them with a {mode} goal room: SR {a}, exact {b}")
 
     print("\n== signal statistics (all considered episodes)")
-    from collections import Counter
     for mode in ("strict", "loose"):
         sub = [p for p in eps if p["groom"][mode]]
         cls = Counter(p["groom"][mode] for p in sub)
