@@ -135,16 +135,13 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
   reader.read(method, "lazy_round_nodes", "method", c.method.lazy_round_nodes);
   if (method) {
     const YAML::Node weights = method["weights"];
-    reader.check_keys(weights, "method.weights", {"goal", "alignment", "length_prior", "direction", "floor", "penultimate", "goal_room", "per_hop"});
+    std::set<std::string> names = {"goal_room"};
+    for (std::string_view name : kRankingTermNames) names.emplace(name);
+    reader.check_keys(weights, "method.weights", names);
     auto& w = c.method.weights;
-    reader.read(weights, "goal", "method.weights", w.goal);
-    reader.read(weights, "alignment", "method.weights", w.alignment);
-    reader.read(weights, "length_prior", "method.weights", w.length_prior);
-    reader.read(weights, "direction", "method.weights", w.direction);
-    reader.read(weights, "floor", "method.weights", w.floor);
-    reader.read(weights, "penultimate", "method.weights", w.penultimate);
+    for (size_t t = 0; t < kRankingTermCount; ++t)
+      reader.read(weights, std::string(kRankingTermNames[t]), "method.weights", w.terms[t]);
     reader.read(weights, "goal_room", "method.weights", w.goal_room);
-    reader.read(weights, "per_hop", "method.weights", w.per_hop);
   }
   if (c.method.max_hops < 1) reader.fail("method.max_hops", "must be at least 1");
   if (c.method.keep_hypotheses < 1) reader.fail("method.keep_hypotheses", "must be at least 1");

@@ -1,4 +1,6 @@
 #pragma once
+#include <string>
+
 #include "common/domain/types.hpp"
 
 namespace travel {
@@ -13,6 +15,10 @@ struct Hypothesis {
   // above the start in metres.
   double first_turn_deg = 0.0;
   double rise = 0.0;
+  // The path's length in metres, and its turns and climbs as letters in order
+  // (common/method/actions.hpp).
+  double metres = 0.0;
+  std::string actions;
 };
 
 }  // namespace travel

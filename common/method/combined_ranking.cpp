@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "common/core/error.hpp"
+#include "common/method/actions.hpp"
 
 namespace travel {
 
@@ -42,14 +43,38 @@ bool floor_agrees(InstructionCues::Vertical vertical, double rise) {
   return true;
 }
 
+bool RankingWeights::monotone_in_grounding() const {
+  for (RankingTerm t : kGroundedTerms)
+    if (!(terms[t] >= 0)) return false;
+  return true;
+}
+
+RankingTerms ranking_terms(const PathFeatures& path, const GroundingMatrix& a, const InstructionCues& cues,
+                           const LengthPrior& prior) {
+  RankingTerms t{};
+  t[kGoalTerm] = path.goal_score;
+  t[kAlignmentTerm] = landmark_coverage(a);
+  t[kLengthPriorTerm] = prior.log_probability(cues.words, path.hops);
+  t[kDirectionTerm] = turn_agrees(cues.first_turn, path.first_turn_deg) ? 1.0 : 0.0;
+  t[kFloorTerm] = floor_agrees(cues.vertical, path.rise) ? 1.0 : 0.0;
+  t[kPenultimateTerm] = a.size() >= 2 && !a[a.size() - 2].empty() ? a[a.size() - 2].back() : 0.0;
+  t[kPerHopTerm] = -static_cast<double>(path.hops);
+  const ActionMatch m = match_actions(cues.actions, path.actions);
+  t[kTurnsTerm] = m.turns_matched;
+  t[kTurnsExtraTerm] = -m.turns_extra;
+  t[kLastTurnTerm] = m.last_turn_agrees ? 1.0 : 0.0;
+  t[kClimbsTerm] = m.climbs_matched;
+  t[kClimbsExtraTerm] = -m.climbs_extra;
+  if (!a.empty() && !a.back().empty()) t[kLastSeenTerm] = *std::max_element(a.back().begin(), a.back().end());
+  return t;
+}
+
 double combined_score(const PathFeatures& path, const GroundingMatrix& a, const InstructionCues& cues,
                       const LengthPrior& prior, const RankingWeights& w) {
-  double s = w.goal * path.goal_score + w.alignment * landmark_coverage(a) +
-             w.length_prior * prior.log_probability(cues.words, path.hops);
-  if (turn_agrees(cues.first_turn, path.first_turn_deg)) s += w.direction;
-  if (floor_agrees(cues.vertical, path.rise)) s += w.floor;
-  if (a.size() >= 2 && !a[a.size() - 2].empty()) s += w.penultimate * a[a.size() - 2].back();
-  return s - w.per_hop * path.hops;
+  const RankingTerms t = ranking_terms(path, a, cues, prior);
+  double s = 0.0;
+  for (size_t k = 0; k < kRankingTermCount; ++k) s += w.terms[k] * t[k];
+  return s;
 }
 
 std::vector<double> combined_scores(const std::vector<PathFeatures>& paths,

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "common/core/error.hpp"
+#include "common/method/actions.hpp"
 
 namespace travel {
 
@@ -63,22 +64,27 @@ std::vector<double> node_scores(const NavGraph& map, const std::vector<ScoredNod
 }
 
 void describe_geometry(const NavGraph& map, double heading, Hypothesis& h) {
-  h.first_turn_deg = 0.0;
-  h.rise = 0.0;
-  if (h.path.empty()) return;
-  const int second = h.path.size() < 2 ? -1 : map.require_index(h.path[1]);
-  const PathGeometry g =
-      path_geometry(map, heading, map.require_index(h.path.front()), second, map.require_index(h.path.back()));
+  std::vector<int> path;
+  path.reserve(h.path.size());
+  for (const auto& vp : h.path) path.push_back(map.require_index(vp));
+  PathGeometry g = path_geometry(map, heading, path);
   h.first_turn_deg = g.first_turn_deg;
   h.rise = g.rise;
+  h.metres = g.metres;
+  h.actions = std::move(g.actions);
 }
 
-PathGeometry path_geometry(const NavGraph& map, double heading, int start_index, int second, int last) {
+PathGeometry path_geometry(const NavGraph& map, double heading, const std::vector<int>& path) {
   PathGeometry g;
-  const Eigen::Vector3d& start = map.position(start_index);
-  g.rise = map.position(last).z() - start.z();
-  if (second < 0) return g;
-  const Eigen::Vector3d step = map.position(second) - start;
+  if (path.empty()) return g;
+  std::vector<Eigen::Vector3d> positions;
+  positions.reserve(path.size());
+  for (int i : path) positions.push_back(map.position(i));
+  for (size_t k = 1; k < positions.size(); ++k) g.metres += (positions[k] - positions[k - 1]).norm();
+  const Eigen::Vector3d& start = positions.front();
+  g.rise = positions.back().z() - start.z();
+  if (positions.size() < 2) return g;
+  const Eigen::Vector3d step = positions[1] - start;
   double turn = std::atan2(step.x(), step.y()) - heading;
   if (!std::isfinite(turn)) throw Error("start heading " + std::to_string(heading) + " is not a finite angle");
   // A heading of many turns (from a request or a file) would take the loops below billions of steps.
@@ -86,15 +92,17 @@ PathGeometry path_geometry(const NavGraph& map, double heading, int start_index,
   while (turn > std::numbers::pi) turn -= 2 * std::numbers::pi;
   while (turn <= -std::numbers::pi) turn += 2 * std::numbers::pi;
   g.first_turn_deg = turn * 180.0 / std::numbers::pi;
+  g.actions = path_actions(positions, heading);
   return g;
 }
 
-PathFeatures path_features(double goal_score, size_t path_nodes, double first_turn_deg, double rise) {
-  return {goal_score, static_cast<int>(path_nodes) - 1, first_turn_deg, rise};
+PathFeatures path_features(double goal_score, size_t path_nodes, double first_turn_deg, double rise, double metres,
+                           std::string actions) {
+  return {goal_score, static_cast<int>(path_nodes) - 1, first_turn_deg, rise, metres, std::move(actions)};
 }
 
 PathFeatures path_features(const Hypothesis& h) {
-  return path_features(h.goal_score, h.path.size(), h.first_turn_deg, h.rise);
+  return path_features(h.goal_score, h.path.size(), h.first_turn_deg, h.rise, h.metres, h.actions);
 }
 
 std::vector<PathFeatures> path_features(const std::vector<Hypothesis>& hypotheses) {

@@ -4,6 +4,8 @@
 #include <cctype>
 #include <initializer_list>
 
+#include "common/method/actions.hpp"
+
 namespace travel {
 
 namespace {
@@ -44,6 +46,7 @@ InstructionCues read_cues(const std::string& instruction) {
     cues.vertical = InstructionCues::Vertical::kDown;
   else if (!contains_any(text, {"stair", "step"}))
     cues.vertical = InstructionCues::Vertical::kLevel;
+  cues.actions = instruction_actions(instruction);
   return cues;
 }
 

@@ -17,6 +17,7 @@ struct InstructionCues {
   Turn first_turn = Turn::kNone;
   Vertical vertical = Vertical::kUnknown;
   int words = 0;
+  std::string actions;  // its turns and climbs in order (common/method/actions.hpp)
 };
 
 InstructionCues read_cues(const std::string& instruction);

@@ -32,7 +32,7 @@ namespace {
 
 bool bound_holds(const MethodOptions& options) {
   if (options.ranking == Ranking::kAlignment) return true;
-  if (options.ranking == Ranking::kCombined) return options.weights.alignment >= 0 && options.weights.penultimate >= 0;
+  if (options.ranking == Ranking::kCombined) return options.weights.monotone_in_grounding();
   return false;
 }
 

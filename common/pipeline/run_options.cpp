@@ -89,14 +89,9 @@ OptionEntries run_options(const Config& config) {
   out["method.keep_hypotheses"] = std::to_string(m.keep_hypotheses);
   out["method.lazy_grounding"] = bool_text(m.lazy_grounding);
   out["method.lazy_round_nodes"] = std::to_string(m.lazy_round_nodes);
-  out["method.weights.goal"] = number_text(m.weights.goal);
-  out["method.weights.alignment"] = number_text(m.weights.alignment);
-  out["method.weights.length_prior"] = number_text(m.weights.length_prior);
-  out["method.weights.direction"] = number_text(m.weights.direction);
-  out["method.weights.floor"] = number_text(m.weights.floor);
-  out["method.weights.penultimate"] = number_text(m.weights.penultimate);
+  for (size_t t = 0; t < kRankingTermCount; ++t)
+    out["method.weights." + std::string(kRankingTermNames[t])] = number_text(m.weights.terms[t]);
   out["method.weights.goal_room"] = number_text(m.weights.goal_room);
-  out["method.weights.per_hop"] = number_text(m.weights.per_hop);
   const EmbeddedTextOptions text = embedded_text_options(config);
   add_backend(config.landmarks, "landmarks", text, out);
   add_backend(config.retrieval, "retrieval", text, out);

@@ -19,15 +19,23 @@ method:
   seed: 0
   success_ndtw: 0.87       # the paper's "accuracy": nDTW above this
   lazy_round_nodes: 8      # lazy grounding rounds of ~8 nodes: fewer rounds, a few more calls
-  weights:                 # of the combined ranking, tuned on train
-    goal: 1.0
-    alignment: 2.0
-    length_prior: 0.15
-    direction: 0.3
-    floor: 0.5
-    penultimate: 0.25
-    goal_room: 1.0
-    per_hop: 0.1
+  weights:                 # of the combined ranking: fitted on R2R train by
+                           # `travel fit-ranking --split train` (configs/hand-weighted.yaml: the
+                           # hand-tuned weights before it)
+    goal: 2.080            # the goal's retrieval score
+    alignment: 4.609       # landmark coverage along the path
+    length_prior: 0.254    # log P(steps | instruction words), counted on train
+    direction: 0.576       # the first step turns as the instruction says
+    floor: 0.985           # the height change agrees with the stairs said
+    penultimate: 0.841     # the second-to-last landmark seen at the goal
+    per_hop: 0.043         # subtracted per step of the path
+    turns: 0.802           # the instruction's turns the path makes, in order
+    turns_extra: 0.304     # subtracted per turn of the path not said
+    last_turn: 0.344       # the last turns agree
+    climbs: 1.930          # the instruction's climbs the path makes, in order
+    climbs_extra: 0.670    # subtracted per climb of the path not said
+    last_seen: 0.380       # the last landmark's best grounding on the path
+    goal_room: 1.0         # all_nodes: goal score + this x the goal's room evidence (not fitted)
 
 backends:
   landmarks:

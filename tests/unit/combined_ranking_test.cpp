@@ -53,8 +53,10 @@ TEST(CombinedScores, AddsTheWeightedTerms) {
   const LengthPrior prior = LengthPrior::fit({e});  // P(1 hop | bin 0) = 1
   Hypothesis left{"b", 0.4, {"a", "b"}, -80.0, 0.0};
   Hypothesis right{"c", 0.9, {"a", "c", "d"}, 80.0, 0.0};
-  const RankingWeights w{.goal = 1.0, .alignment = 2.0, .length_prior = 0.5, .direction = 0.3, .floor = 1.0,
-                         .penultimate = 0.0, .goal_room = 0.0, .per_hop = 0.1};
+  RankingWeights w;
+  w.terms = {};
+  w[kGoalTerm] = 1.0, w[kAlignmentTerm] = 2.0, w[kLengthPriorTerm] = 0.5, w[kDirectionTerm] = 0.3;
+  w[kFloorTerm] = 1.0, w[kPerHopTerm] = 0.1;
   const auto scores = combined_scores(path_features({left, right}), {{{0, 1}}, {{0, 0, 0}}}, read_cues(e.instruction), prior, w);
   ASSERT_EQ(scores.size(), 2u);
   // left: goal 0.4 + coverage 2 * 1 + prior 0.5 * log 1 + direction 0.3 + level floor 1.0 - 1 hop x 0.1
@@ -69,8 +71,9 @@ TEST(CombinedScores, PenultimateLandmarkAtTheGoal) {
   e.reference = {"a", "b"};
   const LengthPrior prior = LengthPrior::fit({e});
   const Hypothesis h{"b", 0.0, {"a", "b"}};
-  const RankingWeights only_penultimate{.goal = 0, .alignment = 0, .length_prior = 0, .direction = 0, .floor = 0,
-                                       .penultimate = 2.0, .goal_room = 0, .per_hop = 0};
+  RankingWeights only_penultimate;
+  only_penultimate.terms = {};
+  only_penultimate[kPenultimateTerm] = 2.0;
   // Rows: kitchen, fridge; the kitchen is seen at the goal with 0.5.
   const auto scores = combined_scores(path_features(std::vector<Hypothesis>{h}), {{{0, 0.5}, {0, 1}}}, read_cues(e.instruction), prior, only_penultimate);
   EXPECT_DOUBLE_EQ(scores[0], 1.0);

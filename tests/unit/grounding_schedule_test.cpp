@@ -148,7 +148,7 @@ TEST(GroundingSchedule, CombinedRankingChoosesAndKeepsAsFullGroundingDoes) {
   options.ranking = Ranking::kCombined;
   options.hypotheses = HypothesisMode::kAllNodes;
   options.keep_hypotheses = 3;
-  options.weights.penultimate = 0.25;
+  options.weights[kPenultimateTerm] = 0.25;
   std::vector<Episode> train;
   for (int i = 0; i < 50; ++i) {
     Episode e;
@@ -249,7 +249,7 @@ TEST(GroundingSchedule, FromATableGroundsThePathNodesOnly) {
 TEST(GroundingSchedule, ANegativeAlignmentWeightGroundsEverything) {
   MethodOptions options = testing::paper_method();
   options.ranking = Ranking::kCombined;
-  options.weights.alignment = -1.0;
+  options.weights[kAlignmentTerm] = -1.0;
   GroundingSchedule schedule({{"a", 0.9, {"s", "a"}}}, 1, "", options);
   EXPECT_FALSE(schedule.lazy());
   EXPECT_THROW(schedule.record({"x"}, {{1}}), Error);

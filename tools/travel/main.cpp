@@ -9,6 +9,7 @@
 #include "caption_command.hpp"
 #include "data_command.hpp"
 #include "eval_command.hpp"
+#include "fit_ranking_command.hpp"
 #include "report_command.hpp"
 #include "retrieve_command.hpp"
 #include "keygen_command.hpp"
@@ -26,6 +27,10 @@ int main(int argc, char** argv) {
   RunArguments run_args;
   CLI::App* run = app.add_subcommand("run", "evaluate TRAVEL on R2R episodes: episodes.jsonl, summary.json, summary.md (--report: the HTML report)");
   add_run_options(*run, run_args);
+
+  FitRankingArguments fit_args;
+  CLI::App* fit = app.add_subcommand("fit-ranking", "fit the combined ranking's weights on a training split and write the config with them");
+  add_fit_ranking_options(*fit, fit_args);
 
   RunArguments demo_args;
   demo_args.data = resolve_project_file("data/demo");
@@ -84,6 +89,7 @@ int main(int argc, char** argv) {
     if (demo->parsed()) return run_command(demo_args);
     if (submit->parsed()) return submit_command(submit_args);
     if (eval->parsed()) return eval_command(eval_args);
+    if (fit->parsed()) return fit_ranking_command(fit_args);
     if (import_reverie->parsed()) return import_reverie_command(import_reverie_args);
     if (data_check->parsed()) return data_check_command(data_check_args);
     if (report->parsed()) return report_command(report_args);

@@ -1,0 +1,32 @@
+#include "common/pipeline/ranking_examples.hpp"
+
+#include "common/core/error.hpp"
+#include "common/metrics/path_metrics.hpp"
+
+namespace travel {
+
+std::vector<RankingExample> ranking_examples(const std::vector<EpisodeResult>& results, const World& world,
+                                             const MethodOptions& options) {
+  if (!options.length_prior) throw Error("ranking examples without a length prior (prepare_method was not called)");
+  std::vector<RankingExample> examples;
+  for (const EpisodeResult& r : results) {
+    if (!r.ok() || r.episode.reference.empty() || r.hypotheses.empty()) continue;
+    if (r.grounding.size() != r.hypotheses.size())
+      throw Error("episode " + r.episode.id + ": " + std::to_string(r.grounding.size()) + " grounding matrices for " +
+                  std::to_string(r.hypotheses.size()) + " hypotheses (fit with lazy_grounding off)");
+    const NavGraph& graph = world.scene(r.episode.scan)->full_graph();
+    const InstructionCues cues = read_cues(r.episode.instruction);
+    RankingExample& e = examples.emplace_back();
+    e.scan = r.episode.scan;
+    e.terms.resize(static_cast<Eigen::Index>(r.hypotheses.size()), kRankingTermCount);
+    e.ndtw.resize(static_cast<Eigen::Index>(r.hypotheses.size()));
+    for (size_t h = 0; h < r.hypotheses.size(); ++h) {
+      const RankingTerms t = ranking_terms(path_features(r.hypotheses[h]), r.grounding[h], cues, *options.length_prior);
+      for (size_t k = 0; k < kRankingTermCount; ++k) e.terms(static_cast<Eigen::Index>(h), static_cast<Eigen::Index>(k)) = t[k];
+      e.ndtw[static_cast<Eigen::Index>(h)] = metrics::ndtw(graph, r.hypotheses[h].path, r.episode.reference);
+    }
+  }
+  return examples;
+}
+
+}  // namespace travel

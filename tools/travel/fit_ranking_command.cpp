@@ -1,0 +1,119 @@
+#include "fit_ranking_command.hpp"
+
+#include <spdlog/spdlog.h>
+#include <yaml-cpp/yaml.h>
+
+#include <fstream>
+#include <set>
+
+#include "command_config.hpp"
+#include "common/backends/backend_factory.hpp"
+#include "common/core/error.hpp"
+#include "common/core/option_text.hpp"
+#include "common/core/progress.hpp"
+#include "common/env/r2r_episodes.hpp"
+#include "common/pipeline/prepare_method.hpp"
+#include "common/pipeline/ranking_examples.hpp"
+#include "common/pipeline/run_episodes.hpp"
+
+namespace travel::cli {
+
+void add_fit_ranking_options(CLI::App& command, FitRankingArguments& args) {
+  command.add_option("--config", args.config, option_text::kConfig);
+  command.add_option("--data", args.data, option_text::kData);
+  command.add_option("--observations", args.observations, option_text::kObservations);
+  command.add_option("--split", args.split, "the training split to fit on (never an evaluation split)")
+      ->capture_default_str();
+  command.add_option("--scans", args.scans, option_text::kScans)->delimiter(',');
+  command.add_option("--out", args.out, "write the config with the fitted weights here")->required();
+}
+
+namespace {
+
+struct Choice {
+  double ndtw = 0, accuracy = 0;
+};
+
+// The mean nDTW of the hypotheses `weights` choose, and the share above `success_ndtw`.
+Choice chosen(const std::vector<RankingExample>& examples, const RankingWeights& weights, double success_ndtw) {
+  Choice c;
+  for (const auto& e : examples) {
+    const double ndtw = e.ndtw[static_cast<Eigen::Index>(best_hypothesis(e, weights))];
+    c.ndtw += ndtw;
+    c.accuracy += ndtw > success_ndtw ? 1.0 : 0.0;
+  }
+  if (!examples.empty()) c.ndtw /= static_cast<double>(examples.size()), c.accuracy /= static_cast<double>(examples.size());
+  return c;
+}
+
+void write_config(const Config& config, const RankingWeights& w, size_t examples, const std::filesystem::path& file) {
+  YAML::Node root = YAML::LoadFile(config.source.string());
+  if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  YAML::Node weights = root["method"]["weights"];
+  for (size_t t = 0; t < kRankingTermCount; ++t) weights[std::string(kRankingTermNames[t])] = w.terms[t];
+  weights["goal_room"] = w.goal_room;
+  std::ofstream out(file);
+  if (!out) throw Error("cannot write " + file.string());
+  out << "# " << config.source.filename().string() << " with method.weights fitted by travel fit-ranking on "
+      << config.split << " (" << examples << " episodes)\n"
+      << YAML::Dump(root) << "\n";
+}
+
+}  // namespace
+
+int fit_ranking_command(const FitRankingArguments& args) {
+  Config config = command_config(args.config, {args.data, args.observations, std::nullopt});
+  config.split = args.split;
+  if (!args.scans.empty()) config.scans = args.scans;
+  if (config.method.ranking != Ranking::kCombined)
+    throw Error(config.source.string() + ": 'method.ranking' must be combined to fit its weights");
+  const DataRoot root = run_data_root(config);
+  const std::set<std::string> scans(config.scans.begin(), config.scans.end());
+  const auto episodes = load_r2r_episodes(root.split(config.split), scans);
+  if (episodes.empty()) throw Error("no episodes in " + root.split(config.split).string() + " for the selected scans");
+
+  World world(root, parse_map_kind(config.map), {.cache_dir = config.cache_dir});
+  const BackendSet backends = make_backends(config);
+  MethodOptions method = config.method;
+  method.keep_hypotheses = 1 << 20;  // every hypothesis, with its whole grounding
+  method.lazy_grounding = false;
+  method.repeats = 1;
+  prepare_method(method, root, config.cache_dir);
+  const InProcessPipeline pipeline(world, backends.view(), method);
+  Progress progress("travel fit-ranking", episodes.size());
+  const auto results = run_episodes(pipeline, episodes, config.threads, [&](size_t done, size_t) { progress.update(done); });
+  progress.finish();
+  const std::vector<RankingExample> examples = ranking_examples(results, world, method);
+  if (examples.empty()) throw Error("no episode of " + root.split(config.split).string() + " has hypotheses to learn from");
+
+  // Held out by scan first (sorted scans, alternating), to show the fit generalises; then on all.
+  std::set<std::string> example_scans;
+  for (const auto& e : examples) example_scans.insert(e.scan);
+  std::set<std::string> even_scans;
+  bool even = true;
+  for (const auto& scan : example_scans) {
+    if (even) even_scans.insert(scan);
+    even = !even;
+  }
+  std::vector<RankingExample> half_a, half_b;
+  for (const auto& e : examples) (even_scans.count(e.scan) ? half_a : half_b).push_back(e);
+  const RankingWeights& start = config.method.weights;
+  if (!half_a.empty() && !half_b.empty()) {
+    const RankingWeights half = fit_ranking(half_a, start);
+    const Choice before = chosen(half_b, start, method.success_ndtw), after = chosen(half_b, half, method.success_ndtw);
+    spdlog::info("fitted on half the scans, on the other half ({} episodes): chosen nDTW {:.2f} -> {:.2f}, "
+                 "accuracy {:.2f} -> {:.2f}",
+                 half_b.size(), 100 * before.ndtw, 100 * after.ndtw, 100 * before.accuracy, 100 * after.accuracy);
+  }
+  const RankingWeights fitted = fit_ranking(examples, start);
+  const Choice before = chosen(examples, start, method.success_ndtw), after = chosen(examples, fitted, method.success_ndtw);
+  spdlog::info("all {} episodes: chosen nDTW {:.2f} -> {:.2f}, accuracy {:.2f} -> {:.2f}", examples.size(),
+               100 * before.ndtw, 100 * after.ndtw, 100 * before.accuracy, 100 * after.accuracy);
+  for (size_t t = 0; t < kRankingTermCount; ++t)
+    spdlog::info("  {:<13} {:+.4f} -> {:+.4f}", kRankingTermNames[t], start.terms[t], fitted.terms[t]);
+  write_config(config, fitted, examples.size(), args.out);
+  spdlog::info("-> {}", args.out.string());
+  return 0;
+}
+
+}  // namespace travel::cli
