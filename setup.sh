@@ -10,7 +10,8 @@ PACKAGES=(build-essential cmake pkg-config iproute2 python3-yaml
   libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev
   libcurl4-openssl-dev libspdlog-dev libgtest-dev nlohmann-json3-dev libyaml-cpp-dev libcli11-dev
   libsqlite3-dev wordnet-base wordnet-dev libcpp-httplib-dev
-  chromium)  # headless, for the test that renders the HTML report
+  chromium  # headless, for the test that renders the HTML report
+  podman runc netavark aardvark-dns iptables catatonit debootstrap podman-compose)  # deploy.containers
 
 if [ "${SKIP_APT:-0}" != 1 ]; then
   missing=()

@@ -53,6 +53,12 @@ set_tests_properties(cli.multi_host PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TI
 # deploy/ (systemd units, Kubernetes manifests): checked by parsing, no cluster or container engine.
 add_test(NAME deploy.manifests COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/deploy/check_deploy.py ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/bin)
 set_tests_properties(deploy.manifests PROPERTIES LABELS cli TIMEOUT 120)
+# deploy/ run for real (podman, root): the images built, the compose and the play kube deployments
+# given the paper's five scans with a grounding container killed mid-run, all taken down again.
+# Minutes: `ctest -L containers` runs it alone, `ctest -LE containers` leaves it out. Skips where
+# podman cannot run, and fails there under CI=true.
+add_test(NAME deploy.containers COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deploy/containers.sh $<TARGET_FILE:travel> ${CMAKE_SOURCE_DIR})
+set_tests_properties(deploy.containers PROPERTIES LABELS "deploy;containers" SKIP_RETURN_CODE 77 TIMEOUT 1200 RUN_SERIAL TRUE)
 # Headless Chromium is a dozen processes: alone, it does not starve the timing-sensitive tests.
 set_tests_properties(cli.report_chromium PROPERTIES RUN_SERIAL TRUE)
 
