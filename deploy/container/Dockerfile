@@ -34,8 +34,9 @@ COPY cache/ /opt/travel/cache/
 
 FROM ${BINARIES} AS binaries
 
-# The image: Debian's runtime libraries of the executables and the executables.
-FROM ${BASE}
+# Debian's runtime libraries of the executables, and the user that runs them (build_image.sh
+# keeps this stage as localhost/travel-runtime:bookworm, so that a rebuild only copies files).
+FROM ${BASE} AS runtime
 ENV DEBIAN_FRONTEND=noninteractive TRAVEL_CACHE_DIR=/opt/travel/cache LANG=C.UTF-8 \
     PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin
 RUN apt-get update \
@@ -46,6 +47,8 @@ RUN apt-get update \
  && useradd --system --uid 10001 --user-group --home-dir /opt/travel --shell /usr/sbin/nologin travel \
  && install -d -m 0755 /etc/travel /data \
  && install -d -m 0755 -o travel -g travel /opt/travel/cache /reports
+# The image: the runtime and the executables.
+FROM runtime
 COPY --from=binaries /opt/travel/bin/ /usr/local/bin/
 COPY --from=binaries /opt/travel/configs/ /etc/travel/
 COPY --from=binaries --chown=10001:10001 /opt/travel/cache/ /opt/travel/cache/
