@@ -1,6 +1,7 @@
 # TRAVEL as containers on one host: the broker, the coordinator, the evaluator, every stage of the
 # combined ranking and three grounding workers, each its own container on the project's network,
-# reaching the broker by name over CURVE. `travel submit` runs on the host against the
+# reaching the broker by name over CURVE (rating, Approach II's stage, needs a model server and
+# is not started: a travel-rating service like grounding's, with a config naming the server, adds it). `travel submit` runs on the host against the
 # coordinator's address on that network.
 #
 #   export TRAVEL_DATA=/path/to/data TRAVEL_KEYS=$PWD/keys TRAVEL_REPORTS=$PWD/reports
@@ -8,12 +9,14 @@
 #   travel submit --coordinator tcp://$(podman inspect -f '{{range .NetworkSettings.Networks}}{{.IPAddress}}{{end}}' travel_coordinator_1):5556 \
 #     --data "$TRAVEL_DATA" --split val_seen --out /reports/run1 \
 #     --secret-key keys/client.key --server-public-key keys/server/server.pub
-#   podman-compose -p travel -f deploy/compose/compose.yaml down
+#   podman-compose -p travel -f deploy/compose/compose.yaml down; podman network rm travel_default
+#   (podman-compose 1.0.3 leaves the network behind; docker-compose down removes it)
 #
 # TRAVEL_KEYS holds what `travel keygen` made, readable by the image's user (uid 10001):
 #   server/server.key server/server.pub server/allowed   (the broker's and the coordinator's)
 #   worker/worker.key worker/server.pub                  (every other container's)
-# `allowed` lists worker.pub and the client's public key. TRAVEL_DATA is mounted read-only at
+# `allowed` lists server.pub (the coordinator is the broker's client too), worker.pub and the
+# client's public key. TRAVEL_DATA is mounted read-only at
 # /data; the evaluator writes the reports under TRAVEL_REPORTS (mounted at /reports, writable by
 # uid 10001). Every process reads the image's /etc/travel/local.yaml (configs/local.yaml).
 # tests/deploy/containers.sh runs exactly this file.
