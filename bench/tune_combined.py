@@ -19,14 +19,17 @@ import itertools
 BASE = {
     "method": {"hypotheses": "all_nodes", "ranking": "combined", "max_hops": 7,
                "weights": {"goal": 1.0, "alignment": 2.0, "length_prior": 0.25, "direction": 0.3, "floor": 0.5,
-                           "penultimate": 0.0, "goal_room": 0.0, "per_hop": 0.0}},
+                           "penultimate": 0.0, "goal_room": 0.0, "per_hop": 0.0,
+                           # the action terms are fitted by travel fit-ranking, not searched here
+                           "turns": 0.0, "turns_extra": 0.0, "last_turn": 0.0, "climbs": 0.0,
+                           "climbs_extra": 0.0, "last_seen": 0.0}},
     "backends": {"landmarks": {"kind": "embedded"},
                  "retrieval": {"kind": "embedded", "support_weight": 1.0},
                  "grounding": {"kind": "embedded", "graded": True, "graded_floor": 0.6}},
 }
 # The starting point is the best of an earlier search from alignment 2, length_prior 0.5,
 # direction 0.3, floor 1, graded_floor 0.5, max_hops 9 (BENCHMARKS.md has its log).
-# configs/local.yaml's values: a later search starts from them (--from-default).
+# configs/hand-weighted.yaml's values: a later search starts from them (--from-default).
 DEFAULT = copy.deepcopy(BASE)
 DEFAULT["method"]["weights"].update({"length_prior": 0.15, "penultimate": 0.25, "goal_room": 1.0, "per_hop": 0.1})
 # (path in the config, candidate values)
