@@ -2,12 +2,18 @@
 
 #include <spdlog/spdlog.h>
 
-#include <fstream>
+#include <cmath>
 #include <cstdio>
+#include <fstream>
+#include <map>
 
 #include "common/core/error.hpp"
+#include "common/core/json_file.hpp"
 #include "common/core/option_text.hpp"
 #include "common/env/data_check.hpp"
+#include "common/env/data_root.hpp"
+#include "common/env/nav_graph.hpp"
+#include "common/env/r4r_compose.hpp"
 #include "common/env/reverie_import.hpp"
 
 namespace travel::cli {
@@ -50,6 +56,42 @@ int data_check_command(const DataCheckArguments& args) {
   std::printf("%s\n", complete ? "a run on this split finds everything it reads"
                                 : "a run on this split would lack the parts above that are not found");
   return complete ? 0 : 1;
+}
+
+void add_make_r4r_options(CLI::App& command, MakeR4rArguments& args) {
+  command.add_option("--data", args.data, "data root with r2r/R2R_<split>.json and mp3d/connectivity/")->required();
+  command.add_option("--split", args.split, "the R2R split to join (r2r/R2R_<split>.json)")->capture_default_str();
+  command.add_option("--out", args.out, "the R4R file to write (R2R format; e.g. DATA2/r2r/R2R_r4r_val_seen.json)")
+      ->required();
+  command.add_option("--distance", args.distance, "join A and B where A's end is at most this many metres from B's start")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+}
+
+int make_r4r_command(const MakeR4rArguments& args) {
+  const DataRoot root(args.data);
+  const auto file = root.split(args.split);
+  std::map<std::string, NavGraph> graphs;
+  const auto graph_of = [&](const std::string& scan) -> const NavGraph& {
+    auto it = graphs.find(scan);
+    if (it == graphs.end()) it = graphs.emplace(scan, NavGraph::from_connectivity(root.connectivity(scan), scan)).first;
+    return it->second;
+  };
+  const R4rSet set = compose_r4r(read_json_file(file), file.string(), graph_of, args.distance);
+  if (args.out.has_parent_path()) std::filesystem::create_directories(args.out.parent_path());
+  std::ofstream out(args.out, std::ios::trunc);
+  out << "[\n";  // one path a line
+  for (size_t i = 0; i < set.paths.size(); ++i) out << set.paths[i].dump() << (i + 1 < set.paths.size() ? ",\n" : "\n");
+  out << "]\n";
+  out.close();
+  if (!out) throw Error("could not write " + args.out.string());
+  double metres = 0.0, steps = 0.0;
+  for (const auto& p : set.paths) metres += p["distance"].get<double>(), steps += static_cast<double>(p["path"].size());
+  const double n = set.paths.empty() ? 1.0 : static_cast<double>(set.paths.size());
+  std::printf("%zu paths, %zu instructions from %s (joints of at most %g m; %zu pairs farther)\n", set.paths.size(),
+              set.instructions, file.string().c_str(), args.distance, set.filtered_by_distance);
+  std::printf("mean path %.2f m, %.2f viewpoints -> %s\n", metres / n, steps / n, args.out.string().c_str());
+  return 0;
 }
 
 }  // namespace travel::cli

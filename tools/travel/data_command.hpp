@@ -1,7 +1,8 @@
 #pragma once
 // `travel data`: tools that build and check a data root. `import-reverie` regroups REVERIE's
 // object annotations into observations/objects/<scan>.json (common/env/reverie_import.hpp);
-// `check` says which parts a run would find (common/env/data_check.hpp).
+// `check` says which parts a run would find (common/env/data_check.hpp); `make-r4r` joins a
+// split's R2R paths into R4R's by the published rule (common/env/r4r_compose.hpp).
 #include <filesystem>
 #include <string>
 
@@ -26,5 +27,16 @@ struct DataCheckArguments {
 void add_data_check_options(CLI::App& command, DataCheckArguments& args);
 // One line per part to stdout; 0 when every part is found, 1 otherwise.
 int data_check_command(const DataCheckArguments& args);
+
+struct MakeR4rArguments {
+  std::filesystem::path data;
+  std::string split = "val_seen";
+  std::filesystem::path out;
+  double distance = 3.0;  // metres between A's end and B's start
+};
+
+void add_make_r4r_options(CLI::App& command, MakeR4rArguments& args);
+// Writes the R4R file (an R2R-format array) and prints its counts to stdout.
+int make_r4r_command(const MakeR4rArguments& args);
 
 }  // namespace travel::cli

@@ -52,6 +52,10 @@ int main(int argc, char** argv) {
   CLI::App* data_check = data->add_subcommand(
       "check", "check that a data root has every part a run on a split reads (exit 0 only then)");
   add_data_check_options(*data_check, data_check_args);
+  MakeR4rArguments make_r4r_args;
+  CLI::App* make_r4r = data->add_subcommand(
+      "make-r4r", "join a split's R2R paths into R4R's (Jain et al. 2019): A's end within --distance of B's start");
+  add_make_r4r_options(*make_r4r, make_r4r_args);
 
   ReportArguments report_args;
   CLI::App* report = app.add_subcommand("report", "write the HTML report and bird's-eye-view plots of an existing run");
@@ -86,6 +90,7 @@ int main(int argc, char** argv) {
     if (eval->parsed()) return eval_command(eval_args);
     if (import_reverie->parsed()) return import_reverie_command(import_reverie_args);
     if (data_check->parsed()) return data_check_command(data_check_args);
+    if (make_r4r->parsed()) return make_r4r_command(make_r4r_args);
     if (report->parsed()) return report_command(report_args);
     if (retrieve->parsed()) return retrieve_command(retrieve_args);
     if (keygen->parsed()) return keygen_command(keygen_args);
