@@ -121,7 +121,8 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
 
   const YAML::Node method = root["method"];
   reader.check_keys(method, "method", {"top_k", "repeats", "seed", "success_ndtw", "ranking", "hypotheses", "routes",
-                                       "max_hops", "keep_hypotheses", "weights", "lazy_grounding", "lazy_round_nodes"});
+                                       "max_hops", "keep_hypotheses", "waypoints", "weights", "lazy_grounding",
+                                       "lazy_round_nodes"});
   reader.read(method, "top_k", "method", c.method.top_k);
   reader.read(method, "repeats", "method", c.method.repeats);
   reader.read(method, "seed", "method", c.method.seed);
@@ -131,6 +132,7 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
   reader.read_choice(method, "routes", "method", parse_routes, c.method.routes);
   reader.read(method, "max_hops", "method", c.method.max_hops);
   reader.read(method, "keep_hypotheses", "method", c.method.keep_hypotheses);
+  reader.read(method, "waypoints", "method", c.method.waypoints);
   reader.read(method, "lazy_grounding", "method", c.method.lazy_grounding);
   reader.read(method, "lazy_round_nodes", "method", c.method.lazy_round_nodes);
   if (method) {
@@ -148,6 +150,9 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
   }
   if (c.method.max_hops < 1) reader.fail("method.max_hops", "must be at least 1");
   if (c.method.keep_hypotheses < 1) reader.fail("method.keep_hypotheses", "must be at least 1");
+  if (c.method.waypoints < 0) reader.fail("method.waypoints", "must be at least 0");
+  if (c.method.waypoints > 0 && c.method.hypotheses != HypothesisMode::kAllNodes)
+    reader.fail("method.waypoints", "chains hypotheses of hypotheses: all_nodes only");
   if (c.method.top_k < 1) reader.fail("method.top_k", "must be at least 1");
   if (c.method.lazy_round_nodes < 1) reader.fail("method.lazy_round_nodes", "must be at least 1");
   if (c.method.repeats < 1) reader.fail("method.repeats", "must be at least 1");

@@ -32,6 +32,9 @@ struct MethodOptions {
   Routes routes = Routes::kMetres;
   int max_hops = 7;          // all_nodes: goals at most this many steps away
   int keep_hypotheses = 3;   // all_nodes: hypotheses kept in the result (the best ones)
+  // all_nodes: the best nodes of each middle landmark (all but the last) that further
+  // hypotheses go through (common/method/waypoint_hypotheses.hpp); 0: none.
+  int waypoints = 0;
   RankingWeights weights;    // combined ranking
   // combined ranking: P(hops | words) from the training split (load_length_prior).
   std::shared_ptr<const LengthPrior> length_prior;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <unordered_set>
 
 #include "common/core/error.hpp"
 #include "common/method/room_cues.hpp"
@@ -23,11 +24,20 @@ RetrievalAnswer retrieve_goals(const Scene& scene, const Retriever& retriever, c
     rooms->add_to(scene, ask.goal_room, ask.goal_room_weight, answer.node_scores);
   }
   answer.goals.resize(std::min(answer.goals.size(), static_cast<size_t>(std::max(0, ask.k))));
+  // Each middle landmark's best nodes, asked as the landmark list up to it (the retriever ranks
+  // for its last landmark).
+  std::unordered_set<ViewpointId> seen;
+  for (size_t i = 0; ask.waypoints > 0 && i + 1 < landmarks.size(); ++i) {
+    const std::vector<std::string> up_to(landmarks.begin(), landmarks.begin() + static_cast<std::ptrdiff_t>(i + 1));
+    for (ScoredNode& node : retriever.retrieve(scene, up_to, ask.waypoints))
+      if (seen.insert(node.id).second) answer.waypoints.push_back(std::move(node.id));
+  }
   return answer;
 }
 
 HypothesisPlan plan_paths(const NavGraph& map, const PathsAsk& ask, const MethodOptions& options) {
-  if (!ask.node_scores.empty()) return plan_stage(map, ask.start, ask.heading, ask.node_scores, options);
+  if (!ask.node_scores.empty())
+    return plan_stage(map, ask.start, ask.heading, ask.node_scores, options, ask.waypoints);
   return plan_stage(map, ask.start, ask.heading, ask.goals, ask.landmark_count, options);
 }
 
@@ -85,6 +95,7 @@ RetrievalAsk EpisodeFlow::retrieval_ask() const {
     ask.goal_room = goal_room(result_.episode.instruction);
     ask.goal_room_weight = options_->weights.goal_room;
   }
+  if (ask.node_scores) ask.waypoints = options_->waypoints;
   return ask;
 }
 
@@ -95,9 +106,10 @@ void EpisodeFlow::take_retrieval(RetrievalAnswer answer) {
   paths_ask_.start = result_.episode.reference.front();
   paths_ask_.heading = result_.episode.heading;
   paths_ask_.landmark_count = result_.landmarks.size();
-  if (options_->hypotheses == HypothesisMode::kAllNodes)
+  if (options_->hypotheses == HypothesisMode::kAllNodes) {
     paths_ask_.node_scores = std::move(answer.node_scores);
-  else
+    paths_ask_.waypoints = std::move(answer.waypoints);
+  } else
     paths_ask_.goals = std::move(answer.goals);  // cut to top_k by take_retrieved_last
   step_ = Step::kPaths;
 }

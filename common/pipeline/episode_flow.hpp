@@ -24,10 +24,14 @@ struct RetrievalAsk {
   // times the weight, is added to its score.
   std::string goal_room;
   double goal_room_weight = 0;
+  // With node scores: the best this many nodes of each landmark but the last (waypoints).
+  int waypoints = 0;
 };
 struct RetrievalAnswer {
   std::vector<ScoredNode> goals;  // best first, at most k
   std::vector<double> node_scores;
+  // Landmark by landmark, best first, each node once (method.waypoints).
+  std::vector<ViewpointId> waypoints;
 };
 // Step 2 as both modes run it.
 RetrievalAnswer retrieve_goals(const Scene& scene, const Retriever& retriever, const RoomEvidence* rooms,
@@ -40,6 +44,7 @@ struct PathsAsk {
   std::vector<ScoredNode> goals;
   std::vector<double> node_scores;
   size_t landmark_count = 0;
+  std::vector<ViewpointId> waypoints;  // with node scores (method.waypoints)
 };
 HypothesisPlan plan_paths(const NavGraph& map, const PathsAsk& ask, const MethodOptions& options);
 

@@ -4,6 +4,7 @@
 #include <unordered_set>
 
 #include "common/core/error.hpp"
+#include "common/method/waypoint_hypotheses.hpp"
 
 namespace travel {
 
@@ -55,10 +56,12 @@ HypothesisPlan plan_stage(const NavGraph& map, const ViewpointId& start, double 
 }
 
 HypothesisPlan plan_stage(const NavGraph& map, const ViewpointId& start, double heading,
-                          const std::vector<double>& node_scores, const MethodOptions& options) {
+                          const std::vector<double>& node_scores, const MethodOptions& options,
+                          const std::vector<ViewpointId>& waypoints) {
   if (options.hypotheses != HypothesisMode::kAllNodes)
     throw Error("node scores plan every node's hypothesis (hypotheses: all_nodes), not top_k");
   HypothesisPlan plan = plan_all_hypotheses(map, start, node_scores, options.max_hops, options.routes);
+  add_waypoint_hypotheses(map, start, waypoints, node_scores, options.max_hops, options.routes, plan.table);
   describe_geometry(map, heading, plan.table);
   return plan;
 }

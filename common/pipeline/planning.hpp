@@ -23,10 +23,12 @@ std::vector<ViewpointId> take_retrieved_last(std::vector<ScoredNode>& ranking, c
 // Step 3 with the configured mode, and the geometry the combined ranking reads.
 HypothesisPlan plan_stage(const NavGraph& map, const ViewpointId& start, double heading,
                           const std::vector<ScoredNode>& goals, size_t landmark_count, const MethodOptions& options);
-// all_nodes from every planning-map node's score in map order (node_scores); throws
+// all_nodes from every planning-map node's score in map order (node_scores), and the
+// hypotheses through `waypoints` after them (common/method/waypoint_hypotheses.hpp); throws
 // travel::Error under top_k or when the scores do not fit the map.
 HypothesisPlan plan_stage(const NavGraph& map, const ViewpointId& start, double heading,
-                          const std::vector<double>& node_scores, const MethodOptions& options);
+                          const std::vector<double>& node_scores, const MethodOptions& options,
+                          const std::vector<ViewpointId>& waypoints = {});
 
 // The note of an episode whose hypotheses were all shorter than its landmark list.
 inline constexpr const char* kKeptShortNote = "every hypothesis is shorter than the landmark list; all kept";

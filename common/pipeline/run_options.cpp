@@ -87,6 +87,8 @@ OptionEntries run_options(const Config& config) {
   out["method.routes"] = to_string(m.routes);
   out["method.max_hops"] = std::to_string(m.max_hops);
   out["method.keep_hypotheses"] = std::to_string(m.keep_hypotheses);
+  // Only when set, so that the digest of a run without waypoints stays what it was.
+  if (m.waypoints != 0) out["method.waypoints"] = std::to_string(m.waypoints);
   out["method.lazy_grounding"] = bool_text(m.lazy_grounding);
   out["method.lazy_round_nodes"] = std::to_string(m.lazy_round_nodes);
   out["method.weights.goal"] = number_text(m.weights.goal);

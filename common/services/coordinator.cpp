@@ -387,6 +387,7 @@ class Coordinator::Impl {
         request.set_node_scores(ask.node_scores);
         request.set_goal_room(ask.goal_room);
         request.set_goal_room_weight(ask.goal_room_weight);
+        request.set_waypoints(ask.waypoints);
         return send(Stage::kRetrieval, id, kRetrievalService, request.SerializeAsString());
       }
       case EpisodeFlow::Step::kPaths: {
@@ -399,6 +400,7 @@ class Coordinator::Impl {
         to_proto(ask.goals, request.mutable_goals());
         request.set_landmark_count(static_cast<int>(ask.landmark_count));
         request.set_heading(ask.heading);
+        for (const auto& w : ask.waypoints) request.add_waypoints(w);
         return send(Stage::kPaths, id, kPathsService, request.SerializeAsString());
       }
       case EpisodeFlow::Step::kGrounding: return request_grounding_round(id);
@@ -540,7 +542,7 @@ class Coordinator::Impl {
   void on_retrieval(uint64_t id, v1::RetrievalReply reply) {
     EpisodeFlow& flow = flights_.at(id).flow;
     flow.add_usage(from_proto(reply.usage()));
-    flow.take_retrieval({from_proto(reply.goals()), to_vector(reply.node_scores())});
+    flow.take_retrieval({from_proto(reply.goals()), to_vector(reply.node_scores()), to_vector(reply.waypoints())});
     request_next(id);
   }
 

@@ -67,6 +67,10 @@ net::RequestHandler retrieval_handler(const World& world, const Retriever& retri
           throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT, "RetrievalRequest: goal_room needs node_scores");
         if (!std::isfinite(request.goal_room_weight()))
           throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT, "RetrievalRequest.goal_room_weight is not a number");
+        if (request.waypoints() != 0 && !request.node_scores())
+          throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT, "RetrievalRequest: waypoints needs node_scores");
+        if (request.waypoints() < 0)
+          throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT, "RetrievalRequest.waypoints is negative");
         if (!request.goal_room().empty()) {
           try {
             room_kind_index(request.goal_room());
@@ -77,9 +81,11 @@ net::RequestHandler retrieval_handler(const World& world, const Retriever& retri
         const auto scene = world.scene(request.scan());
         const RetrievalAnswer answer =
             retrieve_goals(*scene, retriever, &rooms, to_vector(request.landmarks()),
-                           {request.k(), request.node_scores(), request.goal_room(), request.goal_room_weight()});
+                           {request.k(), request.node_scores(), request.goal_room(), request.goal_room_weight(),
+                            request.waypoints()});
         to_proto(answer.goals, reply.mutable_goals());
         for (double s : answer.node_scores) reply.add_node_scores(s);
+        for (const auto& w : answer.waypoints) reply.add_waypoints(w);
       });
 }
 
@@ -94,8 +100,14 @@ net::RequestHandler paths_handler(const World& world, MethodOptions method) {
     if (request.node_scores_size() > 0 && method.hypotheses != HypothesisMode::kAllNodes)
       throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT,
                               "PathsRequest: node scores plan all_nodes hypotheses; this paths worker plans top_k");
+    if (request.waypoints_size() > 0 && request.node_scores_size() == 0)
+      throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT, "PathsRequest: waypoints need node_scores");
+    for (const auto& w : request.waypoints())
+      if (!map.contains(w))
+        throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT,
+                                "PathsRequest: waypoint '" + w + "' is not on the planning map of " + request.scan());
     PathsAsk ask{request.start(), request.heading(), {}, to_vector(request.node_scores()),
-                 static_cast<size_t>(std::max(0, request.landmark_count()))};
+                 static_cast<size_t>(std::max(0, request.landmark_count())), to_vector(request.waypoints())};
     if (ask.node_scores.empty()) ask.goals = from_proto(request.goals());
     const HypothesisPlan plan = plan_paths(map, ask, method);
     to_proto(plan.table, reply.mutable_hypotheses());
