@@ -157,10 +157,20 @@ CallEstimate estimate_calls(const Config& config, const World& world, const std:
       ++within_reach;
       within_hops += hops <= config.method.max_hops;
     }
-    const int64_t hypotheses = all_nodes ? within_hops : std::min<int64_t>(config.method.top_k, within_reach);
-    const int path_nodes = 1 + (all_nodes ? std::min(config.method.max_hops, eccentricity) : eccentricity);
+    int64_t hypotheses = all_nodes ? within_hops : std::min<int64_t>(config.method.top_k, within_reach);
+    int path_nodes = 1 + (all_nodes ? std::min(config.method.max_hops, eccentricity) : eccentricity);
+    // Waypoints (all_nodes): each landmark but the last (at most one per word) names up to
+    // `waypoints` of them, each with a hypothesis per node it reaches, of two legs of at most
+    // max_hops; such a path can reach any node the start reaches.
+    const int waypoints = all_nodes ? config.method.waypoints : 0;
+    if (waypoints > 0) {
+      hypotheses += static_cast<int64_t>(words(instruction)) * waypoints * within_reach;
+      path_nodes = 1 + 2 * config.method.max_hops;
+    }
     if (grounding) {
-      const int64_t nodes = all_nodes ? within_hops : std::min<int64_t>(within_reach, 1 + hypotheses * eccentricity);
+      const int64_t nodes = waypoints > 0 ? within_reach
+                            : all_nodes   ? within_hops
+                                          : std::min<int64_t>(within_reach, 1 + hypotheses * eccentricity);
       const auto prompt = VlmGrounder::prompt({instruction}, std::vector<std::string>(grounding->images_per_node));
       out.stages["grounding"] += grounding->calls(nodes, measure(prompt));
     }

@@ -5,7 +5,8 @@
 //   retrieval (embedding):  one text embedding per landmark, at most one per instruction word;
 //   grounding (vlm):        one call per node grounded: at most 1 + top_k x the start's
 //                           eccentricity in hops (top_k hypotheses), or every node within
-//                           max_hops of the start (all_nodes), each with all the landmarks;
+//                           max_hops of the start (all_nodes; with waypoints every node the
+//                           start reaches), each with all the landmarks;
 //   rating (vlm):           one call per hypothesis, with every node's images of its path.
 // Tokens: the stages' own prompts, with the instruction standing for its landmarks (a
 // landmark is a phrase of it), at 3 characters a token; each image as the larger of OpenAI's
