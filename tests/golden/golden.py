@@ -2,7 +2,7 @@
 """Golden results: the numbers the README and BENCHMARKS.md quote, pinned.
 
 For each case (configs/paper.yaml and configs/local.yaml, on the paper's five scans and on all
-of val seen) this runs `travel run` (in-process; the five-scan cases through the services too),
+of val seen; configs/r4r.yaml on R4R val seen, made by `travel data make-r4r`) this runs `travel run` (in-process; the five-scan cases through the services too),
 checks every reported number with tools/verify_metrics/verify_metrics.py (an implementation of
 its own), and compares the summary numbers and a hash of every episode's chosen paths with
 tests/golden/<case>.json. Any difference fails, printing the old and the new value.
@@ -10,8 +10,8 @@ tests/golden/<case>.json. Any difference fails, printing the old and the new val
     python3 tests/golden/golden.py --travel build/bin/travel [--data ../shared/data] [--update]
 
 --update (after a deliberate change) rewrites the golden files, the README's results rows and
-BENCHMARKS.md's "Golden results" section, so that all three change in one commit. Exits 77
-(skipped) where the R2R data is absent.
+BENCHMARKS.md's "Golden results" section, so that all three change in one commit (with --cases,
+only those cases' golden files). Exits 77 (skipped) where the R2R data is absent.
 """
 import argparse
 import datetime
@@ -33,7 +33,11 @@ CASES = [
     ("local-five", "configs/local.yaml", FIVE, ["in-process", "services"],
      "`configs/local.yaml` (default): all-node hypotheses, combined ranking"),
     ("local-valseen", "configs/local.yaml", None, ["in-process"], "`configs/local.yaml` (default)"),
+    # R4R val seen, on a data root whose val seen and train are R4R's (r4r_root).
+    ("r4r-valseen", "configs/r4r.yaml", None, ["in-process", "services"],
+     "`configs/r4r.yaml` on **R4R** val seen: waypoint hypotheses"),
 ]
+R4R_CASES = {"r4r-valseen"}
 METRICS = ["hypothesis_accuracy", "ndtw", "ndtw_std", "accuracy", "accuracy_std", "sr", "spl", "ne", "osr", "sdtw",
            "cls", "tl", "unreachable_on_map", "exact_goal"]
 README_BEGIN, README_END = "<!-- golden results: begin -->", "<!-- golden results: end -->"
@@ -48,6 +52,23 @@ def run(travel, data, config, scans, mode, out):
     done = subprocess.run(command, capture_output=True, text=True)
     if done.returncode != 0:
         raise SystemExit(f"{' '.join(command)} exited {done.returncode}:\n{done.stdout[-3000:]}{done.stderr[-3000:]}")
+
+
+def r4r_root(travel, data, tmp):
+    """A data root in `tmp` with R4R val seen and R4R train as its r2r/ files, linking the rest to `data`."""
+    root = os.path.join(tmp, "r4r-root")
+    if os.path.isdir(root):
+        return root
+    os.makedirs(os.path.join(root, "r2r"))
+    for part in ("mp3d", "observations"):
+        os.symlink(os.path.abspath(os.path.join(data, part)), os.path.join(root, part))
+    for split in ("val_seen", "train"):
+        command = [travel, "data", "make-r4r", "--data", data, "--split", split,
+                   "--out", os.path.join(root, "r2r", f"R2R_{split}.json")]
+        done = subprocess.run(command, capture_output=True, text=True)
+        if done.returncode != 0:
+            raise SystemExit(f"{' '.join(command)} exited {done.returncode}:\n{done.stdout[-3000:]}{done.stderr[-3000:]}")
+    return root
 
 
 def chosen_paths_hash(out):
@@ -102,6 +123,8 @@ def readme_rows(records):
     for name, _, scans, _, label in CASES:
         r, o = records[name], records[name]["overall"]
         slice_ = f"five scans ({r['episodes']})" if scans else f"all ({r['episodes']:,})"
+        if name in R4R_CASES:
+            slice_ = f"R4R val seen ({r['episodes']:,})"
         rows.append(f"| {label} | {slice_} | {pct(o['hypothesis_accuracy'])} | {pct(o['ndtw'])} ± {pct(o['ndtw_std'])} | "
                     f"{pct(o['accuracy'])} ± {pct(o['accuracy_std'])} | {pct(o['sr'])} | {pct(o['spl'])} |")
     rows.append("| paper, SigLIP + GPT-4o (its Table 2) | five scans (105) | 65.7 | 88.9 | 57.5 | – | – |")
@@ -156,14 +179,17 @@ def main():
             if name not in args.cases.split(","):
                 continue
             outputs = []
+            data = r4r_root(args.travel, args.data, tmp) if name in R4R_CASES else args.data
             for mode in modes:
                 out = os.path.join(tmp, f"{name}-{mode}")
-                run(args.travel, args.data, config, scans, mode, out)
+                run(args.travel, data, config, scans, mode, out)
                 check = subprocess.run([sys.executable, os.path.join(SOURCE, "tools", "verify_metrics", "verify_metrics.py"),
-                                        out, args.data], capture_output=True, text=True)
+                                        out, data], capture_output=True, text=True)
                 if check.returncode != 0:
                     failures.append(f"{name} ({mode}): the independent check disagrees:\n{check.stdout}")
                 outputs.append(record(out, config, scans))
+                if name in R4R_CASES:
+                    outputs[-1]["data"] = "R4R val seen and train (travel data make-r4r)"
             for mode, other in zip(modes[1:], outputs[1:]):
                 failures += [f"{name}: {mode} differs from in-process: {d}" for d in differences(outputs[0], other)]
             records[name] = outputs[0]
@@ -181,9 +207,9 @@ def main():
             failures += [f"{name}: {d}" for d in found]
             print(f"{name}: {'as golden' if not found else f'{len(found)} differences'} "
                   f"(SR {pct(records[name]['overall']['sr'])}, nDTW {pct(records[name]['overall']['ndtw'])})")
-    if args.update:
-        if len(records) != len(CASES):
-            raise SystemExit("--update needs every case (no --cases)")
+    if args.update and len(records) != len(CASES):
+        print("updated tests/golden/ for " + ", ".join(sorted(records)) + " (README.md and BENCHMARKS.md need every case)")
+    elif args.update:
         replace_between(os.path.join(SOURCE, "README.md"), README_BEGIN, README_END, readme_rows(records))
         replace_between(os.path.join(SOURCE, "BENCHMARKS.md"), BENCH_BEGIN, BENCH_END, bench_tables(records))
         print("updated tests/golden/*.json, README.md and BENCHMARKS.md")
