@@ -58,6 +58,6 @@ assert lines and len(ids) == len(set(ids)) and all(e["error"] is None for e in l
 PY
 python3 "$source_dir/tools/verify_metrics/verify_metrics.py" "$dir/out" "$dir/root"
 # Bad input: a split that is not there, a negative distance.
-if "$travel" data make-r4r --data "$data" --split nowhere --out "$dir/x.json" 2> "$dir/err.txt"; then exit 1; fi
+if "$travel" data make-r4r --data "$data" --split nowhere --out "$dir/x.json" > "$dir/err.txt" 2>&1; then exit 1; fi
 grep -qF "R2R_nowhere.json" "$dir/err.txt"
-if "$travel" data make-r4r --data "$data" --distance -1 --out "$dir/x.json" 2> "$dir/err.txt"; then exit 1; fi
+if "$travel" data make-r4r --data "$data" --distance -1 --out "$dir/x.json" > "$dir/err.txt" 2>&1; then exit 1; fi

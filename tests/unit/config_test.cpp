@@ -79,8 +79,22 @@ TEST(Config, RoutesAreInMetresUnlessThePaperSaysSteps) {
   }
 }
 
+TEST(Config, WaypointsAreNoneByDefaultAndAllNodesOnly) {
+  EXPECT_EQ(parse_config("", "").method.waypoints, 0);
+  EXPECT_EQ(parse_config("method: {waypoints: 4}", "c.yaml").method.waypoints, 4);
+  EXPECT_EQ(load_config(std::filesystem::path(TRAVEL_SOURCE_DIR) / "configs/r4r.yaml").method.waypoints, 4);
+  for (const char* text : {"method: {waypoints: -1}", "method: {waypoints: 2, hypotheses: top_k}"}) {
+    try {
+      parse_config(text, "c.yaml");
+      FAIL() << text;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("method.waypoints"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Config, ShippedConfigsParse) {
-  for (const char* name : {"configs/local.yaml", "configs/paper.yaml"})
+  for (const char* name : {"configs/local.yaml", "configs/paper.yaml", "configs/r4r.yaml"})
     EXPECT_NO_THROW(load_config(std::filesystem::path(TRAVEL_SOURCE_DIR) / name)) << name;
 }
 
