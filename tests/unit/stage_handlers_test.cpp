@@ -133,5 +133,47 @@ TEST_F(AllNodesHandlers, NodeScoresThatDoNotFitTheMapAreRefused) {
   }
 }
 
+TEST_F(AllNodesHandlers, WaypointsAreRetrievedAndPlannedThrough) {
+  v1::RetrievalRequest request;
+  request.set_scan("demo_house");
+  request.add_landmarks("hallway");
+  request.add_landmarks("bathroom sink");
+  request.set_k(3);
+  request.set_node_scores(true);
+  request.set_waypoints(2);
+  v1::RetrievalReply reply;
+  ASSERT_TRUE(reply.ParseFromString(
+      retrieval_handler(*world_, *backends_.retriever, *backends_.rooms)(request.SerializeAsString())));
+  // The hallway's two best nodes, as the retriever ranks them for the hallway alone.
+  const auto hallway = backends_.retriever->retrieve(*world_->scene("demo_house"), {"hallway"}, 2);
+  ASSERT_EQ(reply.waypoints_size(), 2);
+  for (int i = 0; i < 2; ++i) EXPECT_EQ(reply.waypoints(i), hallway[static_cast<size_t>(i)].id);
+
+  v1::PathsRequest plain = paths_request();
+  *plain.mutable_node_scores() = reply.node_scores();
+  v1::PathsRequest through = plain;
+  *through.mutable_waypoints() = reply.waypoints();
+  v1::PathsReply a, b;
+  ASSERT_TRUE(a.ParseFromString(paths_handler(*world_, config_.method)(plain.SerializeAsString())));
+  ASSERT_TRUE(b.ParseFromString(paths_handler(*world_, config_.method)(through.SerializeAsString())));
+  EXPECT_GT(b.hypotheses().path_ends_size(), a.hypotheses().path_ends_size());
+
+  through.add_waypoints("nowhere");
+  try {
+    (void)paths_handler(*world_, config_.method)(through.SerializeAsString());
+    FAIL() << "a waypoint off the map was planned through";
+  } catch (const net::ServiceError& e) {
+    EXPECT_EQ(e.code(), v1::STATUS_CODE_INVALID_ARGUMENT);
+    EXPECT_NE(std::string(e.what()).find("waypoint 'nowhere'"), std::string::npos) << e.what();
+  }
+  request.set_node_scores(false);
+  try {
+    (void)retrieval_handler(*world_, *backends_.retriever, *backends_.rooms)(request.SerializeAsString());
+    FAIL() << "waypoints without node scores were retrieved";
+  } catch (const net::ServiceError& e) {
+    EXPECT_NE(std::string(e.what()).find("waypoints needs node_scores"), std::string::npos) << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace travel::services
