@@ -59,7 +59,7 @@ using RankingTerms = std::array<double, kRankingTermCount>;
 
 struct RankingWeights {
   // configs/local.yaml's values, in kRankingTermNames order.
-  RankingTerms terms = {1.0, 2.0, 0.15, 0.3, 0.5, 0.25, 0.1, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+  RankingTerms terms = {2.080, 4.609, 0.254, 0.576, 0.985, 0.841, 0.043, 0.802, 0.304, 0.344, 1.930, 0.670, 0.380};
   // all_nodes: added to each goal's score, times the evidence that the goal is in the room the
   // instruction ends in (room_cues.hpp).
   double goal_room = 1.0;

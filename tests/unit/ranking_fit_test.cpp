@@ -38,8 +38,15 @@ double share_best(const std::vector<RankingExample>& examples, const RankingWeig
   return hits / static_cast<double>(examples.size());
 }
 
+// The defaults without a weight on turns.
+RankingWeights without_turns() {
+  RankingWeights w;
+  w[kTurnsTerm] = 0.0;
+  return w;
+}
+
 TEST(RankingFit, LearnsTheTermThatFindsTheBestAndGeneralises) {
-  const RankingWeights start;  // the defaults: no weight on turns
+  const RankingWeights start = without_turns();
   const RankingWeights fitted = fit_ranking(examples(1, 300), start);
   const auto held_out = examples(2, 300);
   EXPECT_LT(share_best(held_out, start), 0.5);
@@ -51,7 +58,7 @@ TEST(RankingFit, LearnsTheTermThatFindsTheBestAndGeneralises) {
 TEST(RankingFit, GroundedWeightsStayAtLeastZeroAndFixedOnesStay) {
   RankingFitOptions options;
   options.fixed = {kGoalTerm};
-  const RankingWeights start;
+  const RankingWeights start = without_turns();
   const RankingWeights fitted = fit_ranking(examples(3, 200), start, options);
   EXPECT_EQ(fitted[kAlignmentTerm], 0.0);  // it points away from the best, but may not go below 0
   EXPECT_TRUE(fitted.monotone_in_grounding());

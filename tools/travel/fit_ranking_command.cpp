@@ -3,6 +3,7 @@
 #include <spdlog/spdlog.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <fstream>
 #include <set>
 
@@ -25,6 +26,8 @@ void add_fit_ranking_options(CLI::App& command, FitRankingArguments& args) {
   command.add_option("--split", args.split, "the training split to fit on (never an evaluation split)")
       ->capture_default_str();
   command.add_option("--scans", args.scans, option_text::kScans)->delimiter(',');
+  command.add_option("--fixed", args.fixed, "terms whose weights stay as the config has them (e.g. turns,climbs)")
+      ->delimiter(',');
   command.add_option("--out", args.out, "write the config with the fitted weights here")->required();
 }
 
@@ -59,9 +62,20 @@ void write_config(const Config& config, const RankingWeights& w, size_t examples
       << YAML::Dump(root) << "\n";
 }
 
+RankingFitOptions fit_options(const std::vector<std::string>& fixed) {
+  RankingFitOptions options;
+  for (const auto& name : fixed) {
+    const auto* at = std::find(kRankingTermNames.begin(), kRankingTermNames.end(), name);
+    if (at == kRankingTermNames.end()) throw Error("--fixed: '" + name + "' is not a term of the combined ranking");
+    options.fixed.push_back(static_cast<RankingTerm>(at - kRankingTermNames.begin()));
+  }
+  return options;
+}
+
 }  // namespace
 
 int fit_ranking_command(const FitRankingArguments& args) {
+  const RankingFitOptions options = fit_options(args.fixed);
   Config config = command_config(args.config, {args.data, args.observations, std::nullopt});
   config.split = args.split;
   if (!args.scans.empty()) config.scans = args.scans;
@@ -99,13 +113,13 @@ int fit_ranking_command(const FitRankingArguments& args) {
   for (const auto& e : examples) (even_scans.count(e.scan) ? half_a : half_b).push_back(e);
   const RankingWeights& start = config.method.weights;
   if (!half_a.empty() && !half_b.empty()) {
-    const RankingWeights half = fit_ranking(half_a, start);
+    const RankingWeights half = fit_ranking(half_a, start, options);
     const Choice before = chosen(half_b, start, method.success_ndtw), after = chosen(half_b, half, method.success_ndtw);
     spdlog::info("fitted on half the scans, on the other half ({} episodes): chosen nDTW {:.2f} -> {:.2f}, "
                  "accuracy {:.2f} -> {:.2f}",
                  half_b.size(), 100 * before.ndtw, 100 * after.ndtw, 100 * before.accuracy, 100 * after.accuracy);
   }
-  const RankingWeights fitted = fit_ranking(examples, start);
+  const RankingWeights fitted = fit_ranking(examples, start, options);
   const Choice before = chosen(examples, start, method.success_ndtw), after = chosen(examples, fitted, method.success_ndtw);
   spdlog::info("all {} episodes: chosen nDTW {:.2f} -> {:.2f}, accuracy {:.2f} -> {:.2f}", examples.size(),
                100 * before.ndtw, 100 * after.ndtw, 100 * before.accuracy, 100 * after.accuracy);

@@ -16,6 +16,7 @@ struct FitRankingArguments {
   std::optional<std::filesystem::path> observations;
   std::string split = "train";
   std::vector<std::string> scans;
+  std::vector<std::string> fixed;  // terms kept at the config's weight
   std::filesystem::path out;
 };
 
