@@ -29,6 +29,12 @@ method:
     penultimate: 0.25
     goal_room: 1.0         # all_nodes: goal score + this x the goal's room evidence
     per_hop: 0.1           # subtracted per step of the path
+    turns: 0               # the action terms: none here
+    turns_extra: 0
+    last_turn: 0
+    climbs: 0
+    climbs_extra: 0
+    last_seen: 0
 
 backends:
   landmarks:

@@ -38,7 +38,7 @@ if(TRAVEL_INTEGRATION_TESTS)
 endif()
 
 # Command-line tests: the travel binary on real files, checked by an independent implementation.
-foreach(script demo_end_to_end paper_scans bad_input report_chromium make_r4r)
+foreach(script demo_end_to_end paper_scans bad_input report_chromium make_r4r fit_ranking)
   add_test(NAME cli.${script} COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/${script}.sh $<TARGET_FILE:travel> ${CMAKE_SOURCE_DIR})
   set_tests_properties(cli.${script} PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 300)
 endforeach()
