@@ -66,7 +66,8 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   const World& world = *state->world;
   state->handlers = {
       services::landmarks_handler(*state->backends.landmarks),
-      services::retrieval_handler(world, *state->backends.retriever, *state->backends.rooms),
+      services::retrieval_handler(world, *state->backends.retriever, *state->backends.rooms,
+                                  state->backends.pointer.get()),
       services::paths_handler(world, state->method),
       services::grounding_handler(world, *state->backends.grounder),
       services::alignment_handler(state->method),

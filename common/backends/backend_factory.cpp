@@ -53,8 +53,10 @@ EmbeddedTextOptions text_options(const Config& config, bool retrieval, bool grou
     read_option(config.grounding, "grounding", "graded", options.graded);
     read_option(config.grounding, "grounding", "graded_floor", options.graded_floor);
   }
-  if (retrieval) {
-    read_option(config.retrieval, "retrieval", "support_weight", options.support_weight);
+  if (retrieval) read_option(config.retrieval, "retrieval", "support_weight", options.support_weight);
+  // What counts as observed is one choice for both stages, also in a grounding worker that has
+  // no retrieval: otherwise its grounder would read the object names a run had switched off.
+  if (config.retrieval.kind == "embedded") {
     read_option(config.retrieval, "retrieval", "use_captions", options.use_captions);
     read_option(config.retrieval, "retrieval", "use_objects", options.use_objects);
   }
@@ -116,6 +118,7 @@ BackendSet make_backends(const Config& config, StageSelection which) {
   if (embedded_retrieval || embedded_grounding) {
     const auto matcher = std::make_shared<const PhraseMatcher>(text_options(config, embedded_retrieval, embedded_grounding));
     if (embedded_retrieval) set.retriever = std::make_unique<EmbeddedRetriever>(matcher);
+    if (embedded_retrieval) set.pointer = std::make_unique<ObjectPointer>(matcher);
     if (embedded_grounding) set.grounder = std::make_unique<EmbeddedGrounder>(matcher);
   }
   if (which.retrieval && config.retrieval.kind == "embedding")

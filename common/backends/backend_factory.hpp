@@ -7,6 +7,7 @@
 #include "common/config/config.hpp"
 #include "common/model_client/call_counters.hpp"
 #include "common/backends/backends.hpp"
+#include "common/backends/object_pointer.hpp"
 #include "common/backends/path_rater.hpp"
 #include "common/text/phrase_matcher.hpp"
 
@@ -18,10 +19,13 @@ struct BackendSet {
   std::unique_ptr<Grounder> grounder;
   std::unique_ptr<PathRater> rater;  // only for method.ranking: rating
   std::unique_ptr<RoomEvidence> rooms;  // with the retriever
+  std::unique_ptr<ObjectPointer> pointer;  // with an embedded retriever, on its phrase matcher
   // What each model-server backend did, by stage ("landmarks", "grounding", ...).
   std::map<std::string, std::shared_ptr<const model::CallCounters>> model_calls;
 
-  Backends view() const { return {landmarks.get(), retriever.get(), grounder.get(), rater.get(), rooms.get()}; }
+  Backends view() const {
+    return {landmarks.get(), retriever.get(), grounder.get(), rater.get(), rooms.get(), pointer.get()};
+  }
   // {"grounding": {"calls": .., "cache_hits": .., ...}, ...}; empty for embedded backends only.
   nlohmann::json model_calls_json() const;
 };

@@ -13,6 +13,8 @@
 
 namespace travel {
 
+class ObjectPointer;  // common/backends/object_pointer.hpp
+
 // Step 2: rank the nodes of the scene's planning map as goals for the landmarks (the paper,
 // and both retrievers here, rank by the last one alone, so that the first 10 are its Table 1);
 // best first, at most k, ties broken by ascending viewpoint index.
@@ -38,6 +40,7 @@ struct Backends {
   const Grounder* grounder = nullptr;
   const PathRater* rater = nullptr;  // needed for method.ranking: rating only
   const RoomEvidence* rooms = nullptr;  // with the retriever: the goal-room term of node scores
+  const ObjectPointer* pointer = nullptr;  // with an embedded retriever: REVERIE's object pointer
 };
 
 }  // namespace travel

@@ -10,6 +10,9 @@ inline constexpr const char* kObservations =
 inline constexpr const char* kData = "data root with mp3d/, r2r/, observations/ (default: the config's data_root)";
 inline constexpr const char* kMap = "planning map: connectivity | train_trajectories (default: the config's map)";
 inline constexpr const char* kSplit = "R2R split, e.g. val_seen or train: reads r2r/R2R_<split>.json";
+inline constexpr const char* kTask =
+    "r2r | reverie: the benchmark whose --split file is read (r2r/R2R_<split>.json or reverie/REVERIE_<split>.json) "
+    "and how it is scored";
 inline constexpr const char* kScans = "only these scans (comma separated)";
 inline constexpr const char* kOut = "output directory: episodes.jsonl, summary.json, summary.md";
 inline constexpr const char* kBroker = "broker endpoint (default: the config's services.broker)";

@@ -18,6 +18,9 @@ using State = DataPart::State;
 const char* const kR2rSource =
     "Room-to-Room: R2R_<split>.json from the Matterport3DSimulator repository "
     "(github.com/peteanderson80/Matterport3DSimulator, tasks/R2R/data/download.sh) into DATA/r2r/";
+const char* const kReverieSource =
+    "REVERIE: REVERIE_<split>.json from github.com/YuankaiQi/REVERIE (tasks/REVERIE/data/ for val seen, "
+    "tasks/REVERIE/data_v2/ for train) into DATA/reverie/";
 const char* const kConnectivitySource =
     "Matterport3DSimulator's connectivity/ folder (github.com/peteanderson80/Matterport3DSimulator) "
     "into DATA/mp3d/connectivity/";
@@ -43,21 +46,23 @@ std::string relative(const DataRoot& root, const std::filesystem::path& file) {
   return std::filesystem::relative(file, root.root()).string();
 }
 
-DataPart episodes_part(const DataRoot& root, const std::string& name, const std::string& split,
+DataPart episodes_part(const DataRoot& root, const std::string& name, const std::string& split, Task task,
                        std::set<std::string>* scans) {
   DataPart part;
   part.name = name;
-  const auto file = root.split(split);
+  const auto file = root.split(split, task);
   if (!std::filesystem::exists(file)) {
     part.state = State::kMissing;
     part.detail = relative(root, file);
-    part.source = kR2rSource;
+    part.source = task == Task::kReverie ? kReverieSource : kR2rSource;
     return part;
   }
   try {
-    const auto episodes = load_r2r_episodes(file);
+    const auto episodes = load_r2r_episodes(file, {}, task);
     std::set<std::string> found, paths;
-    for (const auto& e : episodes) found.insert(e.scan), paths.insert(std::to_string(e.path_id));
+    // A REVERIE entry is a (path, target object) pair: "515 paths" of val seen, as its README counts.
+    for (const auto& e : episodes)
+      found.insert(e.scan), paths.insert(e.task == Task::kReverie ? e.id.substr(0, e.id.rfind('_')) : e.id.substr(0, e.id.find('_')));
     part.detail = relative(root, file) + ": " + count_of(paths.size(), "path") + ", " + count_of(episodes.size(), "episode") + ", " +
                   count_of(found.size(), "scan");
     if (scans) *scans = std::move(found);
@@ -119,11 +124,12 @@ const char* to_string(DataPart::State state) {
   return state == State::kFound ? "found" : state == State::kMissing ? "missing" : "malformed";
 }
 
-std::vector<DataPart> check_data_root(const DataRoot& root, const std::string& split) {
+std::vector<DataPart> check_data_root(const DataRoot& root, const std::string& split, Task task) {
   std::vector<DataPart> parts;
   std::set<std::string> scans;
-  parts.push_back(episodes_part(root, "episodes", split, &scans));
-  if (split != "train") parts.push_back(episodes_part(root, "train paths", "train", nullptr));
+  parts.push_back(episodes_part(root, "episodes", split, task, &scans));
+  if (split != "train" || task != Task::kR2R)
+    parts.push_back(episodes_part(root, "train paths", "train", Task::kR2R, nullptr));
   if (parts.front().state != State::kFound) return parts;
 
   PerScan connectivity, captions, objects;

@@ -20,6 +20,8 @@ const char* to_string(DataPart::State state);
 
 // The split's episodes file, R2R train (the default ranking's length prior, map
 // train_trajectories), then connectivity, captions and objects of every scan of the split.
-std::vector<DataPart> check_data_root(const DataRoot& root, const std::string& split);
+// Task::kReverie: the split's episodes are reverie/REVERIE_<split>.json (R2R train is still
+// checked: the default ranking's length prior reads it).
+std::vector<DataPart> check_data_root(const DataRoot& root, const std::string& split, Task task = Task::kR2R);
 
 }  // namespace travel

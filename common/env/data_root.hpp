@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <string>
 
+#include "common/domain/episode.hpp"
+
 namespace travel {
 
 class DataRoot {
@@ -22,6 +24,10 @@ class DataRoot {
   std::filesystem::path objects(const std::string& scan) const { return observation("objects", scan); }
   // R2R split file: "val_seen" -> r2r/R2R_val_seen.json.
   std::filesystem::path split(const std::string& name) const { return root_ / "r2r" / ("R2R_" + name + ".json"); }
+  // The task's split file: R2R as above, REVERIE "val_seen" -> reverie/REVERIE_val_seen.json.
+  std::filesystem::path split(const std::string& name, Task task) const {
+    return task == Task::kReverie ? root_ / "reverie" / ("REVERIE_" + name + ".json") : split(name);
+  }
 
  private:
   std::filesystem::path observation(const std::string& kind, const std::string& scan) const {

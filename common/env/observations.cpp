@@ -94,6 +94,17 @@ void ObservationStore::add_objects(const nlohmann::json& doc, const std::string&
         s.name = o.at("name").get<std::string>();
         if (o.contains("views"))
           for (const auto& view : o["views"]) s.views.push_back(json_int(view, where + " " + s.name + ": field 'views'"));
+        if (o.contains("boxes")) {
+          const std::string boxes = where + " " + s.name + ": field 'boxes'";
+          for (const auto& box : o["boxes"]) {
+            if (!box.is_array() || box.size() != 4) throw Error(boxes + ": a box is not [x, y, width, height]");
+            s.boxes.push_back({json_int(box[0], boxes), json_int(box[1], boxes), json_int(box[2], boxes),
+                               json_int(box[3], boxes)});
+          }
+          if (s.boxes.size() != s.views.size())
+            throw Error(boxes + ": " + std::to_string(s.boxes.size()) + " boxes for " + std::to_string(s.views.size()) +
+                        " views");
+        }
         node.objects.push_back(std::move(s));
       }
     } catch (const nlohmann::json::exception& e) {

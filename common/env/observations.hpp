@@ -29,6 +29,9 @@ struct ObjectSighting {
   int id = 0;
   std::string name;
   std::vector<int> views;
+  // boxes[i]: its 2-D box [x, y, width, height] in view views[i], pixels of a 640 x 480 image
+  // (empty where the file gives none).
+  std::vector<std::array<int, 4>> boxes;
 };
 
 struct NodeObservation {

@@ -58,6 +58,14 @@ std::shared_ptr<const Scene> World::scene(const std::string& scan) const {
   return slot->scene;
 }
 
+std::shared_ptr<const VisibleObjects> World::visible_objects(const std::string& scan) const {
+  require_scan_name(scan);
+  std::lock_guard lock(visible_mutex_);  // loads are rare (once per scan) and short
+  auto& entry = visible_[scan];
+  if (!entry) entry = std::make_shared<const VisibleObjects>(VisibleObjects::load(root_.objects(scan)));
+  return entry;
+}
+
 std::shared_ptr<const Scene> World::load(const std::string& scan) const {
   NavGraph full = cached_nav_graph(root_.connectivity(scan), scan, cache_subdir(options_.cache_dir, "graphs"));
   std::unique_ptr<NavGraph> planning;

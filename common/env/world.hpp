@@ -9,6 +9,7 @@
 
 #include "common/env/data_root.hpp"
 #include "common/env/scene.hpp"
+#include "common/env/visible_objects.hpp"
 
 namespace travel {
 
@@ -37,6 +38,9 @@ class World {
 
   // Throws travel::Error naming the missing or malformed file.
   std::shared_ptr<const Scene> scene(const std::string& scan) const;
+  // The scan's objects as REVERIE's scoring reads them (its objects file alone, with or without
+  // with_observations), loaded once; throws travel::Error naming a missing or malformed file.
+  std::shared_ptr<const VisibleObjects> visible_objects(const std::string& scan) const;
 
  private:
   // Each scan loads once; other scans load meanwhile on other threads.
@@ -54,6 +58,8 @@ class World {
   WorldOptions options_;
   mutable std::mutex mutex_;
   mutable std::map<std::string, std::shared_ptr<Slot>> slots_;
+  mutable std::mutex visible_mutex_;
+  mutable std::map<std::string, std::shared_ptr<const VisibleObjects>> visible_;
   mutable std::once_flag train_paths_once_;
   mutable std::map<std::string, std::vector<Path>> train_paths_;
 };

@@ -50,10 +50,14 @@ void write_predictions(const std::filesystem::path& out_dir, const World& world)
       const Path path = record.at("chosen").is_null() ? Path{record_start(record)}
                                                       : record.at("chosen").get<Path>();
       // A path of one point needs no graph (a failed episode's scan may not even be readable).
-      const nlohmann::json entry =
+      nlohmann::json entry =
           path.size() == 1
               ? nlohmann::json{{"instr_id", id}, {"trajectory", {nlohmann::json::array({path[0], heading, 0.0})}}}
               : prediction_of(world.scene(record.at("scan").get<std::string>())->full_graph(), id, path, heading);
+      if (record.value("task", "") == "reverie") {
+        const auto& pointed = record.value("pointed_object", nlohmann::json());
+        entry["predObjId"] = pointed.is_null() ? kNoObject : pointed.get<int>();
+      }
       out << (number > 1 ? ",\n " : "\n ") << entry.dump();
     } catch (const std::exception& e) {
       throw Error(episodes_file.string() + " line " + std::to_string(number) + ": no prediction: " + e.what());

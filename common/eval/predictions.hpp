@@ -5,6 +5,9 @@
 // heading is the direction of travel into that viewpoint in the simulator's frame (radians in
 // [0, 2 pi), 0 towards +y, clockwise towards +x); the start keeps the episode's heading;
 // elevation 0. A failed episode is its start alone.
+//
+// A REVERIE episode's entry (instr_id "<path_id>_<objId>_<k>") also has "predObjId": the object
+// it points at from its stop, kNoObject when it points at none (or failed).
 #include <filesystem>
 #include <string>
 
@@ -15,6 +18,8 @@
 #include "common/env/world.hpp"
 
 namespace travel {
+
+inline constexpr int kNoObject = -1;  // REVERIE's predObjId of an agent that points at nothing
 
 nlohmann::json prediction_of(const NavGraph& graph, const std::string& instr_id, const Path& path, double start_heading);
 

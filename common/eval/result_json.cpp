@@ -5,8 +5,13 @@ namespace travel {
 namespace {
 
 nlohmann::json metrics_json(const metrics::PathMetrics& m) {
-  return {{"ne", m.ne},     {"sr", m.sr},   {"osr", m.osr}, {"spl", m.spl},   {"tl", m.tl},
-          {"ndtw", m.ndtw}, {"sdtw", m.sdtw}, {"cls", m.cls}, {"dtw", m.dtw}, {"exact_goal", m.exact_goal}};
+  nlohmann::json j = {{"ne", m.ne},     {"sr", m.sr},     {"osr", m.osr}, {"spl", m.spl}, {"tl", m.tl},
+                      {"ndtw", m.ndtw}, {"sdtw", m.sdtw}, {"cls", m.cls}, {"dtw", m.dtw}, {"exact_goal", m.exact_goal}};
+  if (m.object_goal) {
+    j["rgs"] = m.rgs;
+    j["rgspl"] = m.rgspl;
+  }
+  return j;
 }
 
 }  // namespace
@@ -28,6 +33,12 @@ nlohmann::json result_to_json(const EpisodeResult& r) {
   j["scan"] = r.episode.scan;
   j["instruction"] = r.episode.instruction;
   j["heading"] = r.episode.heading;
+  if (r.episode.task == Task::kReverie) {  // R2R records keep their fields as they were
+    j["task"] = "reverie";
+    j["target"] = r.target;  // the object the method read from the instruction
+    j["target_object"] = r.episode.target_object;
+    j["pointed_object"] = r.pointed_object ? nlohmann::json(*r.pointed_object) : nlohmann::json();
+  }
   j["start"] = r.episode.reference.empty() ? nlohmann::json() : nlohmann::json(r.episode.reference.front());
   j["landmarks"] = r.landmarks;
   nlohmann::json goals = nlohmann::json::array();

@@ -44,6 +44,9 @@ MetricSummary summarize_group(const std::vector<const EpisodeResult*>& group, in
       m.cls += pm.cls;
       m.tl += pm.tl;
       m.exact_goal += pm.exact_goal;
+      m.object_goal = m.object_goal || pm.object_goal;
+      m.rgs += pm.rgs;
+      m.rgspl += pm.rgspl;
       samples += 1.0;
     }
   }
@@ -57,12 +60,13 @@ MetricSummary summarize_group(const std::vector<const EpisodeResult*>& group, in
   m.ndtw_std = stddev(ndtw_per_repeat);
   m.accuracy = mean(accuracy_per_repeat);
   m.accuracy_std = stddev(accuracy_per_repeat);
-  for (double* f : {&m.sr, &m.spl, &m.ne, &m.osr, &m.sdtw, &m.cls, &m.tl, &m.exact_goal}) *f /= samples;
+  for (double* f : {&m.sr, &m.spl, &m.ne, &m.osr, &m.sdtw, &m.cls, &m.tl, &m.exact_goal, &m.rgs, &m.rgspl})
+    *f /= samples;
   return m;
 }
 
 nlohmann::json metric_json(const MetricSummary& m) {
-  return {{"episodes", m.episodes},
+  nlohmann::json j = {{"episodes", m.episodes},
           {"unreachable_on_map", m.unreachable},
           {"hypothesis_accuracy", m.hypothesis_accuracy},
           {"ndtw", m.ndtw},
@@ -77,6 +81,11 @@ nlohmann::json metric_json(const MetricSummary& m) {
           {"cls", m.cls},
           {"tl", m.tl},
           {"exact_goal", m.exact_goal}};
+  if (m.object_goal) {
+    j["rgs"] = m.rgs;
+    j["rgspl"] = m.rgspl;
+  }
+  return j;
 }
 
 void add_usage(UsageSummary& u, const EpisodeResult& r) {
@@ -123,6 +132,13 @@ std::string r2r_row(const std::string& name, const MetricSummary& m) {
          format("%.1f", 100 * m.osr) + " | " + format("%.1f", 100 * m.spl) + " | " + format("%.1f", 100 * m.ndtw) +
          " | " + format("%.1f", 100 * m.sdtw) + " | " + format("%.1f", 100 * m.cls) + " | " + format("%.2f", m.tl) +
          " |\n";
+}
+
+std::string reverie_row(const std::string& name, const MetricSummary& m) {
+  return "| " + name + " | " + format("%.1f", 100 * m.sr) + " | " + format("%.1f", 100 * m.osr) + " | " +
+         format("%.1f", 100 * m.spl) + " | " + format("%.1f", 100 * m.rgs) + " | " + format("%.1f", 100 * m.rgspl) +
+         " | " + format("%.2f", m.ne) + " | " + format("%.1f", 100 * m.ndtw) + " | " + format("%.1f", 100 * m.sdtw) +
+         " | " + format("%.2f", m.tl) + " |\n";
 }
 
 std::string usage_row(const std::string& name, const UsageSummary& u) {
@@ -175,6 +191,7 @@ nlohmann::json summary_to_json(const Summary& s) {
   if (s.unscored > 0) j["unscored"] = s.unscored;
   if (s.reference_free > 0) j["reference_free"] = s.reference_free;
   j["repeats"] = s.repeats;
+  if (s.overall.object_goal) j["task"] = "reverie";
   j["overall"] = metric_json(s.overall);
   j["overall_completed"] = metric_json(s.overall_completed);
   add_grounding_counts(j["overall"], s.usage);
@@ -213,6 +230,13 @@ std::string summary_to_markdown(const Summary& s) {
                   "name, over %d (scan, last landmark) pairs.\n",
                   100 * p->near_goal, 100 * p->by_name, p->pairs);
     md += line;
+  }
+  if (s.overall.object_goal) {
+    md += "\n## REVERIE metrics (percent; success: the target object visible from the stop)\n\n";
+    md += "| scan | SR | OSR | SPL | RGS | RGSPL | NE (m) | nDTW | SDTW | TL (m) |\n|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const auto& [scan, m] : s.per_scan) md += reverie_row(scan, m);
+    md += reverie_row("**overall**", s.overall);
+    if (s.errors > 0) md += reverie_row("completed episodes only", s.overall_completed);
   }
   md += "\n## Standard R2R metrics\n\n";
   md += "| scan | NE (m) | SR | OSR | SPL | nDTW | SDTW | CLS | TL (m) |\n|---|---|---|---|---|---|---|---|---|\n";

@@ -22,6 +22,10 @@ struct MetricSummary {
   double accuracy = 0, accuracy_std = 0;  // share with nDTW above the threshold
   double sr = 0, spl = 0, ne = 0, osr = 0, sdtw = 0, cls = 0, tl = 0;  // mean over episodes and repeats
   double exact_goal = 0;  // share stopping at the reference's goal viewpoint itself, likewise
+  // REVERIE (PathMetrics::object_goal): sr, osr, spl and sdtw are by the target's visibility,
+  // and remote grounding success and its SPL are scored, likewise.
+  bool object_goal = false;
+  double rgs = 0, rgspl = 0;
 };
 
 // What the episodes' model calls cost, summed over every episode (errors included: their
@@ -57,6 +61,7 @@ struct Summary {
 
 Summary summarize(const std::vector<EpisodeResult>& results, int repeats, double success_ndtw);
 
+// A run of REVERIE episodes has "task": "reverie" and rgs / rgspl beside each group's metrics.
 // Besides the metrics: `usage` (the model counts of all stages, landmark_fallbacks,
 // grounding_cells_naive, grounding_nodes, grounding_calls, `stages` and `per_scan`), and
 // grounding_cells_naive / grounding_calls under `overall` and each `per_scan.<scan>` too.

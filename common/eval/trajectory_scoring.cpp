@@ -1,5 +1,6 @@
 #include "common/eval/trajectory_scoring.hpp"
 
+#include <cstdint>
 #include <fstream>
 #include <sstream>
 #include <unordered_map>
@@ -24,6 +25,15 @@ ViewpointId point_viewpoint(const nlohmann::json& point) {
   throw Error("a trajectory point is not [viewpoint, heading, elevation]");
 }
 
+// predObjId (or pointed_object): an integer, or null / absent for none.
+std::optional<int> pointed_object_of(const nlohmann::json& entry, const char* field) {
+  if (!entry.contains(field) || entry[field].is_null()) return std::nullopt;
+  const auto& value = entry[field];
+  if (!value.is_number_integer() || value.get<int64_t>() < INT32_MIN || value.get<int64_t>() > INT32_MAX)
+    throw Error(std::string("field '") + field + "' is " + value.dump() + ", not an object id (an integer)");
+  return value.get<int>();
+}
+
 std::vector<Trajectory> read_r2r_results(const std::filesystem::path& file, const std::string& text) {
   nlohmann::json list;
   try {
@@ -44,6 +54,7 @@ std::vector<Trajectory> read_r2r_results(const std::filesystem::path& file, cons
     t.entry = i;
     try {
       for (const auto& point : entry["trajectory"]) t.path.push_back(point_viewpoint(point));
+      t.pointed_object = pointed_object_of(entry, "predObjId");
     } catch (const Error& e) {
       throw Error(where + " (" + t.instr_id + "): " + e.what());
     }
@@ -64,6 +75,7 @@ std::vector<Trajectory> read_episodes_jsonl(const std::filesystem::path& file, c
       Trajectory t{record.at("id").get<std::string>(), {}, number - 1};
       t.path = record.at("chosen").is_null() ? Path{record_start(record)}
                                              : record.at("chosen").get<Path>();
+      t.pointed_object = pointed_object_of(record, "pointed_object");
       out.push_back(std::move(t));
     } catch (const std::exception& e) {
       throw Error(file.string() + " line " + std::to_string(number) + " is not an episode record: " + e.what());
@@ -141,7 +153,8 @@ ScoredTrajectories score_trajectories(const World& world, const std::vector<Epis
       h.path = std::move(walk);
       result.hypotheses = {std::move(h)};
       result.chosen = {0};
-      evaluate_episode(*scene, one_repeat, result);
+      result.pointed_object = found->second->pointed_object;
+      evaluate_episode(world, *scene, one_repeat, result);
       scored.results.push_back(std::move(result));
     } catch (const std::exception& e) {
       failure(e.what());

@@ -4,8 +4,11 @@
 // this project's episodes.jsonl (each line's `chosen`, or its start for a failed episode), against
 // the episodes of a split. Semantics of the R2R evaluation: consecutive repeats of a viewpoint
 // (turning in place) count once; a trajectory must start at the episode's start and step only
-// between neighbours of the navigation graph.
+// between neighbours of the navigation graph. A REVERIE entry also gives the object it points at,
+// `predObjId` (the results format) or `pointed_object` (episodes.jsonl); without it the entry
+// points at nothing (RGS 0).
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +24,7 @@ struct Trajectory {
   std::string instr_id;
   Path path;
   size_t entry = 0;  // its position in the file (0-based entry, or line - 1 of episodes.jsonl)
+  std::optional<int> pointed_object;  // REVERIE's predObjId
 };
 
 // Throws travel::Error naming the file and the byte offset (not JSON), the entry (not an

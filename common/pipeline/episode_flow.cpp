@@ -4,19 +4,27 @@
 #include <limits>
 
 #include "common/core/error.hpp"
+#include "common/method/object_target.hpp"
 #include "common/method/room_cues.hpp"
 #include "common/pipeline/planning.hpp"
 
 namespace travel {
 
 RetrievalAnswer retrieve_goals(const Scene& scene, const Retriever& retriever, const RoomEvidence* rooms,
-                               const std::vector<std::string>& landmarks, const RetrievalAsk& ask) {
+                               const ObjectPointer* pointer, const std::vector<std::string>& landmarks,
+                               const RetrievalAsk& ask) {
   RetrievalAnswer answer;
+  // The retriever ranks by the last phrase: for an object goal, the target.
+  std::vector<std::string> query = landmarks;
+  if (!ask.target.empty()) {
+    query.push_back(ask.target);
+    if (pointer) answer.pointed = pointer->point(scene, ask.target, scene.planning_map().ids());
+  }
   if (!ask.node_scores) {
-    answer.goals = retriever.retrieve(scene, landmarks, ask.k);
+    answer.goals = retriever.retrieve(scene, query, ask.k);
     return answer;
   }
-  answer.goals = retriever.retrieve(scene, landmarks, std::numeric_limits<int>::max());
+  answer.goals = retriever.retrieve(scene, query, std::numeric_limits<int>::max());
   answer.node_scores = node_scores(scene.planning_map(), answer.goals);
   if (!ask.goal_room.empty() && ask.goal_room_weight != 0) {
     if (!rooms) throw Error("a goal room was asked for without room evidence");
@@ -59,7 +67,7 @@ EpisodeResult evaluated_result(const World& world, const MethodOptions& options,
     if (!result.ok()) return failure(result.error);
     if (const std::string problem = inconsistency(result, options); !problem.empty())
       return failure("the result to evaluate " + problem);
-    evaluate_episode(*scene, options, result);
+    evaluate_episode(world, *scene, options, result);
     return result;
   } catch (const std::exception& e) {
     return failure(e.what());
@@ -73,6 +81,7 @@ EpisodeFlow::EpisodeFlow(Episode episode, const MethodOptions& options) : option
 
 void EpisodeFlow::take_landmarks(std::vector<std::string> landmarks) {
   result_.landmarks = std::move(landmarks);
+  if (result_.episode.task == Task::kReverie) result_.target = target_object(result_.episode.instruction, result_.landmarks);
   step_ = Step::kRetrieval;
 }
 
@@ -85,10 +94,12 @@ RetrievalAsk EpisodeFlow::retrieval_ask() const {
     ask.goal_room = goal_room(result_.episode.instruction);
     ask.goal_room_weight = options_->weights.goal_room;
   }
+  ask.target = result_.target;
   return ask;
 }
 
 void EpisodeFlow::take_retrieval(RetrievalAnswer answer) {
+  for (const auto& p : answer.pointed) pointed_[p.node] = p.object;
   result_.retrieved_last = take_retrieved_last(answer.goals, *options_);
   const size_t written = std::min(answer.goals.size(), static_cast<size_t>(std::max(0, options_->top_k)));
   result_.goals.assign(answer.goals.begin(), answer.goals.begin() + static_cast<std::ptrdiff_t>(written));
@@ -149,6 +160,10 @@ void EpisodeFlow::take_ranking(Alignment ranking) {
   else
     result_.grounding =
         schedule_->result_matrices(keep_written_hypotheses(result_, schedule_->hypotheses(), *options_));
+  if (result_.episode.task == Task::kReverie) {  // the pointer's object at the first repeat's stop
+    const auto found = pointed_.find(result_.chosen_path(0).back());
+    if (found != pointed_.end()) result_.pointed_object = found->second;
+  }
   step_ = Step::kEvaluation;
 }
 

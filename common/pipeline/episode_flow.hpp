@@ -5,9 +5,11 @@
 // requests and write the same result.
 #include <memory>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "common/backends/backends.hpp"
+#include "common/backends/object_pointer.hpp"
 #include "common/env/world.hpp"
 #include "common/pipeline/episode_result.hpp"
 #include "common/pipeline/grounding_schedule.hpp"
@@ -24,14 +26,20 @@ struct RetrievalAsk {
   // times the weight, is added to its score.
   std::string goal_room;
   double goal_room_weight = 0;
+  // REVERIE: the object the instruction asks for ("" none): goals are retrieved for it, and the
+  // pointer names the object it would choose at each planning-map node.
+  std::string target;
 };
 struct RetrievalAnswer {
   std::vector<ScoredNode> goals;  // best first, at most k
   std::vector<double> node_scores;
+  std::vector<PointedObject> pointed;  // with a target: per planning-map node that sees objects, in map order
 };
-// Step 2 as both modes run it.
+// Step 2 as both modes run it; `pointer` is needed only when a target is asked for (without it
+// nothing is pointed at).
 RetrievalAnswer retrieve_goals(const Scene& scene, const Retriever& retriever, const RoomEvidence* rooms,
-                               const std::vector<std::string>& landmarks, const RetrievalAsk& ask);
+                               const ObjectPointer* pointer, const std::vector<std::string>& landmarks,
+                               const RetrievalAsk& ask);
 
 // What step 3 plans from: node scores under all_nodes, else the top_k goals.
 struct PathsAsk {
@@ -96,6 +104,7 @@ class EpisodeFlow {
   PathsAsk paths_ask_;
   std::unique_ptr<GroundingSchedule> schedule_;
   std::vector<ViewpointId> round_;
+  std::unordered_map<ViewpointId, int> pointed_;  // REVERIE: the pointer's object at each node
 };
 
 }  // namespace travel

@@ -1,6 +1,7 @@
 #pragma once
 // What the pipeline learnt about one episode, from landmarks to metrics: enough to read a
 // failure off one line of episodes.jsonl.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,7 @@ namespace travel {
 struct EpisodeResult {
   Episode episode;
   std::vector<std::string> landmarks;
+  std::string target;  // REVERIE: the object the instruction asks for (object_target.hpp)
   std::vector<ScoredNode> goals;
   std::vector<ViewpointId> retrieved_last;  // the retriever's 10 best goals, for the last landmark (Table 1)
   std::vector<Hypothesis> hypotheses;
@@ -24,6 +26,8 @@ struct EpisodeResult {
   std::string note;                        // why there was nothing to choose from, if so
   std::string error;                       // non-empty: the episode failed and has no metrics
   EpisodeUsage usage;                      // what its model calls cost, failed or not
+  // REVERIE: the object id the agent points at from its stop (predObjId); none when unset.
+  std::optional<int> pointed_object;
 
   // Filled by evaluate_episode.
   std::vector<metrics::PathMetrics> repeat_metrics;

@@ -16,7 +16,8 @@ void answer(EpisodeFlow& flow, const Scene& scene, const Backends& backends, con
   switch (flow.step()) {
     case EpisodeFlow::Step::kLandmarks: return flow.take_landmarks(backends.landmarks->extract(episode.instruction));
     case EpisodeFlow::Step::kRetrieval:
-      return flow.take_retrieval(retrieve_goals(scene, *backends.retriever, backends.rooms, flow.landmarks(), flow.retrieval_ask()));
+      return flow.take_retrieval(retrieve_goals(scene, *backends.retriever, backends.rooms, backends.pointer,
+                                                flow.landmarks(), flow.retrieval_ask()));
     case EpisodeFlow::Step::kPaths: return flow.take_paths(plan_paths(scene.planning_map(), flow.paths_ask(), options));
     case EpisodeFlow::Step::kGrounding:
       return flow.take_grounding(backends.grounder->ground(scene, flow.landmarks(), flow.grounding_round()));

@@ -4,6 +4,7 @@
 
 #include "common/core/error.hpp"
 #include "common/core/utf8.hpp"
+#include "common/metrics/object_goal_metrics.hpp"
 #include "common/metrics/path_metrics.hpp"
 
 namespace travel {
@@ -33,7 +34,17 @@ bool on_planning_map(const Scene& scene, const Path& path) {
 
 }  // namespace
 
-void evaluate_episode(const Scene& scene, const MethodOptions& options, EpisodeResult& result) {
+metrics::PathMetrics score_path(const World& world, const Scene& scene, const Episode& episode, const Path& path,
+                                std::optional<int> pointed_object) {
+  if (episode.task != Task::kReverie) return metrics::evaluate_path(scene.full_graph(), path, episode.reference);
+  const auto objects = world.visible_objects(episode.scan);
+  const int target = episode.target_object;
+  return metrics::evaluate_object_goal(
+      scene.full_graph(), path, episode.reference,
+      [&objects, target](const ViewpointId& vp) { return objects->sees(vp, target); }, target, pointed_object);
+}
+
+void evaluate_episode(const World& world, const Scene& scene, const MethodOptions& options, EpisodeResult& result) {
   const NavGraph& g = scene.full_graph();
   const Path& reference = result.episode.reference;
   result.repeat_metrics.clear();
@@ -41,7 +52,8 @@ void evaluate_episode(const Scene& scene, const MethodOptions& options, EpisodeR
   result.reference_on_map = true;
   if (!result.episode.has_reference) return;
   for (size_t r = 0; r < result.chosen.size(); ++r)
-    result.repeat_metrics.push_back(metrics::evaluate_path(g, result.chosen_path(r), reference));
+    result.repeat_metrics.push_back(
+        score_path(world, scene, result.episode, result.chosen_path(r), result.pointed_object));
   result.any_hypothesis_close = false;
   for (const auto& h : result.hypotheses)
     if (metrics::ndtw(g, h.path, reference) > options.success_ndtw) result.any_hypothesis_close = true;
@@ -56,7 +68,7 @@ EpisodeResult failed_as_never_moved(const World& world, const MethodOptions& opt
     validate_episode(*scene, result.episode);
     if (!result.episode.has_reference) return result;  // nothing to score it on
     const Path never_moved{result.episode.reference.front()};
-    const auto metrics = metrics::evaluate_path(scene->full_graph(), never_moved, result.episode.reference);
+    const auto metrics = score_path(world, *scene, result.episode, never_moved, std::nullopt);
     result.repeat_metrics.assign(static_cast<size_t>(std::max(1, options.repeats)), metrics);
     result.any_hypothesis_close = false;
     result.reference_on_map = on_planning_map(*scene, result.episode.reference);

@@ -18,8 +18,14 @@ EpisodeResult failed_result(const Episode& episode, std::string error);
 // is not in the scan's navigation graph.
 void validate_episode(const Scene& scene, const Episode& episode);
 
-// Metrics of every repeat's chosen path and of the hypotheses, on the full graph.
-void evaluate_episode(const Scene& scene, const MethodOptions& options, EpisodeResult& result);
+// Metrics of every repeat's chosen path and of the hypotheses, on the full graph; a REVERIE
+// episode's as REVERIE scores them (common/metrics/object_goal_metrics.hpp), by the world's
+// objects of its scan (World::visible_objects) and the result's pointed_object.
+void evaluate_episode(const World& world, const Scene& scene, const MethodOptions& options, EpisodeResult& result);
+
+// One path's metrics for the episode, as evaluate_episode scores each repeat.
+metrics::PathMetrics score_path(const World& world, const Scene& scene, const Episode& episode, const Path& path,
+                                std::optional<int> pointed_object);
 
 // The failed episode (failed_result) scored as the agent that never moved, as the field scores a
 // missing prediction: every repeat's path is [start] (SR 0, NE the start's distance to the goal,

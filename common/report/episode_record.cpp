@@ -35,6 +35,12 @@ EpisodeRecord parse_episode_record(const nlohmann::json& j) {
   r.scan = j.at("scan").get<std::string>();
   r.instruction = j.value("instruction", "");
   r.landmarks = j.value("landmarks", std::vector<std::string>{});
+  if (j.value("task", "") == "reverie") {
+    r.object_goal = true;
+    r.target = j.value("target", "");
+    r.target_object = j.value("target_object", -1);
+    if (j.contains("pointed_object") && j["pointed_object"].is_number_integer()) r.pointed_object = j["pointed_object"];
+  }
   for (const auto& g : j.value("goals", nlohmann::json::array()))
     r.goals.emplace_back(g.at("id").get<std::string>(), g.at("score").get<double>());
   r.hypotheses = j.value("hypotheses", std::vector<Path>{});

@@ -23,6 +23,10 @@ struct EpisodeRecord {
   Path reference;
   std::optional<double> ndtw, sr, spl, ne;  // first repeat; absent for an episode in error
   std::string error, note;
+  // REVERIE: the target the method read, the target's objId and the object it pointed at (-1 none).
+  bool object_goal = false;
+  std::string target;
+  int target_object = -1, pointed_object = -1;
 
   bool ok() const { return error.empty(); }
   // "success" (SR 1), "failure" (SR 0) or "error".

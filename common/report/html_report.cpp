@@ -195,6 +195,11 @@ std::string episode_row(const EpisodeRecord& e, const HtmlReportInput& input, in
   std::string landmarks;
   for (size_t l = 0; l < e.landmarks.size(); ++l)
     landmarks += "<span class=\"lm\">L" + std::to_string(l + 1) + " " + html_escape(e.landmarks[l]) + "</span> ";
+  if (e.object_goal)
+    landmarks += "<div class=\"goals\">target: " + html_escape(e.target.empty() ? "none read" : e.target) +
+                 "<br>pointed at object " + (e.pointed_object >= 0 ? std::to_string(e.pointed_object) : "none") +
+                 (e.pointed_object == e.target_object ? " (the target)" : ", the target is " + std::to_string(e.target_object)) +
+                 "</div>";
   std::string goals = "<div class=\"goals\">retrieved:";
   for (size_t g = 0; g < e.goals.size() && g < 5; ++g)
     // Matterport viewpoint ids are 32 hex digits: the first 8 shown, the whole id on hover.

@@ -20,6 +20,7 @@ v1::Episode to_proto(const Episode& e) {
   m.set_heading(e.heading);
   for (const auto& vp : e.reference) m.add_reference(vp);
   m.set_reference_free(!e.has_reference);
+  if (e.task == Task::kReverie) m.set_target_object(e.target_object);
   return m;
 }
 
@@ -33,6 +34,10 @@ Episode from_proto(const v1::Episode& m) {
   e.heading = m.heading();
   e.reference = to_vector(m.reference());
   e.has_reference = !m.reference_free();
+  if (m.has_target_object()) {
+    e.task = Task::kReverie;
+    e.target_object = m.target_object();
+  }
   return e;
 }
 
@@ -242,6 +247,8 @@ v1::EpisodeResult to_proto(const EpisodeResult& r, uint64_t sequence) {
   m.set_note(r.note);
   m.set_error(r.error);
   to_proto(r.usage, m.mutable_usage());
+  if (r.pointed_object) m.set_pointed_object(*r.pointed_object);
+  m.set_target(r.target);
   return m;
 }
 
@@ -258,6 +265,8 @@ EpisodeResult from_proto(const v1::EpisodeResult& m) {
   r.note = m.note();
   r.error = m.error();
   r.usage = from_proto(m.usage());
+  if (m.has_pointed_object()) r.pointed_object = m.pointed_object();
+  r.target = m.target();
   return r;
 }
 

@@ -387,6 +387,7 @@ class Coordinator::Impl {
         request.set_node_scores(ask.node_scores);
         request.set_goal_room(ask.goal_room);
         request.set_goal_room_weight(ask.goal_room_weight);
+        request.set_target(ask.target);
         return send(Stage::kRetrieval, id, kRetrievalService, request.SerializeAsString());
       }
       case EpisodeFlow::Step::kPaths: {
@@ -540,7 +541,10 @@ class Coordinator::Impl {
   void on_retrieval(uint64_t id, v1::RetrievalReply reply) {
     EpisodeFlow& flow = flights_.at(id).flow;
     flow.add_usage(from_proto(reply.usage()));
-    flow.take_retrieval({from_proto(reply.goals()), to_vector(reply.node_scores())});
+    std::vector<PointedObject> pointed;
+    pointed.reserve(static_cast<size_t>(reply.pointed_size()));
+    for (const auto& p : reply.pointed()) pointed.push_back({p.node(), p.object()});
+    flow.take_retrieval({from_proto(reply.goals()), to_vector(reply.node_scores()), std::move(pointed)});
     request_next(id);
   }
 

@@ -60,9 +60,10 @@ net::RequestHandler landmarks_handler(const LandmarkExtractor& extractor) {
       });
 }
 
-net::RequestHandler retrieval_handler(const World& world, const Retriever& retriever, const RoomEvidence& rooms) {
+net::RequestHandler retrieval_handler(const World& world, const Retriever& retriever, const RoomEvidence& rooms,
+                                      const ObjectPointer* pointer) {
   return handler<v1::RetrievalRequest, v1::RetrievalReply>(
-      [&world, &retriever, &rooms](const v1::RetrievalRequest& request, v1::RetrievalReply& reply) {
+      [&world, &retriever, &rooms, pointer](const v1::RetrievalRequest& request, v1::RetrievalReply& reply) {
         if (!request.goal_room().empty() && !request.node_scores())
           throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT, "RetrievalRequest: goal_room needs node_scores");
         if (!std::isfinite(request.goal_room_weight()))
@@ -76,10 +77,16 @@ net::RequestHandler retrieval_handler(const World& world, const Retriever& retri
         }
         const auto scene = world.scene(request.scan());
         const RetrievalAnswer answer =
-            retrieve_goals(*scene, retriever, &rooms, to_vector(request.landmarks()),
-                           {request.k(), request.node_scores(), request.goal_room(), request.goal_room_weight()});
+            retrieve_goals(*scene, retriever, &rooms, pointer, to_vector(request.landmarks()),
+                           {request.k(), request.node_scores(), request.goal_room(), request.goal_room_weight(),
+                            request.target()});
         to_proto(answer.goals, reply.mutable_goals());
         for (double s : answer.node_scores) reply.add_node_scores(s);
+        for (const auto& p : answer.pointed) {
+          auto* out = reply.add_pointed();
+          out->set_node(p.node);
+          out->set_object(p.object);
+        }
       });
 }
 

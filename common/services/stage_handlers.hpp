@@ -13,7 +13,9 @@
 namespace travel::services {
 
 net::RequestHandler landmarks_handler(const LandmarkExtractor& extractor);
-net::RequestHandler retrieval_handler(const World& world, const Retriever& retriever, const RoomEvidence& rooms);
+// `pointer` (may be null: nothing pointed at) answers a request's target.
+net::RequestHandler retrieval_handler(const World& world, const Retriever& retriever, const RoomEvidence& rooms,
+                                      const ObjectPointer* pointer);
 net::RequestHandler paths_handler(const World& world, MethodOptions method);
 net::RequestHandler grounding_handler(const World& world, const Grounder& grounder);
 // `defaults` must have been prepared (prepare_method) when its ranking needs a length prior.

@@ -5,5 +5,7 @@
 int main(int argc, char** argv) {
   using namespace travel::services;
   return stage_worker_main(argc, argv, travel::kRetrievalService, {.landmarks = false, .retrieval = true, .grounding = false},
-                           [](const StageContext& c) { return retrieval_handler(*c.world, *c.backends.retriever, *c.backends.rooms); });
+                           [](const StageContext& c) { return retrieval_handler(*c.world, *c.backends.retriever, *c.backends.rooms,
+                                                                      c.backends.pointer.get());
+                           });
 }

@@ -38,6 +38,21 @@ TEST_F(DataCheck, TheDemoWorldHasEveryPart) {
   EXPECT_EQ(line_of(result, "objects"), "found     objects       1 scan, 17 viewpoints with objects");
 }
 
+TEST_F(DataCheck, ReverieReadsItsOwnSplitFileAndStillR2rTrain) {
+  const auto result =
+      run_travel({"data", "check", "--data", world_.string(), "--task", "reverie"}, dir_.file("check.stderr"));
+  ASSERT_EQ(result.status, 0) << result.output();
+  EXPECT_EQ(line_of(result, "episodes"),
+            "found     episodes      reverie/REVERIE_val_seen.json: 4 paths, 6 episodes, 1 scan");
+  EXPECT_EQ(line_of(result, "train paths"), "found     train paths   r2r/R2R_train.json: 5 paths, 5 episodes, 1 scan");
+  std::filesystem::remove(world_ / "reverie" / "REVERIE_val_seen.json");
+  const auto missing =
+      run_travel({"data", "check", "--data", world_.string(), "--task", "reverie"}, dir_.file("check.stderr"));
+  EXPECT_EQ(missing.status, 1) << missing.output();
+  EXPECT_EQ(line_of(missing, "episodes"), "missing   episodes      reverie/REVERIE_val_seen.json");
+  EXPECT_NE(missing.stdout.find("github.com/YuankaiQi/REVERIE"), std::string::npos) << missing.stdout;
+}
+
 TEST_F(DataCheck, AMissingCaptionsFileSaysWhereTheOriginalLives) {
   std::filesystem::remove(world_ / "observations" / "captions" / "demo_house.json");
   const auto result = check(world_);

@@ -141,5 +141,48 @@ TEST_F(EvalCommand, ADuplicateEntryAFileThatIsNotJsonOrNotAListIsRefusedNamingWh
   EXPECT_NE(object.output().find("is not a list"), std::string::npos) << object.output();
 }
 
+// REVERIE's scoring of any agent: success by the target's visibility from the stop, RGS by each
+// entry's predObjId; the ids are REVERIE's, so an R2R read of them names them unknown.
+TEST_F(EvalCommand, ReverieScoresTheTargetsVisibilityAndEachEntrysPredObjId) {
+  const auto episodes = nlohmann::json::parse(read_text_file((world_ / "reverie" / "REVERIE_val_seen.json").string()));
+  nlohmann::json predictions = nlohmann::json::array();
+  for (const auto& e : episodes)
+    for (size_t k = 0; k < e["instructions"].size(); ++k) {
+      nlohmann::json trajectory = nlohmann::json::array();
+      for (const auto& vp : e["path"]) trajectory.push_back({vp, 0.0, 0.0});
+      predictions.push_back({{"instr_id", e["id"].get<std::string>() + "_" + std::to_string(k)}, {"trajectory", trajectory}});
+    }
+  ASSERT_EQ(predictions.size(), 6u);
+  predictions[0]["predObjId"] = 60;  // 201_60_0: the target
+  predictions[1]["predObjId"] = 62;  // 201_60_1: another object in view
+  predictions[2]["predObjId"] = 62;  // 201_62_0: the target
+  // 202_121_0 stops one short of the kitchen's far end: within 3 m of the goal, target not in view.
+  predictions[3]["trajectory"].erase(predictions[3]["trajectory"].size() - 1);
+  const auto result = eval(predictions.dump(), {"--task", "reverie"});
+  ASSERT_EQ(result.status, 0) << result.output();
+  const auto s = summary();
+  EXPECT_EQ(s["task"], "reverie");
+  EXPECT_EQ(s["episodes"], 6);
+  EXPECT_NEAR(s["overall"]["sr"].get<double>(), 5.0 / 6, 1e-12);
+  EXPECT_NEAR(s["overall"]["rgs"].get<double>(), 2.0 / 6, 1e-12);
+  EXPECT_NEAR(s["overall"]["rgspl"].get<double>(), 2.0 / 6, 1e-12);
+  const auto scored = records();
+  EXPECT_EQ(scored.at("202_121_0")["metrics"]["sr"], false);
+  EXPECT_LT(scored.at("202_121_0")["metrics"]["ne"].get<double>(), 3.0);
+  EXPECT_EQ(scored.at("201_60_1")["metrics"]["rgs"], false);
+  const auto written = nlohmann::json::parse(read_text_file(out() + "/predictions.json"));
+  EXPECT_EQ(written[0]["predObjId"], 60);
+  EXPECT_EQ(written[3]["predObjId"], -1);  // pointed at nothing
+
+  const auto as_r2r = eval(predictions.dump());
+  EXPECT_EQ(as_r2r.status, 2);
+  EXPECT_NE(as_r2r.output().find("no episode of val_seen"), std::string::npos) << as_r2r.output();
+  predictions[4]["predObjId"] = "the desk";
+  const auto bad = eval(predictions.dump(), {"--task", "reverie"});
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.output().find("entry 4 (203_160_0): field 'predObjId' is \"the desk\", not an object id"), std::string::npos)
+      << bad.output();
+}
+
 }  // namespace
 }  // namespace travel::testing

@@ -61,6 +61,31 @@ TEST(ServicesEquivalence, DemoWorldMatchesInProcess) {
   compare_modes(dir, {"--data", world.string()});
 }
 
+// REVERIE: the target travels to the evaluator, which scores it by the objects file; both modes
+// write the same records, REVERIE's metrics and predictions.json with predObjId.
+TEST(ServicesEquivalence, ReverieOnTheDemoWorldMatchesInProcess) {
+  TRAVEL_SKIP_WITHOUT_GLOVE();
+  TempDir dir;
+  const auto world = make_demo_world(dir);
+  compare_modes(dir, {"--data", world.string(), "--task", "reverie"});
+  const auto summary = read_json(dir.path() / "services" / "summary.json");
+  EXPECT_EQ(summary.value("task", ""), "reverie");
+  EXPECT_EQ(summary["episodes"], 6);
+  EXPECT_TRUE(summary["overall"].contains("rgs")) << summary["overall"].dump();
+  EXPECT_TRUE(summary["overall"].contains("rgspl"));
+  const auto predictions = read_json(dir.path() / "services" / "predictions.json");
+  ASSERT_EQ(predictions.size(), 6u);
+  EXPECT_EQ(predictions[0]["instr_id"], "201_60_0");
+  EXPECT_EQ(predictions[2]["instr_id"], "201_62_0");
+  for (const auto& p : predictions) EXPECT_TRUE(p["predObjId"].is_number_integer()) << p.dump();
+  for (const auto& line : read_lines(dir.path() / "in-process" / "episodes.jsonl")) {
+    const auto record = nlohmann::json::parse(line);
+    EXPECT_EQ(record["task"], "reverie");
+    EXPECT_TRUE(record["target_object"].is_number_integer());
+    EXPECT_TRUE(record["metrics"].contains("rgs"));
+  }
+}
+
 TEST(ServicesEquivalence, RealScanOfValSeenMatchesInProcess) {
   TRAVEL_SKIP_WITHOUT_GLOVE();
   const auto root = shared_data_root();

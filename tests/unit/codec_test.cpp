@@ -184,5 +184,34 @@ TEST(CodecHypotheses, ATableThatIsNotOneIsRefusedNamingWhatIsWrong) {
   EXPECT_EQ(from_proto(v1::HypothesisTable(good)).size(), 2u);
 }
 
+// REVERIE's target travels with the episode (for the evaluator) and the object pointed at with
+// the result; an R2R episode carries neither.
+TEST(CodecEpisode, AReverieTargetAndThePointedObjectTravelAndR2rCarriesNeither) {
+  Episode reverie;
+  reverie.id = "7_0_1";
+  reverie.scan = "s";
+  reverie.reference = {"a", "b"};
+  reverie.task = Task::kReverie;
+  reverie.target_object = 0;  // 0 is an object id like any other
+  EpisodeResult result;
+  result.episode = reverie;
+  result.pointed_object = 0;
+  const EpisodeResult back = from_proto(to_proto(result, 3));
+  EXPECT_EQ(back.episode.task, Task::kReverie);
+  EXPECT_EQ(back.episode.target_object, 0);
+  ASSERT_TRUE(back.pointed_object.has_value());
+  EXPECT_EQ(*back.pointed_object, 0);
+  result.pointed_object.reset();
+  EXPECT_FALSE(from_proto(to_proto(result, 3)).pointed_object.has_value());
+
+  Episode r2r = reverie;
+  r2r.task = Task::kR2R;
+  r2r.target_object = -1;
+  EXPECT_FALSE(to_proto(r2r).has_target_object());
+  const Episode r2r_back = from_proto(to_proto(r2r));
+  EXPECT_EQ(r2r_back.task, Task::kR2R);
+  EXPECT_EQ(r2r_back.target_object, -1);
+}
+
 }  // namespace
 }  // namespace travel::services

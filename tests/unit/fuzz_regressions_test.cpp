@@ -133,7 +133,7 @@ TEST(FuzzRegressions, ServiceRequests) {
   const testing::DemoStages stages;
   const auto& [config, world, backends, method] = stages;
   const std::vector<net::RequestHandler> handlers = {
-      services::landmarks_handler(*backends.landmarks), services::retrieval_handler(world, *backends.retriever, *backends.rooms),
+      services::landmarks_handler(*backends.landmarks), services::retrieval_handler(world, *backends.retriever, *backends.rooms, backends.pointer.get()),
       services::paths_handler(world, method), services::grounding_handler(world, *backends.grounder),
       services::alignment_handler(method)};
   const fs::path reports = fs::temp_directory_path() / ("travel-fuzz-regressions-" + std::to_string(::getpid()));

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <functional>
+#include <set>
 
 #include "common/core/error.hpp"
 #include "common/env/r2r_episodes.hpp"
@@ -128,6 +129,68 @@ TEST(Episodes, BadEntryNamesFileEntryAndField) {
   EXPECT_NE(e.find("R2R_x.json"), std::string::npos);
   EXPECT_NE(e.find("entry 1"), std::string::npos);
   EXPECT_NE(e.find("path"), std::string::npos);
+}
+
+// REVERIE's entries: one per (path, target object), the path repeating across objects.
+const char* kReverie = R"([
+  {"id":"7_66","objId":66,"scan":"s","path_id":7,"path":["a","b"],"heading":1.5,"instructions":["clean the table","wipe the table"]},
+  {"id":"7_70","objId":70,"scan":"s","path_id":7,"path":["a","b"],"heading":1.5,"instructions":["fetch the lamp"]}])";
+
+TEST(Episodes, AReverieFileIsToldByItsFieldsAndNamedAsItsEvaluationNamesIt) {
+  TempDir dir;
+  const auto file = dir.write("REVERIE_x.json", kReverie);
+  for (const auto& episodes : {load_r2r_episodes(file), load_r2r_episodes(file, {}, Task::kReverie)}) {
+    ASSERT_EQ(episodes.size(), 3u);
+    EXPECT_EQ(episodes[0].id, "7_66_0");
+    EXPECT_EQ(episodes[1].id, "7_66_1");
+    EXPECT_EQ(episodes[2].id, "7_70_0");
+    EXPECT_EQ(episodes[2].task, Task::kReverie);
+    EXPECT_EQ(episodes[2].target_object, 70);
+    EXPECT_EQ(episodes[2].path_id, 7);
+    EXPECT_EQ(episodes[1].instruction, "wipe the table");
+  }
+  const auto r2r = load_r2r_episodes(dir.write("R2R_x.json", R"([
+    {"scan":"s","path_id":7,"path":["a","b"],"instructions":["go"]}])"));
+  EXPECT_EQ(r2r.at(0).task, Task::kR2R);
+  EXPECT_EQ(r2r.at(0).target_object, -1);
+  EXPECT_EQ(r2r.at(0).id, "7_0");
+}
+
+TEST(Episodes, AnEntryOfTheOtherTaskIsRefusedNamingTheEntryAndField) {
+  TempDir dir;
+  const auto reverie = dir.write("REVERIE_x.json", kReverie);
+  std::string e = error_of([&] { load_r2r_episodes(reverie, {}, Task::kR2R); });
+  EXPECT_NE(e.find("REVERIE_x.json: entry 0 (path_id 7): has 'objId'"), std::string::npos) << e;
+  EXPECT_NE(e.find("--task reverie"), std::string::npos) << e;
+  const auto r2r = dir.write("R2R_x.json", R"([{"scan":"s","path_id":7,"path":["a","b"],"instructions":["go"]}])");
+  e = error_of([&] { load_r2r_episodes(r2r, {}, Task::kReverie); });
+  EXPECT_NE(e.find("R2R_x.json: entry 0 (path_id 7): no field 'objId'"), std::string::npos) << e;
+  const auto mixed = dir.write("mixed.json", R"([
+    {"id":"7_66","objId":66,"scan":"s","path_id":7,"path":["a","b"],"instructions":["go"]},
+    {"scan":"s","path_id":8,"path":["a","b"],"instructions":["go"]}])");
+  e = error_of([&] { load_r2r_episodes(mixed); });
+  EXPECT_NE(e.find("entry 1 (path_id 8): no field 'objId'"), std::string::npos) << e;
+  const auto misnamed = dir.write("misnamed.json", R"([
+    {"id":"7_67","objId":66,"scan":"s","path_id":7,"path":["a","b"],"instructions":["go"]}])");
+  e = error_of([&] { load_r2r_episodes(misnamed); });
+  EXPECT_NE(e.find("field 'id' is \"7_67\", not 7_66"), std::string::npos) << e;
+  const auto not_a_number = dir.write("nan.json", R"([
+    {"objId":"big","scan":"s","path_id":7,"path":["a","b"],"instructions":["go"]}])");
+  e = error_of([&] { load_r2r_episodes(not_a_number); });
+  EXPECT_NE(e.find("field 'objId'"), std::string::npos) << e;
+}
+
+TEST(Episodes, TheSharedReverieFilesHaveUniqueIdsAsTheirEvaluationCountsThem) {
+  const std::filesystem::path data = TRAVEL_SOURCE_DIR "/../shared/data/reverie";
+  if (!std::filesystem::exists(data / "REVERIE_val_seen.json")) GTEST_SKIP() << "no " << data;
+  for (const auto& [name, count] : {std::pair{"REVERIE_val_seen.json", 1423u}, std::pair{"REVERIE_train.json", 10290u}}) {
+    const auto episodes = load_r2r_episodes(data / name);
+    std::set<std::string> ids;
+    for (const auto& e : episodes) ids.insert(e.id);
+    EXPECT_EQ(episodes.size(), count) << name;
+    EXPECT_EQ(ids.size(), count) << name;
+  }
+  EXPECT_EQ(load_r2r_episodes(data / "REVERIE_val_seen.json").front().id, "1357_66_0");
 }
 
 TEST(Episodes, UnknownViewpointIsNamed) {

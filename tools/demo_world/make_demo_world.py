@@ -5,7 +5,8 @@ One small house, "demo_house": bedroom, hallway, bathroom, living room, dining r
 a staircase to a landing, 17 viewpoints. Each viewpoint gets captions for the 8 heading sectors
 (what a captioning model might say, the room's furniture, glimpses of the neighbouring rooms)
 and annotated objects; episodes are R2R-style instructions with their shortest ground-truth
-paths. Deterministic: running it again rewrites the same files.
+paths, and REVERIE-style ones (reverie/REVERIE_val_seen.json) that name a room and a target
+object seen from the goal. Deterministic: running it again rewrites the same files.
 
     python3 tools/demo_world/make_demo_world.py data/demo
 """
@@ -69,6 +70,15 @@ EPISODES = [  # (path_id, start, goal, three instructions)
         "Walk out of the living room into the hallway, turn left and enter the bedroom. Stop next to the bed.",
         "Leave the living room past the armchair, go into the hallway and stop in the bedroom by the lamp.",
         "Go from the living room to the hallway and into the bedroom, wait at the dresser."]),
+]
+# REVERIE: (path_id, start, goal, target object at the goal, instructions); path 201 twice, for two
+# objects, as REVERIE's paths repeat.
+REVERIE_EPISODES = [
+    (201, "bed_1", "bath_1", "sink", ["Go to the bathroom and clean the sink", "Go to the bathroom and wipe the sink"]),
+    (201, "bed_1", "bath_1", "mirror", ["Go to the bathroom and polish the mirror"]),
+    (202, "hall_1", "kitchen_2", "stove", ["Go to the kitchen and turn off the stove"]),
+    (203, "kitchen_2", "office_1", "desk", ["Go upstairs to the office and dust the desk",
+                                           "Go to the office on level 2 and tidy the desk"]),
 ]
 TRAIN_PATHS = [(1, "bed_1", "kitchen_2"), (2, "bath_1", "living_3"), (3, "office_1", "dining_1"),
                (4, "living_2", "stairs_2"), (5, "kitchen_1", "bed_2")]
@@ -158,6 +168,13 @@ def main(out_dir):
 
     write(out_dir, "r2r/R2R_val_seen.json", [r2r(*e) for e in EPISODES])
     write(out_dir, "r2r/R2R_train.json", [r2r(p, s, g, ["Walk from here to there."]) for p, s, g in TRAIN_PATHS])
+
+    def reverie(path_id, start, goal, target, instructions):
+        entry = r2r(path_id, start, goal, instructions)
+        obj = 10 * ids.index(goal) + FURNITURE[VIEWPOINTS[goal][0]].index(target)  # objects(): ids 10 * i + k
+        return {"id": f"{path_id}_{obj}", "objId": obj, **entry}
+
+    write(out_dir, "reverie/REVERIE_val_seen.json", [reverie(*e) for e in REVERIE_EPISODES])
 
 
 def write(out_dir, relative, doc, text=None):

@@ -8,6 +8,7 @@
 #include "common/core/error.hpp"
 #include "common/core/option_text.hpp"
 #include "common/env/data_check.hpp"
+#include "common/env/task.hpp"
 #include "common/env/reverie_import.hpp"
 
 namespace travel::cli {
@@ -36,13 +37,16 @@ void add_data_check_options(CLI::App& command, DataCheckArguments& args) {
   command.add_option("--observations", args.observations, option_text::kObservations);
   command.add_option("--split", args.split, "the R2R split a run would read (r2r/R2R_<split>.json)")
       ->capture_default_str();
+  command.add_option("--task", args.task, "r2r | reverie: REVERIE's split is reverie/REVERIE_<split>.json")
+      ->check(CLI::IsMember({"r2r", "reverie"}))
+      ->capture_default_str();
 }
 
 int data_check_command(const DataCheckArguments& args) {
   if (!std::filesystem::is_directory(args.data))
     throw Error("data root " + args.data.string() + " is not a directory");
   bool complete = true;
-  for (const DataPart& part : check_data_root(DataRoot(args.data, args.observations), args.split)) {
+  for (const DataPart& part : check_data_root(DataRoot(args.data, args.observations), args.split, parse_task(args.task))) {
     std::printf("%-9s %-13s %s\n", to_string(part.state), part.name.c_str(), part.detail.c_str());
     if (!part.source.empty()) std::printf("%-9s %-13s get it: %s\n", "", "", part.source.c_str());
     complete = complete && part.state == DataPart::State::kFound;

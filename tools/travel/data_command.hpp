@@ -21,6 +21,7 @@ struct DataCheckArguments {
   std::filesystem::path data;
   std::filesystem::path observations;  // an overlay (travel caption --out); empty: none
   std::string split = "val_seen";
+  std::string task = "r2r";  // r2r | reverie
 };
 
 void add_data_check_options(CLI::App& command, DataCheckArguments& args);

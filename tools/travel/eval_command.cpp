@@ -7,6 +7,7 @@
 #include "common/core/cache_file.hpp"
 #include "common/core/error.hpp"
 #include "common/env/r2r_episodes.hpp"
+#include "common/env/task.hpp"
 #include "common/eval/predictions.hpp"
 #include "common/eval/report_writer.hpp"
 #include "common/eval/summary.hpp"
@@ -20,7 +21,13 @@ void add_eval_options(CLI::App& command, EvalArguments& args) {
                      "or a run's episodes.jsonl")
       ->required();
   command.add_option("--data", args.data, "data root (mp3d/connectivity/, r2r/R2R_<split>.json)")->capture_default_str();
-  command.add_option("--split", args.split, "reads r2r/R2R_<split>.json")->capture_default_str();
+  command.add_option("--split", args.split, "reads r2r/R2R_<split>.json (--task reverie: reverie/REVERIE_<split>.json)")
+      ->capture_default_str();
+  command.add_option("--task", args.task,
+                     "r2r | reverie: REVERIE scores success by the target's visibility from the stop, and each "
+                     "entry's predObjId (remote grounding)")
+      ->check(CLI::IsMember({"r2r", "reverie"}))
+      ->capture_default_str();
   command.add_option("--scans", args.scans, "only these scans (comma separated)")->delimiter(',');
   command.add_option("--out", args.out, "where episodes.jsonl, summary.json, summary.md and predictions.json go")->required();
   command.add_option("--report", args.report, "also write the HTML report here");
@@ -31,8 +38,10 @@ void add_eval_options(CLI::App& command, EvalArguments& args) {
 int eval_command(const EvalArguments& args) {
   const DataRoot root(args.data);
   const std::set<std::string> scans(args.scans.begin(), args.scans.end());
-  const auto episodes = load_r2r_episodes(root.split(args.split), scans);
-  if (episodes.empty()) throw Error("no episodes in " + root.split(args.split).string() + " for the selected scans");
+  const Task task = parse_task(args.task);
+  const auto split_file = root.split(args.split, task);
+  const auto episodes = load_r2r_episodes(split_file, scans, task);
+  if (episodes.empty()) throw Error("no episodes in " + split_file.string() + " for the selected scans");
   const auto trajectories = read_trajectories(args.predictions);
   const World world(root, MapKind::kConnectivity, {.cache_dir = default_cache_dir()});
   MethodOptions options;

@@ -17,6 +17,7 @@ struct EvalArguments {
   std::filesystem::path predictions;
   std::filesystem::path data = "../shared/data";
   std::string split = "val_seen";
+  std::string task = "r2r";  // r2r | reverie
   std::vector<std::string> scans;
   std::filesystem::path out;
   std::optional<std::filesystem::path> report;

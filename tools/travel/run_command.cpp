@@ -16,6 +16,7 @@
 #include "common/core/error.hpp"
 #include "common/core/progress.hpp"
 #include "common/env/r2r_episodes.hpp"
+#include "common/env/task.hpp"
 #include "common/eval/observations_missing.hpp"
 #include "common/eval/predictions.hpp"
 #include "common/eval/report_writer.hpp"
@@ -38,6 +39,12 @@ void add_run_options(CLI::App& command, RunArguments& args) {
   command.add_option("--data", args.data, option_text::kData);
   command.add_option("--observations", args.observations, option_text::kObservations);
   command.add_option("--split", args.split, option_text::kSplit);
+  command.add_option("--task", args.task, option_text::kTask)
+      ->check(CLI::IsMember({"r2r", "reverie"}))
+      ->capture_default_str();
+  command.add_flag("--oracle-object-names", args.oracle_object_names,
+                   "REVERIE: the embedded retrieval and grounding read the annotated objects' names, the benchmark's "
+                   "answer key (an oracle, said in summary.json); by default a REVERIE run reads captions only");
   command.add_option("--scans", args.scans, option_text::kScans)->delimiter(',');
   command.add_option("--map", args.map, option_text::kMap);
   command.add_option("--threads", args.threads, "in-process worker threads (0 = one per core; default: the config's threads)");
@@ -79,7 +86,21 @@ Config effective_config(const RunArguments& args) {
   if (!args.scans.empty()) config.scans = args.scans;
   if (args.threads) config.threads = *args.threads;
   if (args.seed) config.method.seed = *args.seed;
+  // REVERIE's target is named by the annotators' object labels: a run that read them would know
+  // where the target is. Its embedded perception is the captions alone unless asked to be an oracle.
+  if (args.task == "reverie" && config.retrieval.kind == "embedded") {
+    if (!config.retrieval.options || !config.retrieval.options.IsMap())
+      config.retrieval.options = YAML::Node(YAML::NodeType::Map);
+    config.retrieval.options["use_objects"] = args.oracle_object_names;
+  }
+  if (args.oracle_object_names && args.task != "reverie")
+    throw Error("--oracle-object-names is REVERIE's (--task reverie): R2R runs read the objects as their config says");
   return config;
+}
+
+// The summary.json fields of a REVERIE run: whether its perception read the objects' names.
+void add_task_fields(const RunArguments& args, nlohmann::json& summary) {
+  if (args.task == "reverie") summary["oracle_object_names"] = args.oracle_object_names;
 }
 
 // --mode services: the same episodes through the real service pipeline. travel-launch (from
@@ -150,6 +171,9 @@ class ServicesRun {
     root["map"] = config.map;
     if (!config.scans.empty()) root["scans"] = config.scans;
     root["method"]["seed"] = config.method.seed;
+    const YAML::Node& retrieval = config.retrieval.options;
+    if (retrieval && retrieval.IsMap() && retrieval["use_objects"])
+      root["backends"]["retrieval"]["use_objects"] = retrieval["use_objects"].as<bool>();
     std::ofstream(file) << YAML::Dump(root) << "\n";
   }
 
@@ -196,6 +220,7 @@ int run_services(const RunArguments& args, const Config& config, const std::vect
       nlohmann::json summary = read_json_file(summary_file);
       summary["wall_seconds"] = seconds;
       summary["timing"] = timing;
+      add_task_fields(args, summary);
       std::ofstream(summary_file, std::ios::trunc) << summary.dump(2) << '\n';
     } catch (const std::exception& e) {
       spdlog::warn("could not add the timing to {}: {}", summary_file.string(), e.what());
@@ -239,9 +264,11 @@ int run_command(const RunArguments& args) {
   if (!std::filesystem::exists(root.root()))
     throw Error("data root " + root.root().string() + " does not exist: pass --data DIR (see README, 'Real R2R data')");
   const std::set<std::string> scans(config.scans.begin(), config.scans.end());
-  const auto episodes = load_r2r_episodes(root.split(config.split), scans);
-  if (episodes.empty()) throw Error("no episodes in " + root.split(config.split).string() + " for the selected scans");
-  spdlog::info("{} episodes from {} (map: {})", episodes.size(), root.split(config.split).string(), config.map);
+  const Task task = parse_task(args.task);
+  const auto split_file = root.split(config.split, task);
+  const auto episodes = load_r2r_episodes(split_file, scans, task);
+  if (episodes.empty()) throw Error("no episodes in " + split_file.string() + " for the selected scans");
+  spdlog::info("{} episodes from {} (map: {})", episodes.size(), split_file.string(), config.map);
   if (args.estimate) return print_estimate(config, root, episodes);
   if (args.mode == "services") return run_services(args, config, episodes);
 
@@ -270,6 +297,7 @@ int run_command(const RunArguments& args) {
   summary.retrieval_precision = precision_of_results(world, results);
   nlohmann::json extra = run_summary_fields(config);
   extra.update(nlohmann::json{{"mode", args.mode}, {"split", config.split}, {"wall_seconds", seconds}});
+  add_task_fields(args, extra);
   extra["model_calls"] = backends.model_calls_json();  // run-wide, by stage; {} with embedded backends only
   extra["timing"] = timing_json(seconds, results.size(), latency_seconds);
   extra["timing"]["startup_seconds"] = seconds - processing_seconds;  // world, backends

@@ -16,6 +16,8 @@ struct RunArguments {
   std::optional<std::filesystem::path> data;
   std::optional<std::filesystem::path> observations;  // an observations overlay over the data root
   std::optional<std::string> split;
+  std::string task = "r2r";  // r2r | reverie: the split's file and its scoring
+  bool oracle_object_names = false;  // REVERIE: let the embedded backends read the objects' names
   std::vector<std::string> scans;
   std::optional<std::string> map;
   std::optional<int> threads;

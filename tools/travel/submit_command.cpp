@@ -16,6 +16,7 @@
 
 #include "common/core/error.hpp"
 #include "common/env/r2r_episodes.hpp"
+#include "common/env/task.hpp"
 #include "common/core/progress.hpp"
 #include "common/env/data_root.hpp"
 #include "common/eval/observations_missing.hpp"
@@ -35,6 +36,10 @@ void add_submit_options(CLI::App& command, SubmitArguments& args) {
   auto* data = command.add_option("--data", args.data, "data root with r2r/R2R_<split>.json (instead of --episodes)");
   episodes->excludes(data);
   command.add_option("--split", args.split, travel::option_text::kSplit)->capture_default_str();
+  command.add_option("--task", args.task,
+                     "r2r | reverie: the task of the episodes (default: --data reads R2R; an --episodes file's "
+                     "fields tell: entries with objId are REVERIE's)")
+      ->check(CLI::IsMember({"r2r", "reverie"}));
   command.add_option("--scans", args.scans, travel::option_text::kScans)->delimiter(',');
   command.add_option("--out", args.out, "where the evaluator writes episodes.jsonl, summary.json, summary.md")
       ->capture_default_str();
@@ -387,9 +392,12 @@ int report_submission(const SubmitResult& result, size_t submitted) {
 
 int submit_command(const SubmitArguments& args) {
   if (!args.episodes && !args.data) throw Error("travel submit needs --episodes FILE or --data DIR (with --split NAME)");
-  const std::filesystem::path file = args.episodes ? *args.episodes : DataRoot(*args.data).split(args.split);
+  std::optional<Task> task;
+  if (args.task) task = parse_task(*args.task);
+  const std::filesystem::path file =
+      args.episodes ? *args.episodes : DataRoot(*args.data).split(args.split, task.value_or(Task::kR2R));
   const std::set<std::string> scans(args.scans.begin(), args.scans.end());
-  const auto episodes = load_r2r_episodes(file, scans);
+  const auto episodes = load_r2r_episodes(file, scans, task);
   if (episodes.empty()) throw Error("no episodes in " + file.string() + " for the selected scans");
   spdlog::info("submitting {} episodes from {} to {}", episodes.size(), file.string(), args.coordinator);
   SubmitOptions options;

@@ -28,6 +28,7 @@ struct SubmitArguments {
   std::optional<std::filesystem::path> episodes;  // an R2R JSON file
   std::optional<std::filesystem::path> data;      // or a data root and a split
   std::string split = "val_seen";
+  std::optional<std::string> task;  // r2r | reverie; unset: --data reads R2R, --episodes tells by its fields
   std::vector<std::string> scans;
   std::filesystem::path out = "out/run";
   std::string run_id;  // empty: <host>-<pid>-<unix ms>

@@ -6,7 +6,10 @@ whether the reference is on the planning map, and summary.json's `overall`,
 `overall_completed` and every `per_scan` entry (nDTW and accuracy as the mean and population
 std over repeats, hypothesis accuracy, SR, SPL, NE, OSR, SDTW, CLS, TL, unreachable on map),
 and `retrieval_precision_at_10` from each episode's `retrieved_last` and DATA_ROOT's objects;
-exits 1 on any disagreement.
+a REVERIE episode (`task` "reverie") as REVERIE's eval_release.py scores it: success when its
+`target_object` is among the final viewpoint's objects with views, OSR at any viewpoint, SPL by
+that success, SDTW = success x nDTW, RGS when `pointed_object` is the target and RGSPL; exits 1
+on any disagreement.
 
     python3 tools/verify_metrics/verify_metrics.py OUT_DIR DATA_ROOT
 """
@@ -78,6 +81,27 @@ def metrics(d, pred, ref):
             "exact_goal": pred[-1] == ref[-1]}
 
 
+def reverie_metrics(d, pred, ref, visible, target, pointed):
+    """REVERIE's scoring (eval_release.py): success by the target's visibility, not distance."""
+    out = metrics(d, pred, ref)
+    seen = lambda vp: target in visible.get(vp, set())
+    shortest, tl = d(ref[0], ref[-1]), out["tl"]
+    ratio = shortest / max(shortest, tl) if max(shortest, tl) > 0 else 1.0
+    out["sr"] = seen(pred[-1])
+    out["osr"] = any(seen(p) for p in pred)
+    out["spl"] = ratio if out["sr"] else 0.0
+    out["sdtw"] = out["ndtw"] if out["sr"] else 0.0
+    out["rgs"] = pointed is not None and pointed == target
+    out["rgspl"] = ratio if out["rgs"] else 0.0
+    return out
+
+
+def visible_objects(data_root, scan):
+    """Per viewpoint, the ids of the objects seen from it (a non-empty views list)."""
+    with open(os.path.join(data_root, "observations", "objects", f"{scan}.json")) as f:
+        return {vp: {o["id"] for o in objects if o.get("views")} for vp, objects in json.load(f).items()}
+
+
 def train_map(data_root):
     """The paper's map: per scan, the viewpoints of its R2R train paths."""
     with open(os.path.join(data_root, "r2r", "R2R_train.json")) as f:
@@ -113,8 +137,11 @@ def group_summary(group, repeats, success_ndtw):
         "ndtw": mean(ndtw_k), "ndtw_std": population_std(ndtw_k),
         "accuracy": mean(accuracy_k), "accuracy_std": population_std(accuracy_k),
     }
-    for key in ("sr", "spl", "ne", "osr", "sdtw", "cls", "tl", "exact_goal"):
-        out[key] = mean([float(e["mine"][k][key]) for e in group for k in range(repeats)])
+    keys = ["sr", "spl", "ne", "osr", "sdtw", "cls", "tl", "exact_goal"]
+    if any("rgs" in e["mine"][0] for e in group):
+        keys += ["rgs", "rgspl"]
+    for key in keys:
+        out[key] = mean([float(e["mine"][k].get(key, 0.0)) for e in group for k in range(repeats)])
     return out
 
 
@@ -159,7 +186,7 @@ def main(out_dir, data_root):
     repeats = int(summary.get("repeats", 1))
     success_ndtw = float(options.get("method.success_ndtw", 0.87))
     on_map = train_map(data_root) if summary.get("map") == "train_trajectories" else None
-    graphs, problems, scored = {}, [], []
+    graphs, problems, scored, visible = {}, [], [], {}
     with open(os.path.join(out_dir, "episodes.jsonl")) as f:
         episodes = [json.loads(line) for line in f]
     for e in episodes:
@@ -180,12 +207,19 @@ def main(out_dir, data_root):
             problems.append(f"{e['id']}: {len(e['metrics_per_repeat'])} repeats' metrics, the run has {repeats}")
             continue
         mine = []
+        reverie = e.get("task") == "reverie"
+        if reverie and e["scan"] not in visible:
+            visible[e["scan"]] = visible_objects(data_root, e["scan"])
         for k in range(repeats):
             if e["error"] is None and k < len(chosen) and chosen[k] >= 0:
                 path = hypotheses[chosen[k]]
             else:
                 path = ref[:1]
-            mine.append(metrics(d, path, ref))
+            if reverie:
+                pointed = e.get("pointed_object") if e["error"] is None else None
+                mine.append(reverie_metrics(d, path, ref, visible[e["scan"]], e["target_object"], pointed))
+            else:
+                mine.append(metrics(d, path, ref))
             for key, value in mine[k].items():
                 theirs = e["metrics_per_repeat"][k][key]
                 if abs(float(theirs) - float(value)) > 1e-9:

@@ -1,0 +1,96 @@
+#include "common/backends/object_pointer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <unordered_map>
+
+#include "common/core/error.hpp"
+#include "common/text/lemmatizer.hpp"
+#include "common/text/tokenizer.hpp"
+
+namespace travel {
+
+namespace {
+
+constexpr double kWidth = 640, kHeight = 480;
+
+// The caption's terms as the matcher's sources have them: content lemmas, one by one and in
+// adjacent pairs.
+std::vector<std::string> caption_terms(const std::string& caption) {
+  auto& lemmatizer = text::Lemmatizer::instance();
+  std::vector<std::string> lemmas;
+  for (const auto& w : text::words(caption))
+    if (!text::is_stop_word(w)) lemmas.push_back(lemmatizer.noun_lemma(w));
+  std::vector<std::string> terms;
+  for (size_t i = 0; i < lemmas.size(); ++i) {
+    terms.push_back(lemmas[i]);
+    if (i + 1 < lemmas.size()) terms.push_back(lemmas[i] + " " + lemmas[i + 1]);
+  }
+  return terms;
+}
+
+const std::string& caption_at(const NodeObservation& node, int sector, int row) {
+  const CaptionSector& s = node.captions[static_cast<size_t>(sector)];
+  return row == 0 ? s.down : row == 1 ? s.middle : s.top;
+}
+
+}  // namespace
+
+ObjectPointer::ObjectPointer(std::shared_ptr<const PhraseMatcher> matcher) : matcher_(std::move(matcher)) {
+  if (!matcher_) throw Error("ObjectPointer: no phrase matcher given");
+}
+
+int ObjectPointer::sector_of(int view, const std::array<int, 4>& box) {
+  const double focal = (kHeight / 2) / std::tan(std::numbers::pi / 6);  // 60 degrees vertical field
+  const double centre = box[0] + box[2] / 2.0;
+  const double offset = std::atan2(centre - kWidth / 2, focal) * 180 / std::numbers::pi;
+  double heading = 30.0 * (view % 12) + offset;
+  heading = std::fmod(std::fmod(heading, 360.0) + 360.0, 360.0);
+  return std::min(7, static_cast<int>(heading / 45.0));
+}
+
+std::vector<PointedObject> ObjectPointer::point(const Scene& scene, const std::string& target,
+                                                const std::vector<ViewpointId>& nodes) const {
+  std::vector<PointedObject> out;
+  if (target.empty()) return out;
+  const PhraseVector query = matcher_->embed(target);
+  const bool names = matcher_->options().use_objects;
+  const bool captions = matcher_->options().use_captions;
+  std::unordered_map<std::string, double> by_text;  // captions repeat within and across nodes
+  const auto caption_similarity = [&](const std::string& caption) {
+    const auto [it, inserted] = by_text.emplace(caption, 0.0);
+    if (inserted)
+      for (const auto& term : caption_terms(caption))
+        it->second = std::max(it->second, matcher_->similarity(query, matcher_->embed(term)));
+    return it->second;
+  };
+  for (const auto& id : nodes) {
+    const NodeObservation* node = scene.observations().find(id);
+    if (!node) continue;
+    double best = -1;
+    int chosen = 0;
+    for (const auto& object : node->objects) {
+      if (object.views.empty()) continue;  // within 3 m but hidden: nothing to point at
+      double area = 0, weighted = 0;
+      for (size_t i = 0; i < object.views.size(); ++i) {
+        const int view = object.views[i];
+        const std::array<int, 4> box = i < object.boxes.size() ? object.boxes[i] : std::array<int, 4>{0, 0, 640, 480};
+        const double share = std::max(0.0, box[2] * static_cast<double>(box[3])) / (kWidth * kHeight);
+        area += share;
+        const int row = std::clamp(view / 12, 0, 2);
+        if (captions && node->has_captions) weighted += share * caption_similarity(caption_at(*node, sector_of(view, box), row));
+      }
+      double score = (area > 0 ? weighted / area : 0) + kSizeWeight * std::min(1.0, area);
+      if (names) score += 2 * matcher_->similarity(query, matcher_->embed(object.name));
+      if (score > best || (score == best && object.id < chosen)) {
+        best = score;
+        chosen = object.id;
+      }
+    }
+    if (best >= 0) out.push_back({id, chosen});
+  }
+  return out;
+}
+
+}  // namespace travel

@@ -1,0 +1,77 @@
+#include "common/method/object_target.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <set>
+
+namespace travel {
+
+namespace {
+
+std::string lower(std::string_view text) {
+  std::string out(text);
+  std::transform(out.begin(), out.end(), out.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return out;
+}
+
+std::string last_word(const std::string& phrase) {
+  const size_t space = phrase.find_last_of(' ');
+  return space == std::string::npos ? phrase : phrase.substr(space + 1);
+}
+
+// What a landmark extractor may take for a noun in "clean the sink": a word followed by a
+// determiner, a particle or "and" ("pick up the", "black and white picture") is no object.
+bool is_action_or_modifier(const std::string& text, const std::string& phrase, size_t at) {
+  static const std::set<std::string> kFollowers{"the", "a", "an", "up", "down", "out", "off", "on", "me", "my",
+                                                "that", "this", "these", "those", "some", "all", "it", "them", "and",
+                                                "away", "over", "any", "both", "each", "every", "our", "your"};
+  static const std::set<std::string> kActions{
+      "clean", "wipe", "pull", "push", "fix", "pick", "bring", "take", "remove", "dust", "turn", "sit", "open", "close",
+      "fetch", "grab", "move", "wash", "polish", "straighten", "tidy", "empty", "water", "check", "touch", "put",
+      "place", "get", "find", "adjust", "lift", "carry", "make", "fluff", "vacuum", "spray", "scrub", "set", "lay",
+      "hang", "switch", "unplug", "plug", "rearrange", "organize", "arrange", "replace", "look", "go", "walk", "fold",
+      "shut", "raise", "lower", "flip", "rotate", "spin", "sweep", "mop", "dry", "use", "light", "knock", "press"};
+  if (phrase.find(' ') != std::string::npos) return false;
+  if (kActions.count(phrase)) return true;
+  if (at == std::string::npos) return false;
+  size_t next = at + phrase.size();
+  while (next < text.size() && std::isalpha(static_cast<unsigned char>(text[next]))) ++next;  // "cleans", "wiped"
+  while (next < text.size() && text[next] == ' ') ++next;
+  size_t end = next;
+  while (end < text.size() && std::isalpha(static_cast<unsigned char>(text[end]))) ++end;
+  return kFollowers.count(text.substr(next, end - next)) > 0;
+}
+
+}  // namespace
+
+bool names_a_place(std::string_view landmark) {
+  static const std::set<std::string> kPlaces{
+      "room",     "bedroom", "bathroom", "kitchen",  "office",  "hallway", "hall",     "corridor", "lounge",
+      "foyer",    "entryway", "entrance", "lobby",   "closet",  "level",   "floor",    "staircase", "stair",
+      "stairs",   "stairway", "landing",  "balcony", "porch",   "patio",   "garage",   "basement", "attic",
+      "den",      "library", "gym",      "laundry", "laundryroom", "toilet", "deck",   "terrace",  "yard",
+      "study",    "area",    "spa",      "sauna",   "pantry",  "nursery", "workshop", "loft",     "veranda",
+      "bedroom1", "washroom", "restroom", "livingroom", "diningroom", "familyroom", "playroom", "upstairs",
+      "downstairs", "house", "home",     "building", "side",    "end",      "entry",    "way"};
+  const std::string phrase = lower(landmark);
+  return kPlaces.count(last_word(phrase)) > 0;
+}
+
+std::string target_object(std::string_view instruction, const std::vector<std::string>& landmarks) {
+  if (landmarks.empty()) return "";
+  const std::string text = lower(instruction);
+  const size_t and_at = text.find(" and ");
+  std::string first_object;
+  size_t searched_from = 0;  // landmarks are in order of mention: look for each after the last
+  for (const auto& landmark : landmarks) {
+    const std::string phrase = lower(landmark);
+    const size_t at = text.find(last_word(phrase), searched_from);
+    if (at != std::string::npos) searched_from = at;
+    if (names_a_place(phrase) || is_action_or_modifier(text, phrase, at)) continue;
+    if (first_object.empty()) first_object = landmark;
+    if (and_at != std::string::npos && at != std::string::npos && at > and_at) return landmark;
+  }
+  return first_object.empty() ? landmarks.back() : first_object;
+}
+
+}  // namespace travel

@@ -1,0 +1,95 @@
+// REVERIE's pointer reads captions through the candidates' views and boxes, never their names
+// (unless it is the oracle), and the target comes from the instruction's landmarks.
+#include "common/backends/object_pointer.hpp"
+
+#include <gtest/gtest.h>
+
+#include "common/method/object_target.hpp"
+#include "tests/support/temp_dir.hpp"
+#include "tests/support/tiny_text_scene.hpp"
+
+namespace travel {
+namespace {
+
+TEST(ObjectPointer, ABoxLiesInTheSectorOfItsCentresHeading) {
+  const std::array<int, 4> centred{280, 200, 80, 80}, left_edge{0, 0, 0, 480}, right_edge{640, 0, 0, 480};
+  EXPECT_EQ(ObjectPointer::sector_of(12, centred), 0);   // heading 0
+  EXPECT_EQ(ObjectPointer::sector_of(13, centred), 0);   // 30
+  EXPECT_EQ(ObjectPointer::sector_of(14, centred), 1);   // 60
+  EXPECT_EQ(ObjectPointer::sector_of(35, centred), 7);   // 330, looking up
+  EXPECT_EQ(ObjectPointer::sector_of(0, left_edge), 7);  // 0 - 37.6 degrees
+  EXPECT_EQ(ObjectPointer::sector_of(1, right_edge), 1); // 30 + 37.6
+}
+
+class Pointing : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    testing::write_tiny_word_vectors(dir_.path() / "vectors.bin");
+    NavGraph graph("tiny", {"p", "q"}, {{0, 0, 0}, {1, 0, 0}}, {{0, 1}});
+    ObservationStore observations;
+    auto& p = observations.at("p");
+    p.has_captions = true;
+    p.captions[0].middle = "a kitchen with a stove";
+    p.captions[1].middle = "a bedroom with a bed";
+    // Named to mislead: a pointer that read names would choose by them.
+    p.objects.push_back({5, "bed", {12}, {{280, 200, 80, 80}}});    // in sector 0's level caption
+    p.objects.push_back({6, "stove", {14}, {{280, 200, 80, 80}}});  // in sector 1's
+    p.objects.push_back({7, "stove", {}, {}});                      // within 3 m, hidden
+    observations.at("q").has_captions = true;
+    scene_ = std::make_unique<Scene>(std::move(graph), nullptr, std::move(observations));
+  }
+  int pointed(const std::string& target, bool oracle = false) const {
+    EmbeddedTextOptions options;
+    options.word_vectors = dir_.path() / "vectors.bin";
+    options.use_objects = oracle;
+    const ObjectPointer pointer(std::make_shared<const PhraseMatcher>(options));
+    const auto answer = pointer.point(*scene_, target, {"p", "q"});
+    EXPECT_EQ(answer.size(), 1u);  // q sees no object
+    return answer.empty() ? -1 : answer[0].object;
+  }
+
+  testing::TempDir dir_;
+  std::unique_ptr<Scene> scene_;
+};
+
+TEST_F(Pointing, TheCaptionOfTheViewACandidateLiesInChoosesItNotItsName) {
+  EXPECT_EQ(pointed("stove"), 5);
+  EXPECT_EQ(pointed("bed"), 6);
+}
+
+TEST_F(Pointing, TheOracleReadsTheNames) {
+  EXPECT_EQ(pointed("stove", true), 6);
+  EXPECT_EQ(pointed("bed", true), 5);
+}
+
+TEST_F(Pointing, ALargerBoxWinsAmongEquals) {
+  auto& p = const_cast<NodeObservation&>(*scene_->observations().find("p"));
+  p.objects.push_back({8, "thing", {12}, {{0, 0, 640, 480}}});
+  EXPECT_EQ(pointed("stove"), 8);
+}
+
+TEST(ObjectTarget, TheFirstObjectAfterThePlaceIsTheTarget) {
+  EXPECT_EQ(target_object("Go to the entryway and clean the coffee table", {"entryway", "coffee table"}), "coffee table");
+  EXPECT_EQ(target_object("Go to the laundry room on level 1 and remove the trinket from the shelf",
+                          {"laundry room", "level", "trinket", "shelf"}),
+            "trinket");
+  EXPECT_EQ(target_object("Go to the bedroom with the red chair and fluff the pillow",
+                          {"bedroom", "red chair", "pillow"}),
+            "pillow");
+  EXPECT_EQ(target_object("Clean the sink in the bathroom", {"sink", "bathroom"}), "sink");
+  EXPECT_EQ(target_object("Go to the second floor hallway", {"second floor hallway"}), "second floor hallway");
+  EXPECT_EQ(target_object("Go", {}), "");
+  // What the embedded extractor takes for nouns: the chore's verb, a colour before "and".
+  EXPECT_EQ(target_object("Go to the entryway and clean the coffee table", {"entryway", "clean", "coffee table"}),
+            "coffee table");
+  EXPECT_EQ(target_object("Go to the office and clean the black and white picture of a child",
+                          {"office", "clean", "black", "white picture", "child"}),
+            "white picture");
+  EXPECT_EQ(target_object("go to the lounge and pick up the couch cushion", {"lounge", "pick", "couch cushion"}),
+            "couch cushion");
+  EXPECT_TRUE(names_a_place("Laundry Room"));
+  EXPECT_FALSE(names_a_place("coffee table"));
+}
+
+}  // namespace
+}  // namespace travel
