@@ -22,9 +22,9 @@ std::string last_word(const std::string& phrase) {
 // What a landmark extractor may take for a noun in "clean the sink": a word followed by a
 // determiner, a particle or "and" ("pick up the", "black and white picture") is no object.
 bool is_action_or_modifier(const std::string& text, const std::string& phrase, size_t at) {
-  static const std::set<std::string> kFollowers{"the", "a", "an", "up", "down", "out", "off", "on", "me", "my",
-                                                "that", "this", "these", "those", "some", "all", "it", "them", "and",
-                                                "away", "over", "any", "both", "each", "every", "our", "your"};
+  // Not "on", "that" and the like: "the cushion on the chair", "the chair that is ...".
+  static const std::set<std::string> kFollowers{"the", "a", "an", "up", "me", "my", "some", "all", "it", "them",
+                                                "and", "any", "both", "each", "every", "our", "your"};
   static const std::set<std::string> kActions{
       "clean", "wipe", "pull", "push", "fix", "pick", "bring", "take", "remove", "dust", "turn", "sit", "open", "close",
       "fetch", "grab", "move", "wash", "polish", "straighten", "tidy", "empty", "water", "check", "touch", "put",

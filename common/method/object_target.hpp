@@ -10,7 +10,7 @@
 //
 // The rule: of the landmarks that are no place (a room, a level or floor, a hallway, stairs)
 // and no action or modifier taken for a noun (a single word that is a chore's verb, or is
-// followed by a determiner, a particle or "and": "clean the", "pick up", "black and white"), the
+// followed by a determiner, "up" or "and": "clean the", "pick up", "black and white"), the
 // first mentioned after the instruction's first "and", else the first; with none, the last
 // landmark; "" for no landmarks.
 #include <string>

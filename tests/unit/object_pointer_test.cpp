@@ -87,6 +87,8 @@ TEST(ObjectTarget, TheFirstObjectAfterThePlaceIsTheTarget) {
             "white picture");
   EXPECT_EQ(target_object("go to the lounge and pick up the couch cushion", {"lounge", "pick", "couch cushion"}),
             "couch cushion");
+  EXPECT_EQ(target_object("go to the lounge and fix the cushion on the chair", {"lounge", "fix", "cushion", "chair"}),
+            "cushion");
   EXPECT_TRUE(names_a_place("Laundry Room"));
   EXPECT_FALSE(names_a_place("coffee table"));
 }

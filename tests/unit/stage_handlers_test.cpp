@@ -44,7 +44,7 @@ class AllNodesHandlers : public ::testing::Test {
     request.set_goal_room(goal_room);
     request.set_goal_room_weight(goal_room.empty() ? 0.0 : weight);
     v1::RetrievalReply reply;
-    EXPECT_TRUE(reply.ParseFromString(retrieval_handler(*world_, *backends_.retriever, *backends_.rooms)(request.SerializeAsString())));
+    EXPECT_TRUE(reply.ParseFromString(retrieval_handler(*world_, *backends_.retriever, *backends_.rooms, backends_.pointer.get())(request.SerializeAsString())));
     return reply;
   }
 
