@@ -46,6 +46,10 @@ endforeach()
 # The README's results, pinned (tests/golden): rerun, independently checked, compared.
 add_test(NAME cli.golden_results COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/golden/golden.py --travel $<TARGET_FILE:travel>)
 set_tests_properties(cli.golden_results PROPERTIES LABELS cli SKIP_RETURN_CODE 77 TIMEOUT 600)
+# Without the data or a run: the README's results rows and BENCHMARKS.md's golden tables are
+# those the golden files give (a hand edit of either fails).
+add_test(NAME cli.golden_docs COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/golden/golden.py --docs-only)
+set_tests_properties(cli.golden_docs PROPERTIES LABELS cli TIMEOUT 30)
 
 # Across hosts: network namespaces as hosts, CURVE over the veth addresses (root only; skips otherwise).
 add_test(NAME cli.multi_host COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/multi_host.sh $<TARGET_FILE:travel> ${CMAKE_SOURCE_DIR})
@@ -66,4 +70,4 @@ add_test(NAME layers.an_upward_include_is_named
                  -P ${CMAKE_SOURCE_DIR}/cmake/check_layers.cmake)
 set_tests_properties(layers.an_upward_include_is_named PROPERTIES PASS_REGULAR_EXPRESSION
   "common/low/reaches_up.hpp: #include \"common/high/above.hpp\": layer 'low' does not depend on 'high'")
-set_tests_properties(layers.no_upward_include layers.an_upward_include_is_named PROPERTIES LABELS unit)
+set_tests_properties(layers.no_upward_include layers.an_upward_include_is_named PROPERTIES LABELS unit TIMEOUT 60)

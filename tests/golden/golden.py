@@ -10,8 +10,10 @@ tests/golden/<case>.json. Any difference fails, printing the old and the new val
     python3 tests/golden/golden.py --travel build/bin/travel [--data ../shared/data] [--update]
 
 --update (after a deliberate change) rewrites the golden files, the README's results rows and
-BENCHMARKS.md's "Golden results" section, so that all three change in one commit. Exits 77
-(skipped) where the R2R data is absent.
+BENCHMARKS.md's "Golden results" section, so that all three change in one commit. Without it,
+the README's rows and BENCHMARKS.md's tables are also rendered from the golden files and
+compared with what the two files say (a hand edit of either fails); --docs-only does only that,
+without running anything or needing the data. Exits 77 (skipped) where the R2R data is absent.
 """
 import argparse
 import datetime
@@ -108,8 +110,8 @@ def readme_rows(records):
     return "\n".join(rows)
 
 
-def bench_tables(records):
-    today = datetime.date.today().isoformat()
+def bench_tables(records, today=None):
+    today = today or datetime.date.today().isoformat()
     text = [f"Written by `python3 tests/golden/golden.py --travel build/bin/travel --update` on {today}; "
             "`ctest` (cli.golden_results) fails on any difference. Percent, mean ± std over 3 repeats; NE, TL in metres.",
             "", "| case | episodes | hypothesis accuracy | nDTW | accuracy | NE | SR | OSR | SPL | SDTW | CLS | TL | exact goal | P@10 near goal / by name (pairs) |",
@@ -130,6 +132,43 @@ def bench_tables(records):
     return "\n".join(text)
 
 
+def between(path, begin, end):
+    with open(path) as f:
+        text = f.read()
+    match = re.search(re.escape(begin) + r"\n(.*?)\n" + re.escape(end), text, re.S)
+    if not match:
+        raise SystemExit(f"{path} has no {begin} ... {end} block")
+    return match.group(1)
+
+
+def golden_records():
+    records = {}
+    for name, *_ in CASES:
+        with open(os.path.join(GOLDEN_DIR, f"{name}.json")) as f:
+            records[name] = json.load(f)
+    return records
+
+
+def docs_differences(records):
+    """The README's rows and BENCHMARKS.md's tables against those rendered from `records`."""
+    out = []
+    readme = os.path.join(SOURCE, "README.md")
+    bench = os.path.join(SOURCE, "BENCHMARKS.md")
+    written = between(bench, BENCH_BEGIN, BENCH_END)
+    date = re.search(r"--update` on (\d{4}-\d{2}-\d{2});", written)
+    for path, found, expected in ((readme, between(readme, README_BEGIN, README_END), readme_rows(records)),
+                                  (bench, written, bench_tables(records, date.group(1) if date else "?"))):
+        found_lines, expected_lines = found.split("\n"), expected.split("\n")
+        for number, (have, want) in enumerate(zip(found_lines, expected_lines), 1):
+            if have != want:
+                out.append(f"{os.path.basename(path)}: golden block line {number} says\n  {have}\n"
+                           f"the golden files say\n  {want}")
+        if len(found_lines) != len(expected_lines):
+            out.append(f"{os.path.basename(path)}: the golden block has {len(found_lines)} lines, "
+                       f"the golden files give {len(expected_lines)}")
+    return out
+
+
 def replace_between(path, begin, end, body):
     with open(path) as f:
         text = f.read()
@@ -142,11 +181,21 @@ def replace_between(path, begin, end, body):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--travel", required=True)
+    parser.add_argument("--travel", help="the travel binary (needed unless --docs-only)")
     parser.add_argument("--data", default=os.environ.get("TRAVEL_DATA_ROOT", os.path.join(SOURCE, "..", "shared", "data")))
     parser.add_argument("--update", action="store_true")
+    parser.add_argument("--docs-only", action="store_true",
+                        help="only compare README.md's and BENCHMARKS.md's golden blocks with the golden files")
     parser.add_argument("--cases", default=",".join(c[0] for c in CASES), help="a subset, comma-separated")
     args = parser.parse_args()
+    if args.docs_only:
+        found = docs_differences(golden_records())
+        for f in found:
+            print(f)
+        print("README.md and BENCHMARKS.md " + ("differ from the golden files" if found else "match the golden files"))
+        return 1 if found else 0
+    if not args.travel:
+        parser.error("--travel is needed (unless --docs-only)")
     if not os.path.isfile(os.path.join(args.data, "r2r", "R2R_val_seen.json")):
         print(f"skipped: no R2R data at {args.data}")
         return 77
@@ -187,6 +236,8 @@ def main():
         replace_between(os.path.join(SOURCE, "README.md"), README_BEGIN, README_END, readme_rows(records))
         replace_between(os.path.join(SOURCE, "BENCHMARKS.md"), BENCH_BEGIN, BENCH_END, bench_tables(records))
         print("updated tests/golden/*.json, README.md and BENCHMARKS.md")
+    else:
+        failures += docs_differences(golden_records())
     for f in failures:
         print(f)
     if failures:
