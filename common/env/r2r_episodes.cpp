@@ -1,5 +1,7 @@
 #include "common/env/r2r_episodes.hpp"
 
+#include <map>
+
 #include "common/core/error.hpp"
 #include "common/core/json_file.hpp"
 
@@ -11,6 +13,15 @@ std::vector<Episode> from_json(const nlohmann::json& doc, const std::string& sou
                                bool per_instruction) {
   if (!doc.is_array()) throw Error(source + ": expected a JSON array of R2R paths");
   std::vector<Episode> episodes;
+  // Every episode id once per file: a repeated one would be two episodes with one result
+  // (REVERIE's files repeat path_id), so the second is refused naming both entries.
+  std::map<std::string, size_t> entry_of_id;
+  const auto claim = [&](const std::string& id, size_t i, const std::string& where) {
+    const auto [it, fresh] = entry_of_id.emplace(id, i);
+    if (!fresh)
+      throw Error(where + ": duplicate episode id '" + id + "' (already that of entry " + std::to_string(it->second) +
+                  "); every episode id must be unique in a file");
+  };
   for (size_t i = 0; i < doc.size(); ++i) {
     const auto& entry = doc[i];
     std::string where = source + ": entry " + std::to_string(i);
@@ -35,6 +46,7 @@ std::vector<Episode> from_json(const nlohmann::json& doc, const std::string& sou
       if (!instructions.is_array()) throw Error(where + ": field 'instructions' must be an array of strings");
       if (!per_instruction) {
         base.id = std::to_string(base.path_id);
+        claim(base.id, i, where);
         episodes.push_back(std::move(base));
         continue;
       }
@@ -43,6 +55,7 @@ std::vector<Episode> from_json(const nlohmann::json& doc, const std::string& sou
         e.instruction_index = static_cast<int>(k);
         e.id = std::to_string(base.path_id) + "_" + std::to_string(k);
         e.instruction = instructions[k].get<std::string>();
+        claim(e.id, i, where);
         episodes.push_back(std::move(e));
       }
     } catch (const nlohmann::json::exception& ex) {

@@ -11,7 +11,8 @@ namespace travel {
 
 // Reads an R2R JSON file (an array of paths, each with "instructions"). An empty `scans` keeps
 // every scan. An entry with "start" instead of "path", or a "path" of its start alone, has no
-// reference (Episode::has_reference). Throws travel::Error naming the file and the offending entry.
+// reference (Episode::has_reference). Throws travel::Error naming the file and the offending entry,
+// also for an episode id (<path_id>_<instruction>; <path_id> for paths) a file holds twice.
 std::vector<Episode> load_r2r_episodes(const std::filesystem::path& file, const std::set<std::string>& scans = {});
 
 // Ground-truth paths of a file, one per R2R path (not per instruction), for building the

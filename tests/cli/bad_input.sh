@@ -40,4 +40,22 @@ grep -qF "Walk to the &lt;script&gt;alert(&#39;x&#39;)&lt;/script&gt; kitchen &a
 expect 2 "$dir/nowhere/summary.json" -- "$travel" report --run "$dir/nowhere"
 expect 2 "--ids names episode 'no_such_episode'" -- "$travel" report --run "$dir/out" --plots ids --ids no_such_episode
 expect 2 "no scan 'no_such_scan' under $dir/world" -- "$travel" retrieve --data "$dir/world" --scan no_such_scan --landmark kitchen
+# An episode file cut mid-entry, and one that holds an episode id twice: refused before anything
+# runs, naming the file (and the id and both entries).
+python3 "$source_dir/tools/demo_world/make_demo_world.py" "$dir/cut"
+episodes="$dir/cut/r2r/R2R_val_seen.json"
+cp "$episodes" "$dir/whole.json"
+head -c $(( $(wc -c < "$dir/whole.json") / 2 )) "$dir/whole.json" > "$episodes"
+expect 2 "$episodes: malformed JSON" -- "$travel" run --data "$dir/cut" --out "$dir/cut-out" --config "$source_dir/configs/local.yaml"
+[ ! -e "$dir/cut-out/episodes.jsonl" ] || { echo "FAILED: a cut episode file was run"; exit 1; }
+python3 - "$dir/whole.json" "$episodes" <<'PY'
+import json, sys
+episodes = json.load(open(sys.argv[1]))
+episodes.append(dict(episodes[1]))
+json.dump(episodes, open(sys.argv[2], "w"))
+PY
+dup=$(python3 -c "import json; print(json.load(open('$dir/whole.json'))[1]['path_id'])")
+last=$(python3 -c "import json; print(len(json.load(open('$dir/whole.json'))))")
+expect 2 "$episodes: entry $last (path_id $dup): duplicate episode id '${dup}_0' (already that of entry 1)" -- \
+  "$travel" run --data "$dir/cut" --out "$dir/cut-out" --config "$source_dir/configs/local.yaml"
 echo "bad input: all clear errors"

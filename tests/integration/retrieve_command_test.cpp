@@ -1,13 +1,44 @@
 // `travel retrieve` on the demo world: one landmark's precision against a goal, and the paper's
 // Table 1 (mean Precision@k of a run's last landmarks), as the README says.
+#include <cctype>
+#include <sstream>
+
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
+#include "common/env/nav_graph.hpp"
 #include "tests/support/service_processes.hpp"
 
 namespace travel::testing {
 namespace {
+
+// The viewpoints of the ranked table `travel retrieve` prints ("rank  score ... viewpoint" rows).
+std::vector<std::string> ranked_viewpoints(const std::string& stdout_text) {
+  std::vector<std::string> viewpoints;
+  std::istringstream in(stdout_text);
+  bool table = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line.starts_with("rank  score")) {
+      table = true;
+      continue;
+    }
+    if (!table || line.empty() || !std::isdigit(static_cast<unsigned char>(line[0]))) {
+      table = false;
+      continue;
+    }
+    viewpoints.push_back(line.substr(line.find_last_of(' ') + 1));
+  }
+  return viewpoints;
+}
+
+std::string lower_last_word(const std::string& text) {
+  std::istringstream in(text);
+  std::string word, last;
+  while (in >> word) last = word;
+  for (char& c : last) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return last;
+}
 
 TEST(RetrieveCommand, PrecisionOfOneLandmarkAndOfARunsLastLandmarks) {
   TRAVEL_SKIP_WITHOUT_GLOVE();
@@ -22,8 +53,30 @@ TEST(RetrieveCommand, PrecisionOfOneLandmarkAndOfARunsLastLandmarks) {
                                first["landmarks"].back(), "--top-k", "4", "--relevant-near", goal},
                               dir.file("one.stderr"));
   ASSERT_EQ(one.status, 0) << one.output();
-  EXPECT_NE(one.stdout.find("precision@4: "), std::string::npos) << one.stdout;
-  EXPECT_NE(one.stdout.find("within 3 m of " + goal), std::string::npos) << one.stdout;
+  // The two precisions, counted here from the four nodes it lists: geodesic distance to the goal
+  // under 3 m, and an annotated object whose name holds the landmark's last word, each over 4.
+  const auto top = ranked_viewpoints(one.stdout);
+  ASSERT_EQ(top.size(), 4u) << one.stdout;
+  const auto graph = NavGraph::from_connectivity(world / "mp3d/connectivity/demo_house_connectivity.json", "demo_house");
+  const auto objects = nlohmann::json::parse(read_text_file((world / "observations/objects/demo_house.json").string()));
+  const std::string head = lower_last_word(first["landmarks"].back());
+  int near = 0, named = 0;
+  for (const auto& node : top) {
+    near += graph.distance(node, goal) < 3.0;
+    bool has_name = false;
+    for (const auto& object : objects.value(node, nlohmann::json::array())) {
+      std::string name = object["name"];
+      for (char& c : name) c = (c == '#' || c == '_' || c == '-') ? ' ' : static_cast<char>(std::tolower(c));
+      std::istringstream words(name);
+      for (std::string w; words >> w;) has_name = has_name || w == head;
+    }
+    named += has_name;
+  }
+  char expected_one[200];
+  std::snprintf(expected_one, sizeof expected_one,
+                "precision@4: %.1f %% within 3 m of %s, %.1f %% where an object named by its last word is annotated",
+                100.0 * near / 4, goal.c_str(), 100.0 * named / 4);
+  EXPECT_NE(one.stdout.find(expected_one), std::string::npos) << expected_one << "\n" << one.stdout;
 
   const auto table = run_travel({"retrieve", "--data", world.string(), "--episodes", dir.file("run/episodes.jsonl"),
                                  "--top-k", "10"},

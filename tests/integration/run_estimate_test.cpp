@@ -1,9 +1,11 @@
 // `travel run --estimate` asks nothing, and its bound holds: a real run of the same config
-// against a stand-in server makes no more calls per stage than the estimate says.
+// against a stand-in server makes no more calls per stage than the estimate says, and no fewer
+// grounding calls than the nodes its chosen paths visit (each was grounded to be scored).
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <regex>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -57,7 +59,17 @@ TEST(RunEstimate, AsksNothingAndBoundsTheCallsOfARealRun) {
   const auto summary = nlohmann::json::parse(read_text_file(dir.file("run/summary.json")));
   EXPECT_EQ(landmarks, summary["episodes"].get<long long>());  // one landmark call per episode
   EXPECT_EQ(landmark_requests.load(), landmarks);
-  EXPECT_GT(grounding_requests.load(), 0);
+  std::set<std::pair<std::string, std::string>> chosen_nodes;  // (scan, viewpoint)
+  for (const auto& line : read_lines(dir.path() / "run" / "episodes.jsonl")) {
+    const auto e = nlohmann::json::parse(line);
+    const auto& hypotheses = e["hypotheses"];
+    for (const auto& k : e["chosen_per_repeat"])
+      if (k.get<int>() >= 0)
+        for (const auto& node : hypotheses.at(k.get<size_t>())) chosen_nodes.emplace(e["scan"], node);
+  }
+  ASSERT_FALSE(chosen_nodes.empty());
+  EXPECT_GE(grounding_requests.load(), static_cast<int>(chosen_nodes.size()))
+      << "fewer grounding calls than the nodes of the chosen paths";
   EXPECT_LE(grounding_requests.load(), grounding);
 }
 

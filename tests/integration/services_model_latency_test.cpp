@@ -8,6 +8,7 @@
 #include <signal.h>
 
 #include <memory>
+#include <set>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -47,6 +48,7 @@ class ServicesAtModelLatency : public ::testing::Test {
 
   void start_server(int port = 0) {
     server_ = std::make_unique<StandInModelServer>(port);
+    server_base_url_ = server_->base_url();
     model_.serve_on(*server_);
   }
 
@@ -98,6 +100,7 @@ class ServicesAtModelLatency : public ::testing::Test {
 
   TempDir dir_;
   std::filesystem::path world_;
+  std::string server_base_url_;  // of the last server started, still known once it is gone
   LatencyModel model_{100ms};
   std::unique_ptr<StandInModelServer> server_;
 };
@@ -169,24 +172,31 @@ TEST_F(ServicesAtModelLatency, AModelServerDownForSecondsIsWaitedForAndNothingIs
 
 TEST_F(ServicesAtModelLatency, AModelServerGoneForGoodEndsTheEpisodesAsErrorsThatSaySoQuickly) {
   auto [services, submit] = submit_to_services(config("services", 1, ", unreachable_timeout_s: 2"));
-  wait_for_answers(20);
+  // Gone after its first answer: the calls in flight then (max_concurrency 8) are at most the
+  // landmarks of 9 episodes, so no episode can have been grounded: every one of the 15 ends as an
+  // error, and each says why.
+  wait_for_answers(1);
+  ASSERT_GE(model_.answers().size(), 1u) << "the model server was never asked";
   server_.reset();
   const auto gone = std::chrono::steady_clock::now();
   const auto result = finish_travel(submit, dir_.file("submit.stderr"));
-  EXPECT_LT(std::chrono::steady_clock::now() - gone, 30s);
+  const auto took = std::chrono::steady_clock::now() - gone;
+  EXPECT_LT(took, 30s) << "unreachable_timeout_s is 2";
   EXPECT_EQ(result.status, 1) << result.output();
+  EXPECT_NE(result.stdout.find("15 episodes (15 errors)"), std::string::npos) << result.stdout;
+  EXPECT_LE(model_.answers().size(), 9u);
   const auto lines = read_lines(dir_.path() / "services" / "episodes.jsonl");
   ASSERT_EQ(lines.size(), 15u);
-  int unreachable = 0;
+  std::set<std::string> ids;
   for (const auto& line : lines) {
     const auto episode = nlohmann::json::parse(line);
-    if (episode["error"].is_string()) {
-      const std::string error = episode["error"];
-      EXPECT_NE(error.find("is unreachable"), std::string::npos) << error;
-      ++unreachable;
-    }
+    ids.insert(episode["id"].get<std::string>());
+    ASSERT_TRUE(episode["error"].is_string()) << "an episode that ended without the model server: " << line;
+    const std::string error = episode["error"];
+    EXPECT_NE(error.find("is unreachable"), std::string::npos) << error;
+    EXPECT_NE(error.find(server_base_url_), std::string::npos) << "the error does not name the server: " << error;
   }
-  EXPECT_GT(unreachable, 0);
+  EXPECT_EQ(ids.size(), 15u) << "an episode reported twice, or one lost";
   ASSERT_EQ(services.stop(), 0);
 }
 

@@ -4,6 +4,9 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <map>
+#include <regex>
+#include <set>
 #include <thread>
 
 #include "tests/support/service_processes.hpp"
@@ -72,19 +75,26 @@ TEST_F(ServicesWorkers, TextOnlyServicesNeverLoadTheImageCodecs) {
   auto submit = start_submit(services);
   const auto result = finish_travel(submit, dir_.file("submit.stderr"));
   ASSERT_EQ(result.status, 0) << result.stderr;
-  int checked = 0;
-  for (const std::string process : {"broker", "coordinator", "landmarks-0", "retrieval-0", "paths-0", "grounding-0",
-                                    "grounding-1", "alignment-0", "evaluator"}) {
-    const auto pid = services.pid_of(process);
-    ASSERT_TRUE(pid) << process << " not in " << read_text_file(services.launcher_log);
-    const std::string maps = read_text_file("/proc/" + std::to_string(*pid) + "/maps");
+  // Every process the launcher started, as its log names them, is checked.
+  std::map<std::string, pid_t> launched;
+  const std::regex ready("(\\S+): ready \\(pid ([0-9]+)\\)");
+  const std::string launcher_log = read_text_file(services.launcher_log);
+  for (auto it = std::sregex_iterator(launcher_log.begin(), launcher_log.end(), ready); it != std::sregex_iterator(); ++it)
+    launched[(*it)[1]] = static_cast<pid_t>(std::stol((*it)[2]));
+  std::set<std::string> names;
+  for (const auto& [name, pid] : launched) names.insert(name);
+  EXPECT_EQ(names, (std::set<std::string>{"alignment-0", "broker", "coordinator", "evaluator", "grounding-0",
+                                          "grounding-1", "landmarks-0", "paths-0", "retrieval-0"}))
+      << launcher_log;
+  for (const auto& [process, pid] : launched) {
+    const std::string maps = read_text_file("/proc/" + std::to_string(pid) + "/maps");
     ASSERT_FALSE(maps.empty()) << process;
     EXPECT_EQ(maps.find("libopencv_imgcodecs"), std::string::npos) << process;
     EXPECT_EQ(maps.find("travel-image-codec"), std::string::npos) << process;
     EXPECT_NE(maps.find("libzmq"), std::string::npos) << process;  // the maps are the service's own
-    ++checked;
   }
-  EXPECT_EQ(checked, 9);
+  // The positive control: this test binary links the codecs, and its own maps show them.
+  EXPECT_NE(read_text_file("/proc/self/maps").find("libopencv_imgcodecs"), std::string::npos);
   ASSERT_EQ(services.stop(), 0) << read_text_file(services.launcher_log);
 }
 

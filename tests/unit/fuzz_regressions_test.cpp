@@ -1,13 +1,17 @@
 // Every input the fuzzers (bench/fuzz) found a fault with, kept in tests/fuzz_regressions/<harness>/,
 // goes through the same decoder again: it must succeed or fail with the documented exception
-// whose message says what is wrong; never crash, hang or throw anything else.
+// whose message says what is wrong; never crash, hang or throw anything else. Where a harness's
+// outcome per input is pinned (accepted, or refused with which words), an input that changes
+// sides, or a kept input without a pin, fails.
 #include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include <gtest/gtest.h>
@@ -71,6 +75,54 @@ void expect_clean(const std::string& harness, const std::function<void(const std
   }
 }
 
+constexpr const char* kAccepted = "accepted";
+
+// What `decode` did: "accepted", "refused: <message>" for an Expected, or "escaped: <message>".
+template <typename Expected>
+std::string outcome_of(const std::function<void()>& decode) {
+  try {
+    decode();
+    return kAccepted;
+  } catch (const Expected& e) {
+    return std::string("refused: ") + e.what();
+  } catch (const std::exception& e) {
+    return std::string("escaped: ") + e.what();
+  }
+}
+
+// Checks one outcome against its pin: kAccepted, or words the refusal's message must hold.
+void expect_pinned(const std::string& outcome, const std::string& pin) {
+  if (pin == kAccepted) {
+    EXPECT_EQ(outcome, kAccepted) << "pinned as accepted";
+  } else {
+    EXPECT_TRUE(outcome.starts_with("refused: ")) << "pinned as refused (" << pin << "), but " << outcome;
+    EXPECT_NE(outcome.find(pin), std::string::npos) << "the refusal does not say '" << pin << "': " << outcome;
+  }
+}
+
+// Every kept input of `harness` has a pin and meets it; every pin names a kept input.
+template <typename Expected>
+void expect_outcomes(const std::string& harness, const std::function<void(const std::string&)>& decode,
+                     const std::map<std::string, std::string>& pins) {
+  const auto files = inputs_of(harness);
+  ASSERT_FALSE(files.empty()) << "no inputs in " << (kRegressions / harness);
+  std::set<std::string> seen;
+  for (const auto& file : files) {
+    SCOPED_TRACE(file.string());
+    const std::string name = file.filename().string();
+    seen.insert(name);
+    const std::string text = read_bytes(file);
+    const auto outcome = outcome_of<Expected>([&] { decode(text); });
+    const auto pin = pins.find(name);
+    if (pin == pins.end()) {
+      ADD_FAILURE() << "a kept input without a pinned outcome (it was " << outcome << ")";
+      continue;
+    }
+    expect_pinned(outcome, pin->second);
+  }
+  for (const auto& [name, pin] : pins) EXPECT_TRUE(seen.contains(name)) << "pinned but not kept: " << harness << "/" << name;
+}
+
 }  // namespace
 
 TEST(FuzzRegressions, EpisodeJson) {
@@ -98,32 +150,56 @@ TEST(FuzzRegressions, ObservationsJson) {
 }
 
 TEST(FuzzRegressions, ConnectivityJson) {
-  expect_clean<Error>("connectivity_json",
-                      [](const std::string& text) { (void)NavGraph::parse_connectivity(text, "<regression>", "s"); });
+  expect_outcomes<Error>(
+      "connectivity_json", [](const std::string& text) { (void)NavGraph::parse_connectivity(text, "<regression>", "s"); },
+      {{"number-overflow-1e400.json", "<regression>: malformed JSON"},
+       {"number-overflow-negative-exponent.json", "<regression>: malformed JSON"},
+       {"unobstructed-is-an-object.json", "field 'unobstructed' must be an array of one flag per viewpoint"}});
 }
 
 TEST(FuzzRegressions, ConfigYaml) {
-  expect_clean<Error>("config_yaml", [](const std::string& text) { (void)parse_config(text, "<regression>.yaml"); });
+  expect_outcomes<Error>(
+      "config_yaml", [](const std::string& text) { (void)parse_config(text, "<regression>.yaml"); },
+      {{"flow-mapping-with-list-key.yaml", "<regression>.yaml"}, {"method-with-list-key.yaml", "<regression>.yaml"}});
 }
 
+// Each kept reply through each decoder of model replies, with the outcome of each pinned: the
+// backends' parsers of bare chat content (which answer nullopt, never throw), then the HTTP body
+// as a chat and as an embeddings answer.
 TEST(FuzzRegressions, ModelReplies) {
-  expect_clean<model::MalformedReply>("model_replies", [](const std::string& body) {
-    // As bare chat content: the backends' parsers answer nullopt, never throw.
-    (void)LlmLandmarkExtractor::parse_reply(body);
-    (void)VlmGrounder::parse_reply(body, 3);
-    if (const auto rating = VlmPathRater::parse_reply(body)) {
-      auto value = *model::parse_json_reply(body);
-      if (value.is_object()) value = value["rating"];
-      EXPECT_EQ(value, static_cast<int>(*rating)) << "a rating that is not the integer the model wrote";
-    }
-    // As the HTTP body of a chat or embeddings answer.
-    const auto reply = model::parse_reply_body(body, "http://regression/v1");
-    try {
-      (void)model::embedding_reply_values(reply, "http://regression/v1/embeddings");
-    } catch (const model::MalformedReply&) {
-    }
-    (void)model::chat_reply_text(reply, "http://regression/v1/chat/completions");
-  });
+  struct Pins {
+    std::string chat, embedding;
+  };
+  const std::map<std::string, Pins> pins = {
+      {"content-part-type-is-a-number.json", {kAccepted, "reply has no numeric data[0].embedding"}},
+      {"message-is-a-string.json", {"reply has no choices[0].message object", "reply has no numeric data[0].embedding"}},
+      {"rating-wraps-around-to-3.json", {"reply has no choices[0].message", "reply has no numeric data[0].embedding"}},
+  };
+  const auto files = inputs_of("model_replies");
+  ASSERT_EQ(files.size(), pins.size()) << "every kept reply needs its pins here";
+  for (const auto& file : files) {
+    SCOPED_TRACE(file.string());
+    const auto pin = pins.find(file.filename().string());
+    ASSERT_NE(pin, pins.end()) << "a kept reply without pins";
+    const std::string body = read_bytes(file);
+    EXPECT_EQ(outcome_of<std::exception>([&] { (void)LlmLandmarkExtractor::parse_reply(body); }), kAccepted);
+    EXPECT_EQ(outcome_of<std::exception>([&] { (void)VlmGrounder::parse_reply(body, 3); }), kAccepted);
+    std::optional<double> rating;
+    EXPECT_EQ(outcome_of<std::exception>([&] { rating = VlmPathRater::parse_reply(body); }),
+              kAccepted);
+    EXPECT_FALSE(rating.has_value()) << "none of the kept replies is a rating, yet it read " << *rating;
+    nlohmann::json reply;
+    ASSERT_EQ(outcome_of<model::MalformedReply>([&] { reply = model::parse_reply_body(body, "http://regression/v1"); }),
+              kAccepted);
+    expect_pinned(outcome_of<model::MalformedReply>(
+                      [&] { (void)model::chat_reply_text(reply, "http://regression/v1/chat/completions"); }),
+                  pin->second.chat);
+    expect_pinned(outcome_of<model::MalformedReply>(
+                      [&] { (void)model::embedding_reply_values(reply, "http://regression/v1/embeddings"); }),
+                  pin->second.embedding);
+  }
+  // A rating the model did write as an integer is read as that integer.
+  EXPECT_EQ(VlmPathRater::parse_reply(R"({"rating": 4})").value_or(-1), 4.0);
 }
 
 // The stage handlers and the evaluator on the demo world, as fuzz_service_requests drives them:

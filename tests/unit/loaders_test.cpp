@@ -130,6 +130,37 @@ TEST(Episodes, BadEntryNamesFileEntryAndField) {
   EXPECT_NE(e.find("path"), std::string::npos);
 }
 
+TEST(Episodes, AFileCutMidEntryIsNamedAsEndingEarly) {
+  TempDir dir;
+  const std::string whole = R"([{"scan":"s","path_id":7,"path":["a","b"],"instructions":["go"]},
+                                {"scan":"s","path_id":8,"path":["a","b"],"instructions":["walk to the door"]}])";
+  ASSERT_EQ(load_r2r_episodes(dir.write("R2R_whole.json", whole)).size(), 2u);
+  for (const size_t cut : {whole.find("\"path_id\":8") + 4, whole.find("walk to") + 3, whole.size() - 2}) {
+    SCOPED_TRACE(cut);
+    const auto file = dir.write("R2R_cut.json", whole.substr(0, cut));
+    const std::string e = error_of([&] { load_r2r_episodes(file); });
+    EXPECT_NE(e.find(file.string() + ": malformed JSON"), std::string::npos) << e;
+    EXPECT_NE(e.find("unexpected end of input"), std::string::npos) << e;
+    EXPECT_FALSE(error_of([&] { load_r2r_paths(file); }).empty());
+  }
+}
+
+TEST(Episodes, AnIdTheFileHoldsTwiceIsRefusedNamingFileIdAndBothEntries) {
+  TempDir dir;
+  // path_id 7 twice (as REVERIE's files do): its episodes 7_0 would be two episodes of one id.
+  const auto file = dir.write("R2R_x.json", R"([{"scan":"s","path_id":7,"path":["a","b"],"instructions":["go"]},
+                                               {"scan":"s","path_id":8,"path":["a","b"],"instructions":["go"]},
+                                               {"scan":"t","path_id":7,"path":["c","d"],"instructions":["walk","run"]}])");
+  for (const auto& e : {error_of([&] { load_r2r_episodes(file); }), error_of([&] { load_r2r_paths(file); })}) {
+    EXPECT_NE(e.find("R2R_x.json: entry 2 (path_id 7)"), std::string::npos) << e;
+    EXPECT_NE(e.find("already that of entry 0"), std::string::npos) << e;
+  }
+  EXPECT_NE(error_of([&] { load_r2r_episodes(file); }).find("duplicate episode id '7_0'"), std::string::npos);
+  EXPECT_NE(error_of([&] { load_r2r_paths(file); }).find("duplicate episode id '7'"), std::string::npos);
+  // Only the episodes kept count: scan t alone has path_id 7 once.
+  EXPECT_EQ(load_r2r_episodes(file, {"t"}).size(), 2u);
+}
+
 TEST(Episodes, UnknownViewpointIsNamed) {
   TempDir dir;
   const auto file = dir.write("s_connectivity.json", kConnectivity);

@@ -320,7 +320,25 @@ TEST(ModelClient, ConnectionsAreKeptOpenBetweenRequests) {
   EXPECT_EQ(answered, 200);
   EXPECT_GT(server.requests(), 200);  // the retried ones
   EXPECT_LE(server.connections(), 3u) << server.requests() << " requests";
-  EXPECT_GE(server.connections(), 1u);
+}
+
+// One caller at a time: every call, the retried 500s included, comes on one connection.
+TEST(ModelClient, OneCallerAtATimeUsesOneConnectionForAllItsRequests) {
+  StandInModelServer server;
+  std::atomic<int> calls{0};
+  server.on_chat([&](const httplib::Request&, httplib::Response& r) {
+    if (++calls % 10 == 0) {
+      r.status = 500;
+      return;
+    }
+    r.set_content(StandInModelServer::chat_reply("done"), "application/json");
+  });
+  OpenAiClient client(fast_options(server.base_url()), nullptr);
+  int answered = 0;
+  for (int i = 0; i < 30; ++i) answered += client.chat(hello()) == "done";
+  EXPECT_EQ(answered, 30);
+  EXPECT_EQ(server.requests(), 33);  // the 10th, 20th and 30th request were a 500, each retried
+  EXPECT_EQ(server.connections(), 1u) << server.requests() << " requests";
 }
 
 TEST(ModelClient, EmbeddingsSendTheModalityField) {

@@ -81,6 +81,36 @@ BatchHandler recording_echo_ignored() {
   };
 }
 
+// A worker that says READY and then nothing is dropped once liveness x interval has passed, and
+// not before: timed for two settings of the same interval, so the liveness is what counts.
+TEST(BrokerHeartbeat, ASilentWorkerIsDroppedAfterLivenessTimesTheIntervalAndNotBefore) {
+  for (const mdp::Heartbeat heartbeat : {mdp::Heartbeat{40ms, 4}, mdp::Heartbeat{40ms, 12}}) {
+    SCOPED_TRACE(std::to_string(heartbeat.liveness) + " x 40 ms");
+    zmq::context_t context;
+    BrokerOptions options;
+    options.endpoint = "tcp://127.0.0.1:*";
+    options.heartbeat = heartbeat;
+    Broker broker(context, options);
+    std::thread thread([&] { broker.run(); });
+    zmq::socket_t silent(context, zmq::socket_type::dealer);
+    silent.set(zmq::sockopt::linger, 0);
+    silent.connect(broker.endpoint());
+    auto ready = make_frames({"", mdp::kWorkerHeader, "", "quiet"});
+    ready[2] = make_command_frame(static_cast<std::uint8_t>(mdp::WorkerCommand::kReady));
+    const auto sent = std::chrono::steady_clock::now();
+    ASSERT_TRUE(try_send(silent, ready));
+    while (broker.counters().workers_expired == 0 && std::chrono::steady_clock::now() - sent < 10s)
+      std::this_thread::sleep_for(2ms);
+    const auto dropped_after = std::chrono::steady_clock::now() - sent;
+    broker.stop();
+    thread.join();
+    ASSERT_EQ(broker.counters().workers_expired, 1u) << "never dropped";
+    EXPECT_GE(dropped_after, heartbeat.interval * heartbeat.liveness);
+    // The broker looks once an interval; 2 s more is room for a loaded machine.
+    EXPECT_LT(dropped_after, heartbeat.interval * (heartbeat.liveness + 1) + 2s);
+  }
+}
+
 TEST_F(NetBroker, RequestReachesTheWorkerAndTheReplyComesBack) {
   start_broker();
   start_worker("echo", echo);

@@ -263,11 +263,25 @@ TEST_F(CurveBroker, AWorkerNotOnTheAllowListIsRefusedLoggedAndNeverGetsARequest)
 }
 
 TEST_F(CurveBroker, AClientNotOnTheAllowListGetsNoReply) {
-  start_worker(as(allowed_worker_, server_.public_key), "served");
+  Worker& worker = start_worker(as(allowed_worker_, server_.public_key), "served");
+  // The positive control first: the same worker serves a client whose key is allowed.
+  auto allowed = make_client(as(allowed_client_, server_.public_key));
+  const auto served = allowed.request("echo", "hello");
+  ASSERT_TRUE(served.ok()) << served.status.message();
+  ASSERT_EQ(served.body, "served");
+
   auto client = make_client(as(stranger_, server_.public_key), {300ms, 2});
   const auto reply = client.request("echo", "hello");
-  EXPECT_FALSE(reply.ok());
-  EXPECT_TRUE(wait_for_log("with public key " + stranger_.public_key));
+  // Refused at the handshake, so the broker never hears of it: the client's own "no word" after
+  // its two attempts, not a reply from the broker or the worker.
+  EXPECT_EQ(reply.status.code(), travel::v1::STATUS_CODE_UNAVAILABLE) << reply.status.message();
+  EXPECT_NE(reply.status.message().find("no word from the broker"), std::string::npos) << reply.status.message();
+  EXPECT_EQ(reply.attempts, 2);
+  EXPECT_TRUE(reply.body.empty()) << reply.body;
+  EXPECT_TRUE(wait_for_log("refused CURVE peer 127.0.0.1 with public key " + stranger_.public_key))
+      << "no refusal naming the stranger's address and key in the broker's log";
+  EXPECT_EQ(broker_->counters().requests_received, 1u) << "the stranger's request reached the broker";
+  EXPECT_TRUE(eventually([&] { return worker.counters().requests_served == 1; }));
 }
 
 TEST_F(CurveBroker, AWrongServerKeyNeverConnects) {
@@ -288,6 +302,14 @@ TEST_F(CurveBroker, APlainWorkerIsNotServedByACurveBroker) {
   Worker& plain = start_worker(CurveSecurity{}, "plain");  // loopback, so allowed to try
   auto client = make_client(as(allowed_client_, server_.public_key), {300ms, 2});
   EXPECT_FALSE(client.request("echo", "hello").ok());
+  EXPECT_EQ(plain.counters().requests_served, 0u);
+  // The positive control: the same client, and a worker of the same service with keys, is served.
+  Worker& keyed = start_worker(as(allowed_worker_, server_.public_key), "keyed");
+  auto patient = make_client(as(allowed_client_, server_.public_key), {1500ms, 2});
+  const auto served = patient.request("echo", "hello");
+  ASSERT_TRUE(served.ok()) << served.status.message();
+  EXPECT_EQ(served.body, "keyed");
+  EXPECT_TRUE(eventually([&] { return keyed.counters().requests_served >= 1; }));
   EXPECT_EQ(plain.counters().requests_served, 0u);
 }
 

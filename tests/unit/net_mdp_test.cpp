@@ -16,11 +16,10 @@ TEST(NetMdp, PollTimeoutCountsDownToTheNextHeartbeatAndNeverGoesNegative) {
   EXPECT_EQ(mdp::poll_timeout_until(now - 10ms, now), 0ms);
 }
 
+// What the broker does with the expiry: net_broker_test.cpp's BrokerHeartbeat times it.
 TEST(NetMdp, HeartbeatExpiryIsLivenessTimesInterval) {
-  mdp::Heartbeat defaults;
-  EXPECT_EQ(defaults.interval, mdp::kDefaultHeartbeatInterval);
-  EXPECT_EQ(defaults.expiry(), mdp::kDefaultHeartbeatInterval * mdp::kDefaultHeartbeatLiveness);
   EXPECT_EQ((mdp::Heartbeat{100ms, 4}.expiry()), 400ms);
+  EXPECT_EQ((mdp::Heartbeat{30ms, 7}.expiry()), 210ms);
 }
 
 TEST(NetMdp, CommandsHaveTheirProtocolNames) {

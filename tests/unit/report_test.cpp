@@ -5,6 +5,11 @@
 #include <filesystem>
 #include <fstream>
 
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wdeprecated-enum-enum-conversion"
+#include <opencv2/imgcodecs.hpp>
+#pragma GCC diagnostic pop
+
 #include "common/core/error.hpp"
 #include "common/report/bev_plot.hpp"
 #include "common/report/html_escape.hpp"
@@ -76,19 +81,42 @@ TEST(BevPlot, OnePanelPerFloorTouchedWithTheReferenceAndChosenPathsDrawn) {
   const auto graph = two_floor_house();
   const auto levels = find_floor_levels(graph);
   const auto both = plot_episode(episode_up_the_stairs(), graph, levels);
-  auto downstairs = episode_up_the_stairs();
-  downstairs.reference = {"a0", "a1"};
-  downstairs.hypotheses = {{"a0", "a1", "a2"}};
-  downstairs.grounding = {{{1, 0, 0}, {0, 0, 0}}};
-  downstairs.chosen = 0;
-  downstairs.chosen_path = downstairs.hypotheses[0];
-  const auto one = plot_episode(downstairs, graph, levels);
+  // Downstairs only: the chosen path a0-a1-a2 (4 m), and a reference of `reference`.
+  auto downstairs = [&](Path reference) {
+    auto e = episode_up_the_stairs();
+    e.reference = std::move(reference);
+    e.hypotheses = {{"a0", "a1", "a2"}};
+    e.grounding = {{{1, 0, 0}, {0, 0, 0}}};
+    e.chosen = 0;
+    e.chosen_path = e.hypotheses[0];
+    return plot_episode(e, graph, levels);
+  };
+  const auto one = downstairs({"a0", "a1"});
   EXPECT_GT(both.image().cols, one.image().cols);  // a second panel
-  EXPECT_GT(count_colour(one.image(), colours::kReference), 100);
-  EXPECT_GT(count_colour(one.image(), colours::kChosen), 100);
+  EXPECT_EQ(both.image().rows, one.image().rows);
+  // The pixels each path adds over the same plot without it (the legend has its swatches): the
+  // reference of 4 m adds about twice what the reference of 2 m adds, and the chosen path's
+  // colour is on the map, not only in the legend.
+  const int legend_only = count_colour(downstairs({}).image(), colours::kReference);
+  const int two_metres = count_colour(one.image(), colours::kReference) - legend_only;
+  const int four_metres = count_colour(downstairs({"a0", "a1", "a2"}).image(), colours::kReference) - legend_only;
+  EXPECT_GT(two_metres, 200) << "the 2 m reference is not drawn";
+  EXPECT_GT(four_metres, 1.5 * two_metres) << two_metres << " pixels for 2 m";
+  EXPECT_LT(four_metres, 2.5 * two_metres) << two_metres << " pixels for 2 m";
+  auto unchosen = episode_up_the_stairs();
+  unchosen.chosen = -1;
+  unchosen.chosen_path = {};
+  EXPECT_GT(count_colour(both.image(), colours::kChosen), count_colour(plot_episode(unchosen, graph, levels).image(), colours::kChosen) + 200)
+      << "the chosen path is not drawn";
+  // The PNG holds the plot, pixel for pixel.
   const auto file = std::filesystem::temp_directory_path() / "travel_report_test_plot.png";
   both.write_png(file.string());
-  EXPECT_GT(std::filesystem::file_size(file), 1000u);
+  const cv::Mat read_back = cv::imread(file.string(), cv::IMREAD_COLOR);
+  ASSERT_EQ(read_back.size(), both.image().size());
+  ASSERT_EQ(read_back.type(), both.image().type());
+  cv::Mat difference;
+  cv::absdiff(read_back, both.image(), difference);
+  EXPECT_EQ(cv::norm(difference, cv::NORM_INF), 0.0) << "the PNG is not the plot";
   std::filesystem::remove(file);
   EXPECT_THROW(both.write_png("/nonexistent-dir/plot.png"), Error);
 }
