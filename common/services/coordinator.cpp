@@ -124,6 +124,8 @@ class Coordinator::Impl {
     std::unordered_set<uint64_t> unfinished;           // sequences queued or in flight
     std::vector<bool> done;                            // by sequence: finished (journaled)
     std::unordered_map<uint64_t, std::string> errors_of;  // finished in error, by sequence
+    std::unordered_map<std::string, uint64_t> sequence_of_id;  // the episode ids taken, by their first sequence
+    std::unordered_map<uint64_t, std::string> refused;  // queued to end as an error at once, and why
     uint64_t next_sequence = 0;  // for a batch without first_sequence
     uint64_t finished = 0;
     uint64_t errors = 0;
@@ -258,7 +260,10 @@ class Coordinator::Impl {
       return reject(client, "run " + id + " cannot keep its journal: " + e.what() +
                                 " (services.journal_dir names a writable directory for it)");
     }
-    for (const auto& f : run.journal->finished()) mark_done(run, f.sequence, f.error);
+    for (const auto& f : run.journal->finished()) {
+      mark_done(run, f.sequence, f.error);
+      run.sequence_of_id.emplace(f.episode_id, f.sequence);
+    }
     run.resumed = run.finished;
     // What the evaluator writes into summary.json: this coordinator's options are the run's.
     run.options.mutable_method_options()->insert(options_.run_options.begin(), options_.run_options.end());
@@ -282,7 +287,8 @@ class Coordinator::Impl {
   }
 
   // Queues the batch's episodes that are neither finished (those are answered again at once)
-  // nor already queued or in flight, up to the run's window of unfinished episodes.
+  // nor already queued or in flight, up to the run's window of unfinished episodes. One whose
+  // id an earlier position of the run holds is queued to end as an error record saying so.
   void receive_episodes(Run& run, const v1::EpisodeBatch& batch) {
     const uint64_t first = batch.has_first_sequence() ? batch.first_sequence() : run.next_sequence;
     uint64_t dropped = 0;
@@ -299,6 +305,15 @@ class Coordinator::Impl {
         continue;
       }
       run.unfinished.insert(sequence);
+      const auto [taken, fresh] = run.sequence_of_id.emplace(batch.episodes(i).id(), sequence);
+      if (!fresh && taken->second != sequence) {
+        // The same id at another position: not run a second time, but an error record of its
+        // own, so that the client's count and the evaluator's agree and nothing goes missing.
+        const std::string why = "episode id '" + batch.episodes(i).id() + "' was already submitted to run " + run.id +
+                                " (as episode #" + std::to_string(taken->second) + "); not run twice";
+        spdlog::warn("run {}: episode #{}: {}", run.id, sequence, why);
+        run.refused.emplace(sequence, why);
+      }
       run.queued.emplace_back(sequence, from_proto(batch.episodes(i)));
     }
     run.next_sequence = std::max(run.next_sequence, first + static_cast<uint64_t>(batch.episodes_size()));
@@ -364,6 +379,11 @@ class Coordinator::Impl {
   void start(Run& run, uint64_t sequence, Episode episode) {
     const uint64_t id = next_flight_++;
     flights_.emplace(id, Flight{run.id, sequence, EpisodeFlow(std::move(episode), options_.method), {}, 0});
+    if (const auto refused = run.refused.find(sequence); refused != run.refused.end()) {
+      const std::string why = refused->second;
+      run.refused.erase(refused);
+      return fail(id, why);  // an error record, without asking any stage
+    }
     request_next(id);
   }
 

@@ -3,7 +3,13 @@
 // 100 concurrent requests are all answered, each as in-process; the token and loopback rules.
 #include <gtest/gtest.h>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <atomic>
+#include <optional>
 #include <thread>
 
 #include <nlohmann/json.hpp>
@@ -84,7 +90,13 @@ TEST_F(ServeCommand, AnswersAsTheRunAndNamesTheFieldOfEveryBadInput) {
   expect_400("{not json", "body", "not JSON");
   expect_400("[1, 2]", "body", "JSON object");
   request["scan"] = "no-such-scan";
-  expect_400(request.dump(), "scan", "no scan 'no-such-scan'");
+  expect_400(request.dump(), "scan", "no scan 'no-such-scan' under <data root>");
+  {  // names the scan, never where the server's data lives
+    const auto r = client.Post("/v1/navigate", request.dump(), "application/json");
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->body.find(world.string()), std::string::npos) << r->body;
+    EXPECT_EQ(r->body.find(dir.path().string()), std::string::npos) << r->body;
+  }
   request = request_of(episodes[0]);
   request["start"] = "nowhere";
   expect_400(request.dump(), "start", "'nowhere' is not a viewpoint of scan demo_house");
@@ -99,8 +111,55 @@ TEST_F(ServeCommand, AnswersAsTheRunAndNamesTheFieldOfEveryBadInput) {
   request = request_of(episodes[0]);
   request["heading"] = "north";
   expect_400(request.dump(), "heading", "must be a number");
+  // A body over the stated limit (64 KiB) is a 413 before it is read: this one is not JSON,
+  // which a parse would have answered with a 400.
+  for (const size_t size : {size_t{64 * 1024 + 1}, size_t{4 << 20}}) {
+    const auto r = client.Post("/v1/navigate", std::string(size, '{'), "application/json");
+    ASSERT_TRUE(r) << size;
+    EXPECT_EQ(r->status, 413) << size << " -> " << r->body;
+    EXPECT_EQ(nlohmann::json::parse(r->body)["error"], "the body is over 65536 bytes (--max-body-bytes)") << r->body;
+  }
+  expect_400(std::string(64 * 1024 - 3, ' ') + "[1]", "body", "JSON object");  // 64 KiB exactly: read and parsed
   // The server still answers after all of them.
   EXPECT_EQ(client.Get("/healthz")->status, 200);
+  served.process.signal(SIGTERM);
+  EXPECT_EQ(served.process.wait(std::chrono::seconds(10)), 0);
+}
+
+// A client that opens a connection, sends half a request and then nothing holds the only server
+// thread for --read-timeout-s, not for ever: it is disconnected, and the next client is answered.
+TEST_F(ServeCommand, ASlowClientIsDisconnectedAfterTheReadTimeoutAndFreesItsThread) {
+  auto served = serve(dir, {"--in-process", "--data", world.string(), "--threads", "1", "--read-timeout-s", "1"}, "serve");
+  const int slow = ::socket(AF_INET, SOCK_STREAM, 0);
+  ASSERT_GE(slow, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(static_cast<uint16_t>(served.port));
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::connect(slow, reinterpret_cast<sockaddr*>(&address), sizeof address), 0);
+  const std::string half = "POST /v1/navigate HTTP/1.1\r\nHost: 127.0.0.1\r\nContent-Length: 100\r\n";
+  ASSERT_EQ(::send(slow, half.data(), half.size(), 0), static_cast<ssize_t>(half.size()));
+  const auto sent = std::chrono::steady_clock::now();
+  // Meanwhile another client asks; the one thread is the slow client's until it is dropped.
+  std::optional<int> health;
+  std::thread other([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));  // after the slow one has the thread
+    httplib::Client client("127.0.0.1", served.port);
+    client.set_read_timeout(30, 0);
+    client.set_connection_timeout(30, 0);
+    if (const auto r = client.Get("/healthz")) health = r->status;
+  });
+  char byte = 0;
+  timeval limit{30, 0};
+  ::setsockopt(slow, SOL_SOCKET, SO_RCVTIMEO, &limit, sizeof limit);
+  const ssize_t got = ::recv(slow, &byte, 1, 0);  // 0 (closed) or the start of an error reply
+  const auto held = std::chrono::steady_clock::now() - sent;
+  ::close(slow);
+  other.join();
+  EXPECT_GE(got, 0) << "the server kept the half-sent request for 30 s";
+  EXPECT_GE(held, std::chrono::milliseconds(900)) << "dropped before its read timeout";
+  EXPECT_LT(held, std::chrono::seconds(10));
+  EXPECT_EQ(health, 200) << read_text_file(dir.file("serve.stderr"));
   served.process.signal(SIGTERM);
   EXPECT_EQ(served.process.wait(std::chrono::seconds(10)), 0);
 }

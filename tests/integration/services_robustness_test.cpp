@@ -7,9 +7,13 @@
 // record at the evaluator; none of it stops a run.
 #include <gtest/gtest.h>
 
+#include <signal.h>
+
 #include <cstring>
 
 #include <fstream>
+#include <map>
+#include <optional>
 #include <thread>
 #include <nlohmann/json.hpp>
 #include <zmq.hpp>
@@ -18,6 +22,7 @@
 #include "common/net/client.hpp"
 #include "common/net/mdp.hpp"
 #include "tests/support/service_processes.hpp"
+#include "travel/v1/pipeline.pb.h"
 #include "travel/v1/run.pb.h"
 
 namespace travel::testing {
@@ -83,18 +88,71 @@ TEST(ServicesRobustness, MalformedFramesAreRejectedAndEveryProcessKeepsServing) 
   EXPECT_TRUE(wait_for_log(services, "coordinator", "instead of identity + body")) << services.log("coordinator");
   EXPECT_TRUE(wait_for_log(services, "coordinator", "does not parse")) << services.log("coordinator");
 
-  // Every stage worker and the evaluator, through the broker: a body that does not parse.
+  // Every stage worker and the evaluator, through the broker: a body that does not parse, refused
+  // and logged naming the message it is not (the rating worker: MalformedFramesToTheRatingWorker).
   net::Client client(context, net::ClientOptions{.broker_endpoint = services.broker, .retry = {5000ms, 1}});
-  for (const std::string service : {"landmarks", "retrieval", "paths", "grounding", "alignment", "evaluator"}) {
-    const auto answer = client.request(service, "\xff\xff\xff\xff not protobuf");
+  const std::string garbage = "\xff\xff\xff\xff not protobuf";
+  for (const auto& [service, message] : std::vector<std::pair<std::string, std::string>>{
+           {"landmarks", "LandmarksRequest"}, {"retrieval", "RetrievalRequest"}, {"paths", "PathsRequest"},
+           {"grounding", "GroundingRequest"}, {"alignment", "AlignmentRequest"}, {"evaluator", "EvaluatorMessage"}}) {
+    const auto answer = client.request(service, garbage);
     EXPECT_FALSE(answer.ok()) << service;
     EXPECT_EQ(answer.status.code(), v1::STATUS_CODE_INVALID_ARGUMENT) << service << ": " << answer.status.message();
+    const std::string refusal = "travel.v1." + message + ": body of " + std::to_string(garbage.size()) + " bytes does not parse";
+    EXPECT_NE(answer.status.message().find(refusal), std::string::npos) << service << ": " << answer.status.message();
     const std::string log = service == "evaluator" ? "evaluator" : service + "-0";
-    EXPECT_TRUE(wait_for_log(services, log, "failed")) << service << " logged no reason:\n" << services.log(log);
+    EXPECT_TRUE(wait_for_log(services, log, "worker '" + service + "': request ")) << services.log(log);
+    EXPECT_TRUE(wait_for_log(services, log, "failed: ")) << services.log(log);
+    EXPECT_TRUE(wait_for_log(services, log, refusal)) << service << " did not log the refusal by name:\n" << services.log(log);
   }
 
   // All of them still serve a whole run, and none was restarted.
   expect_whole_run_without_restarts(services, world, dir);
+}
+
+// travel-rating (only started where method.ranking is rating, so not by the test above): on its
+// own broker, a body that does not parse and a RatingRequest of a scan the data root lacks are
+// refused naming what is wrong, logged so, and it keeps serving.
+TEST(ServicesRobustness, MalformedFramesToTheRatingWorkerAreRefusedByName) {
+  TempDir dir;
+  const auto world = make_demo_world(dir);
+  auto broker = start_broker(dir.file("broker.log"));
+  std::filesystem::create_directories(dir.path() / "images");
+  // Nothing answers on the model server's port: no request here gets as far as a model call.
+  const auto config = dir.write(
+      "rating.yaml", "data_root: " + world.string() + "\nsplit: val_seen\nmethod: {ranking: rating}\nbackends:\n"
+                     "  rating: {kind: vlm, base_url: http://127.0.0.1:9/v1, model: none, image_root: " +
+                         dir.file("images") + "}\nservices:\n  heartbeat_ms: 200\n");
+  auto rating = ChildProcess::spawn(bin_path("travel-rating"), {"--config", config.string(), "--broker", broker.endpoint},
+                                    {dir.file("rating.log")});
+  ASSERT_EQ(rating.read_line(30s).value_or(""), "started rating") << read_text_file(dir.file("rating.log"));
+  zmq::context_t context;
+  net::Client client(context, net::ClientOptions{.broker_endpoint = broker.endpoint, .retry = {5000ms, 1}});
+  const auto logged = [&](const std::string& text) {
+    for (int i = 0; i < 100; ++i) {
+      if (read_text_file(dir.file("rating.log")).find(text) != std::string::npos) return true;
+      std::this_thread::sleep_for(50ms);
+    }
+    return false;
+  };
+  const std::string garbage = "\xff\xff\xff\xff not protobuf";
+  const auto answer = client.request("rating", garbage);
+  EXPECT_EQ(answer.status.code(), v1::STATUS_CODE_INVALID_ARGUMENT) << answer.status.message();
+  const std::string refusal = "travel.v1.RatingRequest: body of " + std::to_string(garbage.size()) + " bytes does not parse";
+  EXPECT_NE(answer.status.message().find(refusal), std::string::npos) << answer.status.message();
+  EXPECT_TRUE(logged("worker 'rating': request ")) << read_text_file(dir.file("rating.log"));
+  EXPECT_TRUE(logged(refusal)) << read_text_file(dir.file("rating.log"));
+  // Well formed, but of a scan that is not there.
+  v1::RatingRequest nowhere;
+  nowhere.set_scan("no_such_scan");
+  const auto refused = client.request("rating", nowhere.SerializeAsString());
+  EXPECT_FALSE(refused.ok());
+  EXPECT_NE(refused.status.message().find("no_such_scan"), std::string::npos) << refused.status.message();
+  EXPECT_TRUE(rating.running()) << read_text_file(dir.file("rating.log"));
+  rating.signal(SIGTERM);
+  EXPECT_EQ(rating.wait(10s), 0) << read_text_file(dir.file("rating.log"));
+  EXPECT_NE(read_text_file(dir.file("rating.log")).find("(2 failed)"), std::string::npos)
+      << read_text_file(dir.file("rating.log"));
 }
 
 v1::CoordinatorMessage receive_from(zmq::socket_t& socket) {
@@ -207,6 +265,76 @@ TEST(ServicesRobustness, FramesOverTheLimitsCostTheSenderNotTheRun) {
 
   // The run afterwards is whole, and nothing was restarted.
   expect_whole_run_without_restarts(services, world, dir);
+}
+
+// One episode id at two positions of a run (a client that sent it twice): the second is not run
+// but ends as an error record naming the id and the first position; the run is whole.
+TEST(ServicesRobustness, AnEpisodeIdSubmittedTwiceToARunEndsAsAnErrorRecordNotASecondRun) {
+  TRAVEL_SKIP_WITHOUT_GLOVE();
+  TempDir dir;
+  const auto world = make_demo_world(dir);
+  auto services = launch_services(dir, write_services_config(dir, {.data_root = world, .workers = "{grounding: 1}"}));
+  zmq::context_t context;
+  zmq::socket_t client(context, zmq::socket_type::dealer);
+  client.set(zmq::sockopt::linger, 0);
+  client.connect(services.coordinator);
+  v1::ClientMessage open;
+  open.mutable_open_run()->set_run_id("twice");
+  open.mutable_open_run()->set_out_dir(dir.file("twice"));
+  ASSERT_TRUE(client.send(zmq::buffer(open.SerializeAsString()), zmq::send_flags::none));
+  ASSERT_TRUE(receive_from(client).has_run_accepted());
+  const auto demo = nlohmann::json::parse(read_text_file((world / "r2r" / "R2R_val_seen.json").string()));
+  v1::ClientMessage batch;
+  batch.mutable_episodes()->set_run_id("twice");
+  batch.mutable_episodes()->set_first_sequence(0);
+  for (const int entry : {0, 1, 0}) {  // the third is the first again
+    auto* e = batch.mutable_episodes()->add_episodes();
+    e->set_id(std::to_string(demo[entry]["path_id"].get<int>()) + "_0");
+    e->set_scan(demo[entry]["scan"].get<std::string>());
+    e->set_path_id(demo[entry]["path_id"].get<int>());
+    e->set_instruction(demo[entry]["instructions"][0].get<std::string>());
+    e->set_heading(demo[entry].value("heading", 0.0));
+    for (const auto& vp : demo[entry]["path"]) e->add_reference(vp.get<std::string>());
+  }
+  const std::string twice = batch.episodes().episodes(0).id();
+  ASSERT_TRUE(client.send(zmq::buffer(batch.SerializeAsString()), zmq::send_flags::none));
+  v1::ClientMessage close;
+  close.mutable_close_run()->set_run_id("twice");
+  close.mutable_close_run()->set_episodes(3);
+  ASSERT_TRUE(client.send(zmq::buffer(close.SerializeAsString()), zmq::send_flags::none));
+  std::map<uint64_t, std::string> errors;
+  std::optional<v1::RunFinished> finished;
+  while (!finished) {
+    const auto answer = receive_from(client);
+    ASSERT_FALSE(answer.has_rejected()) << answer.rejected().message();
+    if (answer.has_episode_done()) {
+      EXPECT_FALSE(errors.contains(answer.episode_done().sequence())) << "answered twice";
+      errors[answer.episode_done().sequence()] = answer.episode_done().error();
+    }
+    if (answer.has_run_finished()) finished = answer.run_finished();
+  }
+  ASSERT_EQ(errors.size(), 3u);
+  EXPECT_EQ(errors[0], "");
+  EXPECT_EQ(errors[1], "");
+  EXPECT_EQ(errors[2], "episode id '" + twice + "' was already submitted to run twice (as episode #0); not run twice");
+  EXPECT_EQ(finished->episodes(), 3u);
+  EXPECT_EQ(finished->errors(), 1u);
+  const auto lines = read_lines(dir.path() / "twice" / "episodes.jsonl");
+  ASSERT_EQ(lines.size(), 3u);
+  int with_error = 0;
+  for (const auto& line : lines) {
+    const auto e = nlohmann::json::parse(line);
+    if (e["error"].is_string() && !e["error"].get<std::string>().empty()) {
+      ++with_error;
+      EXPECT_EQ(e["id"], twice);
+      EXPECT_NE(e["error"].get<std::string>().find("already submitted"), std::string::npos) << line;
+    }
+  }
+  EXPECT_EQ(with_error, 1);
+  EXPECT_NE(services.log("coordinator").find("episode #2: episode id '" + twice + "' was already submitted"),
+            std::string::npos)
+      << services.log("coordinator");
+  EXPECT_EQ(services.stop(), 0);
 }
 
 TEST(ServicesRobustness, EpisodesInErrorMakeSubmitExitOne) {

@@ -56,6 +56,15 @@ void bad_request(httplib::Response& response, const std::string& field, const st
   reply(response, 400, {{"error", message}, {"field", field}});
 }
 
+// An error text as a caller may see it: every mention of the data root (the server's own file
+// system) replaced by "<data root>".
+std::string for_callers(std::string message, const std::string& data_root) {
+  if (data_root.empty()) return message;
+  for (size_t at = message.find(data_root); at != std::string::npos; at = message.find(data_root, at))
+    message.replace(at, data_root.size(), "<data root>"), at += std::string("<data root>").size();
+  return message;
+}
+
 // The request's fields; throws BadNavigation naming the one at fault.
 NavigationRequest parse_request(const std::string& body) {
   nlohmann::json j;
@@ -108,6 +117,13 @@ void add_serve_options(CLI::App& command, ServeArguments& args) {
   command.add_flag("--allow-remote", args.allow_remote, "listen on an address other than loopback (needs --token-file)");
   command.add_option("--token-file", args.token_file, "a file whose first line is the bearer token every request must carry");
   command.add_option("--threads", args.threads, "requests answered at once")->capture_default_str();
+  command.add_option("--max-body-bytes", args.max_body_bytes, "a longer request body is refused (413) unread")
+      ->capture_default_str()
+      ->check(CLI::Range(size_t{1}, size_t{1} << 30));
+  command.add_option("--read-timeout-s", args.read_timeout_s,
+                     "a client that sends nothing for this long is disconnected")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 3600));
   net::add_security_flags(command, args.security, {.connects = true});
 }
 
@@ -132,7 +148,29 @@ int serve_command(const ServeArguments& args) {
                                                            net::resolve_security({}, args.security, {.connects = true}))
                              : std::make_unique<Navigator>(config);
 
+  const std::string data_root = navigator->data_root().root().string();
+  const size_t max_body = args.max_body_bytes;
+  const auto too_large = [max_body](httplib::Response& response) {
+    reply(response, 413, {{"error", "the body is over " + std::to_string(max_body) + " bytes (--max-body-bytes)"},
+                          {"field", "body"}});
+  };
   httplib::Server server;
+  server.set_payload_max_length(max_body);  // checked against Content-Length before the body is read
+  server.set_read_timeout(std::chrono::seconds(args.read_timeout_s));
+  server.set_keep_alive_timeout(args.read_timeout_s);
+  // httplib's own refusals (413 over the limit, 400 for a request it cannot read) come without a
+  // body: given one in the form of the others.
+  server.set_error_handler([too_large](const httplib::Request&, httplib::Response& response) {
+    if (!response.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+    if (response.status == 413) {
+      too_large(response);
+    } else {
+      const int status = response.status;
+      reply(response, status, {{"error", status == 400 ? std::string("the request could not be read")
+                                                       : "HTTP status " + std::to_string(status)}});
+    }
+    return httplib::Server::HandlerResponse::Handled;
+  });
   const int threads = std::max(1, args.threads);
   server.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
   server.set_pre_routing_handler([&token](const httplib::Request& request, httplib::Response& response) {
@@ -154,22 +192,27 @@ int serve_command(const ServeArguments& args) {
       scans.push_back({{"scan", scan}, {"viewpoints", navigator->graphs().scene(scan)->full_graph().size()}});
     reply(response, 200, {{"scans", scans}});
   });
-  server.Post("/v1/navigate", [&navigator](const httplib::Request& request, httplib::Response& response) {
+  server.Post("/v1/navigate", [&navigator, &data_root, max_body, too_large](const httplib::Request& request,
+                                                                             httplib::Response& response) {
+    if (request.body.size() > max_body) return too_large(response);  // chunked: no Content-Length to check first
     Episode episode;
     try {
       episode = navigator->episode(parse_request(request.body));
     } catch (const BadNavigation& e) {
-      return bad_request(response, e.field(), e.what());
+      return bad_request(response, e.field(), for_callers(e.what(), data_root));
     }
     try {
       nlohmann::json record = navigator->navigate(episode);
-      if (record["error"].is_string()) return reply(response, 500, {{"error", record["error"]}, {"record", record}});
+      if (record["error"].is_string()) {
+        record["error"] = for_callers(record["error"], data_root);
+        return reply(response, 500, {{"error", record["error"]}, {"record", record}});
+      }
       reply(response, 200, record);
     } catch (const std::exception& e) {
-      reply(response, 500, {{"error", e.what()}});
+      reply(response, 500, {{"error", for_callers(e.what(), data_root)}});
     }
   });
-  server.set_exception_handler([](const httplib::Request&, httplib::Response& response, std::exception_ptr ep) {
+  server.set_exception_handler([&data_root](const httplib::Request&, httplib::Response& response, std::exception_ptr ep) {
     std::string what = "internal error";
     try {
       std::rethrow_exception(ep);
@@ -177,7 +220,7 @@ int serve_command(const ServeArguments& args) {
       what = e.what();
     } catch (...) {
     }
-    reply(response, 500, {{"error", what}});
+    reply(response, 500, {{"error", for_callers(what, data_root)}});
   });
 
   const int bound = port == 0 ? server.bind_to_any_port(host) : (server.bind_to_port(host, port) ? port : -1);

@@ -8,7 +8,9 @@
 //   GET  /healthz      {"status": "ok"}
 // Loopback only unless --allow-remote, which needs --token-file: then every request must carry
 // "Authorization: Bearer <the file's first line>" (401 otherwise). Prints "listening URL" when
-// it accepts requests; SIGTERM or SIGINT stops it.
+// it accepts requests; SIGTERM or SIGINT stops it. A body over --max-body-bytes is a 413 before
+// it is read; a client that sends nothing for --read-timeout-s is disconnected. No answer names
+// a path of the server's data root.
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -30,6 +32,8 @@ struct ServeArguments {
   bool allow_remote = false;
   std::optional<std::filesystem::path> token_file;
   int threads = 16;
+  size_t max_body_bytes = 64 * 1024;
+  int read_timeout_s = 5;
   net::SecurityFlags security;
 };
 

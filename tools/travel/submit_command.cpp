@@ -70,7 +70,7 @@ class CoordinatorConnection {
   };
 
   CoordinatorConnection(const std::string& endpoint, std::chrono::milliseconds timeout, const net::CurveSecurity& security)
-      : endpoint_(endpoint), timeout_(timeout), socket_(context_, zmq::socket_type::dealer),
+      : endpoint_(endpoint), timeout_(timeout), security_(security), socket_(context_, zmq::socket_type::dealer),
         monitor_(context_, zmq::socket_type::pair) {
     socket_.set(zmq::sockopt::linger, 0);
     net::secure_client_socket(socket_, security, endpoint, "travel submit");
@@ -79,7 +79,9 @@ class CoordinatorConnection {
     socket_.set(zmq::sockopt::heartbeat_ivl, 1000);
     socket_.set(zmq::sockopt::heartbeat_timeout, 5000);
     const std::string monitor_endpoint = fmt::format("inproc://travel-submit-monitor-{}", static_cast<void*>(this));
-    if (zmq_socket_monitor(socket_.handle(), monitor_endpoint.c_str(), ZMQ_EVENT_CONNECTED | ZMQ_EVENT_DISCONNECTED) != 0)
+    if (zmq_socket_monitor(socket_.handle(), monitor_endpoint.c_str(),
+                           ZMQ_EVENT_CONNECTED | ZMQ_EVENT_DISCONNECTED | ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL |
+                               ZMQ_EVENT_HANDSHAKE_FAILED_AUTH) != 0)
       throw Error(std::string("cannot monitor the connection to the coordinator: ") + zmq_strerror(zmq_errno()));
     monitor_.connect(monitor_endpoint);
     try {
@@ -134,7 +136,9 @@ class CoordinatorConnection {
   const std::string& endpoint() const { return endpoint_; }
 
  private:
-  // Reads one monitor event; true on a connect that follows a disconnect.
+  // Reads one monitor event; true on a connect that follows a disconnect. A handshake the
+  // coordinator refused (CURVE against plain, or a key not on its allow-list) throws at once:
+  // waiting would only end in the silence error, which names neither.
   bool connection_changed() {
     std::vector<zmq::message_t> frames;
     if (!zmq::recv_multipart(monitor_, std::back_inserter(frames), zmq::recv_flags::dontwait) || frames.empty() ||
@@ -142,6 +146,23 @@ class CoordinatorConnection {
       return false;
     uint16_t event = 0;
     std::memcpy(&event, frames[0].data(), sizeof event);
+    uint32_t value = 0;
+    if (frames[0].size() >= sizeof event + sizeof value) std::memcpy(&value, frames[0].data<char>() + sizeof event, sizeof value);
+    if (event == ZMQ_EVENT_HANDSHAKE_FAILED_AUTH) {
+      throw Error(fmt::format("the coordinator at {} refused this client's CURVE key {} (status {}): is that public key "
+                              "on the coordinator's services.security.allow_list?",
+                              endpoint_, security_.keys ? security_.keys->public_key : std::string("(none)"), value));
+    }
+    if (event == ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL && value == ZMQ_PROTOCOL_ERROR_ZMTP_MECHANISM_MISMATCH) {
+      throw Error(fmt::format(
+          "the coordinator at {} uses another security mechanism than this client ({}): give both or neither "
+          "services.security (--secret-key and --server-public-key for a CURVE coordinator)",
+          endpoint_, security_.enabled() ? "CURVE" : "plain, without keys"));
+    }
+    if (event == ZMQ_EVENT_HANDSHAKE_FAILED_PROTOCOL) {
+      spdlog::warn("handshake with the coordinator at {} failed (ZMTP protocol error {:#x}); retrying", endpoint_, value);
+      return false;
+    }
     if (event == ZMQ_EVENT_DISCONNECTED) {
       if (!disconnected_) {
         spdlog::warn("lost the coordinator at {}; waiting for it to come back", endpoint_);
@@ -165,6 +186,7 @@ class CoordinatorConnection {
 
   std::string endpoint_;
   std::chrono::milliseconds timeout_;
+  net::CurveSecurity security_;
   zmq::context_t context_{1};
   zmq::socket_t socket_;
   zmq::socket_t monitor_;
