@@ -245,6 +245,9 @@ class Broker::Impl {
     QueuedRequest request{client, std::move(request_id), std::move(body), std::nullopt, now};
     if (ttl_ms > 0) request.deadline = now + std::chrono::milliseconds(ttl_ms);
     where_[std::move(key)] = Where::kQueued;
+    if (record.workers == 0)
+      spdlog::debug("broker: request {} for '{}' waits: no worker of it is registered", printable(request.request_id),
+                    printable(service));
     record.queue.push_back(std::move(request));
   }
 

@@ -169,12 +169,15 @@ TEST_F(BrokerRouting, ARequestThatKillsEveryWorkerFailsAfterTheRedeliveryLimit) 
 }
 
 TEST_F(BrokerRouting, WorkerReconnectsAfterTheBrokerRestarts) {
+  // On an ipc path of this test's own, which no other test can take while the broker is down
+  // (a tcp port given back could be).
+  broker_.process.kill();
+  const std::string endpoint = "ipc://" + dir_.file("broker.ipc");
+  broker_ = start_broker(dir_.file("broker-first.log"), kFastHeartbeat, endpoint);
   auto echo = worker("w1");
   ASSERT_TRUE(client({2000ms, 1}).request("echo", "before").ok());
 
-  std::string endpoint = broker_.endpoint;
-  broker_.process.kill();
-  std::this_thread::sleep_for(200ms);
+  broker_.process.kill();  // SIGKILL, and waited for
   broker_ = start_broker(dir_.file("broker-restarted.log"), kFastHeartbeat, endpoint);
 
   auto reply = client({500ms, 8}).request("echo", "after");

@@ -36,10 +36,16 @@ class ServicesWorkers : public ::testing::Test {
 
 TEST_F(ServicesWorkers, WorkerStartedAfterTheCoordinatorIsUsed) {
   ServicesSetup c{.data_root = world_, .workers = "{grounding: 0}", .request_timeout_ms = 4000};
-  auto services = launch_services(dir_, write_services_config(dir_, c));
+  auto services = launch_services(dir_, write_services_config(dir_, c), {"--log-level", "debug"});
   ASSERT_FALSE(services.broker.empty()) << read_text_file(services.launcher_log);
   auto submit = start_submit(services);
-  std::this_thread::sleep_for(1500ms);  // episodes now wait for grounding
+  // Until the broker holds a grounding request that no worker could take.
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (services.log("broker").find("for 'grounding' waits: no worker of it is registered") == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline && submit.running())
+    std::this_thread::sleep_for(20ms);
+  ASSERT_NE(services.log("broker").find("for 'grounding' waits: no worker of it is registered"), std::string::npos)
+      << services.log("broker");
   ASSERT_TRUE(submit.running());
   auto late = ChildProcess::spawn(bin_path("travel-grounding"),
                                   {"--config", dir_.file("services.yaml"), "--broker", services.broker},

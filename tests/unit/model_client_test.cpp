@@ -250,12 +250,24 @@ TEST(ModelClient, OnceAServerHasBeenUnreachableTooLongEveryCallFailsAtOnce) {
   EXPECT_EQ(client.counters().snapshot().http_requests, asked + 1);
 }
 
+// A loopback port of the caller's own that refuses connections: bound, never listened on, so
+// no other test can take it while it is "down"; close the descriptor to hand it on.
+std::pair<int, int> refusing_port() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  const int yes = 1;
+  ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0) return {-1, 0};
+  socklen_t size = sizeof address;
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&address), &size);
+  return {fd, ntohs(address.sin_port)};
+}
+
 TEST(ModelClient, AServerThatComesBackWithinTheUnreachableTimeoutAnswersTheWaitingCall) {
-  int port = 0;
-  {
-    StandInModelServer closed;
-    port = closed.port();
-  }
+  const auto [reserved, port] = refusing_port();
+  ASSERT_GE(reserved, 0);
   ServerOptions options = fast_options("http://127.0.0.1:" + std::to_string(port) + "/v1");
   options.retry.retries = 0;
   options.retry.backoff_max_ms = 50;
@@ -263,7 +275,11 @@ TEST(ModelClient, AServerThatComesBackWithinTheUnreachableTimeoutAnswersTheWaiti
   OpenAiClient client(options, nullptr);
   std::string answer;
   std::thread caller([&] { answer = client.chat(hello()); });
-  std::this_thread::sleep_for(std::chrono::milliseconds(400));  // refused meanwhile
+  // Refused three times meanwhile, then the server comes back on the same port.
+  for (int i = 0; i < 400 && client.counters().snapshot().retries < 3; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_GE(client.counters().snapshot().retries, 3);
+  ::close(reserved);
   StandInModelServer restarted(port);
   restarted.on_chat([](const httplib::Request&, httplib::Response& r) {
     r.set_content(StandInModelServer::chat_reply("back"), "application/json");

@@ -180,9 +180,11 @@ TEST_F(NetBroker, FullQueueRefusesTheNextRequestAtOnce) {
 
 TEST_F(NetBroker, QueuedRequestWaitsForAWorkerPastItsTimeoutWithoutBeingSentAgain) {
   start_broker();
-  auto client = make_client({100ms, 2});  // the broker's heartbeats (50 ms) keep naming it
+  // The client gives up after 2 x 300 ms without word of it; the broker's heartbeats (every
+  // 50 ms, six to a timeout: room for a loaded machine) keep naming it for 2.5 times that.
+  auto client = make_client({300ms, 2});
   const RequestId id = client.send("late", "x");
-  EXPECT_TRUE(client.poll(600ms).empty());
+  EXPECT_TRUE(client.poll(1500ms).empty());
   start_worker("late", echo);
   const auto replies = client.poll(3000ms);
   ASSERT_EQ(replies.size(), 1u);
@@ -226,15 +228,17 @@ TEST_F(NetBroker, ABusyWorkersRequestIsNeitherResentNorAnsweredTwice) {
   std::atomic<int> calls{0};
   start_worker("slow", [&](std::string_view body) {
     ++calls;
-    std::this_thread::sleep_for(400ms);
+    std::this_thread::sleep_for(1200ms);
     return echo(body);
   });
   start_worker("slow", [&](std::string_view body) {
     ++calls;
-    std::this_thread::sleep_for(400ms);
+    std::this_thread::sleep_for(1200ms);
     return echo(body);
   });
-  auto client = make_client({100ms, 2});  // shorter than the work: the heartbeats say it is held
+  // 2 x 300 ms is half the work: only the heartbeats (every 50 ms) saying it is held keep the
+  // client from sending it again.
+  auto client = make_client({300ms, 2});
   auto reply = client.request("slow", "x");
   ASSERT_TRUE(reply.ok()) << reply.status.message();
   EXPECT_EQ(reply.attempts, 1);
