@@ -59,14 +59,15 @@ TEST(RetrieveCommand, PrecisionOfOneLandmarkAndOfARunsLastLandmarks) {
   ASSERT_EQ(top.size(), 4u) << one.stdout;
   const auto graph = NavGraph::from_connectivity(world / "mp3d/connectivity/demo_house_connectivity.json", "demo_house");
   const auto objects = nlohmann::json::parse(read_text_file((world / "observations/objects/demo_house.json").string()));
-  const std::string head = lower_last_word(first["landmarks"].back());
+  const std::string head = lower_last_word(first["landmarks"].back().get<std::string>());
   int near = 0, named = 0;
   for (const auto& node : top) {
     near += graph.distance(node, goal) < 3.0;
     bool has_name = false;
     for (const auto& object : objects.value(node, nlohmann::json::array())) {
-      std::string name = object["name"];
-      for (char& c : name) c = (c == '#' || c == '_' || c == '-') ? ' ' : static_cast<char>(std::tolower(c));
+      std::string name = object["name"].get<std::string>();
+      for (char& c : name)
+        c = (c == '#' || c == '_' || c == '-') ? ' ' : static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
       std::istringstream words(name);
       for (std::string w; words >> w;) has_name = has_name || w == head;
     }

@@ -65,7 +65,8 @@ TEST(RunEstimate, AsksNothingAndBoundsTheCallsOfARealRun) {
     const auto& hypotheses = e["hypotheses"];
     for (const auto& k : e["chosen_per_repeat"])
       if (k.get<int>() >= 0)
-        for (const auto& node : hypotheses.at(k.get<size_t>())) chosen_nodes.emplace(e["scan"], node);
+        for (const auto& node : hypotheses.at(k.get<size_t>()))
+          chosen_nodes.emplace(e["scan"].get<std::string>(), node.get<std::string>());
   }
   ASSERT_FALSE(chosen_nodes.empty());
   EXPECT_GE(grounding_requests.load(), static_cast<int>(chosen_nodes.size()))

@@ -6,6 +6,7 @@
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
+#include <sys/time.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -159,7 +160,7 @@ TEST_F(ServeCommand, ASlowClientIsDisconnectedAfterTheReadTimeoutAndFreesItsThre
   EXPECT_GE(got, 0) << "the server kept the half-sent request for 30 s";
   EXPECT_GE(held, std::chrono::milliseconds(900)) << "dropped before its read timeout";
   EXPECT_LT(held, std::chrono::seconds(10));
-  EXPECT_EQ(health, 200) << read_text_file(dir.file("serve.stderr"));
+  EXPECT_EQ(health.value_or(-1), 200) << read_text_file(dir.file("serve.stderr"));
   served.process.signal(SIGTERM);
   EXPECT_EQ(served.process.wait(std::chrono::seconds(10)), 0);
 }

@@ -160,7 +160,8 @@ TEST(FuzzRegressions, ConnectivityJson) {
 TEST(FuzzRegressions, ConfigYaml) {
   expect_outcomes<Error>(
       "config_yaml", [](const std::string& text) { (void)parse_config(text, "<regression>.yaml"); },
-      {{"flow-mapping-with-list-key.yaml", "<regression>.yaml"}, {"method-with-list-key.yaml", "<regression>.yaml"}});
+      {{"flow-mapping-with-list-key.yaml", "<regression>.yaml: '' has a key that is not a name"},
+       {"method-with-list-key.yaml", "<regression>.yaml: 'method' has a key that is not a name"}});
 }
 
 // Each kept reply through each decoder of model replies, with the outcome of each pinned: the
@@ -182,10 +183,10 @@ TEST(FuzzRegressions, ModelReplies) {
     const auto pin = pins.find(file.filename().string());
     ASSERT_NE(pin, pins.end()) << "a kept reply without pins";
     const std::string body = read_bytes(file);
-    EXPECT_EQ(outcome_of<std::exception>([&] { (void)LlmLandmarkExtractor::parse_reply(body); }), kAccepted);
-    EXPECT_EQ(outcome_of<std::exception>([&] { (void)VlmGrounder::parse_reply(body, 3); }), kAccepted);
+    EXPECT_EQ(outcome_of<model::MalformedReply>([&] { (void)LlmLandmarkExtractor::parse_reply(body); }), kAccepted);
+    EXPECT_EQ(outcome_of<model::MalformedReply>([&] { (void)VlmGrounder::parse_reply(body, 3); }), kAccepted);
     std::optional<double> rating;
-    EXPECT_EQ(outcome_of<std::exception>([&] { rating = VlmPathRater::parse_reply(body); }),
+    EXPECT_EQ(outcome_of<model::MalformedReply>([&] { rating = VlmPathRater::parse_reply(body); }),
               kAccepted);
     EXPECT_FALSE(rating.has_value()) << "none of the kept replies is a rating, yet it read " << *rating;
     nlohmann::json reply;

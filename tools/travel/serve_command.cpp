@@ -8,6 +8,8 @@
 
 #include <fstream>
 #include <iostream>
+#include <string>
+#include <vector>
 
 #include "command_config.hpp"
 #include "common/core/option_text.hpp"
@@ -57,11 +59,15 @@ void bad_request(httplib::Response& response, const std::string& field, const st
 }
 
 // An error text as a caller may see it: every mention of the data root (the server's own file
-// system) replaced by "<data root>".
-std::string for_callers(std::string message, const std::string& data_root) {
-  if (data_root.empty()) return message;
-  for (size_t at = message.find(data_root); at != std::string::npos; at = message.find(data_root, at))
-    message.replace(at, data_root.size(), "<data root>"), at += std::string("<data root>").size();
+// system), as given and as an absolute path, replaced by "<data root>". A root given as one
+// bare word ("data") is left alone where it is given so: it would match words of the text.
+std::string for_callers(std::string message, const std::vector<std::string>& data_roots) {
+  const std::string stand_in = "<data root>";
+  for (const auto& root : data_roots) {
+    if (root.empty()) continue;
+    for (size_t at = message.find(root); at != std::string::npos; at = message.find(root, at + stand_in.size()))
+      message.replace(at, root.size(), stand_in);
+  }
   return message;
 }
 
@@ -148,7 +154,11 @@ int serve_command(const ServeArguments& args) {
                                                            net::resolve_security({}, args.security, {.connects = true}))
                              : std::make_unique<Navigator>(config);
 
-  const std::string data_root = navigator->data_root().root().string();
+  const std::filesystem::path given_root = navigator->data_root().root();
+  std::string absolute_root = std::filesystem::absolute(given_root).lexically_normal().string();
+  while (absolute_root.size() > 1 && absolute_root.back() == '/') absolute_root.pop_back();
+  std::vector<std::string> data_root = {absolute_root};
+  if (given_root.string().find('/') != std::string::npos) data_root.push_back(given_root.string());
   const size_t max_body = args.max_body_bytes;
   const auto too_large = [max_body](httplib::Response& response) {
     reply(response, 413, {{"error", "the body is over " + std::to_string(max_body) + " bytes (--max-body-bytes)"},
@@ -204,7 +214,7 @@ int serve_command(const ServeArguments& args) {
     try {
       nlohmann::json record = navigator->navigate(episode);
       if (record["error"].is_string()) {
-        record["error"] = for_callers(record["error"], data_root);
+        record["error"] = for_callers(record["error"].get<std::string>(), data_root);
         return reply(response, 500, {{"error", record["error"]}, {"record", record}});
       }
       reply(response, 200, record);
