@@ -7,13 +7,28 @@
 
 namespace travel {
 
+namespace {
+
+// "<source>: malformed JSON (...)", and where the parser ran out of text (a file cut mid-entry,
+// whatever token it was cut in) a plain word that says so.
+std::string malformed(const std::string& source, const nlohmann::json::exception& e, std::uintmax_t size) {
+  std::string message = source + ": malformed JSON (" + e.what() + ")";
+  if (const auto* parse = dynamic_cast<const nlohmann::json::parse_error*>(&e); parse && parse->byte >= size)
+    message += ": the text ends before the JSON does (cut short?)";
+  return message;
+}
+
+}  // namespace
+
 nlohmann::json read_json_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error("could not open " + path.string() + ": is the path valid?");
   try {
     return nlohmann::json::parse(in);
   } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for a number like 1e400
-    throw Error(path.string() + ": malformed JSON (" + e.what() + ")");
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(path, ec);
+    throw Error(malformed(path.string(), e, ec ? std::numeric_limits<std::uintmax_t>::max() : size));
   }
 }
 
@@ -21,7 +36,7 @@ nlohmann::json parse_json_text(std::string_view text, const std::string& source)
   try {
     return nlohmann::json::parse(text);
   } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range for a number like 1e400
-    throw Error(source + ": malformed JSON (" + e.what() + ")");
+    throw Error(malformed(source, e, text.size()));
   }
 }
 

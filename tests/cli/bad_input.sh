@@ -46,7 +46,7 @@ python3 "$source_dir/tools/demo_world/make_demo_world.py" "$dir/cut"
 episodes="$dir/cut/r2r/R2R_val_seen.json"
 cp "$episodes" "$dir/whole.json"
 head -c $(( $(wc -c < "$dir/whole.json") / 2 )) "$dir/whole.json" > "$episodes"
-expect 2 "$episodes: malformed JSON" -- "$travel" run --data "$dir/cut" --out "$dir/cut-out" --config "$source_dir/configs/local.yaml"
+expect 2 "the text ends before the JSON does (cut short?)" -- "$travel" run --data "$dir/cut" --out "$dir/cut-out" --config "$source_dir/configs/local.yaml"
 [ ! -e "$dir/cut-out/episodes.jsonl" ] || { echo "FAILED: a cut episode file was run"; exit 1; }
 python3 - "$dir/whole.json" "$episodes" <<'PY'
 import json, sys

@@ -140,9 +140,17 @@ TEST(Episodes, AFileCutMidEntryIsNamedAsEndingEarly) {
     const auto file = dir.write("R2R_cut.json", whole.substr(0, cut));
     const std::string e = error_of([&] { load_r2r_episodes(file); });
     EXPECT_NE(e.find(file.string() + ": malformed JSON"), std::string::npos) << e;
-    EXPECT_NE(e.find("unexpected end of input"), std::string::npos) << e;
-    EXPECT_FALSE(error_of([&] { load_r2r_paths(file); }).empty());
+    EXPECT_NE(e.find("the text ends before the JSON does (cut short?)"), std::string::npos) << e;
+    EXPECT_EQ(error_of([&] { load_r2r_paths(file); }), e);
   }
+}
+
+TEST(Episodes, MalformedJsonThatIsNotCutShortIsNotCalledCut) {
+  TempDir dir;
+  const auto file = dir.write("R2R_bad.json", R"([{"scan": "s", "path_id": 7,, "path": ["a"]}])");
+  const std::string e = error_of([&] { load_r2r_episodes(file); });
+  EXPECT_NE(e.find(file.string() + ": malformed JSON"), std::string::npos) << e;
+  EXPECT_EQ(e.find("cut short"), std::string::npos) << e;
 }
 
 TEST(Episodes, AnIdTheFileHoldsTwiceIsRefusedNamingFileIdAndBothEntries) {

@@ -185,6 +185,7 @@ class CurveBroker : public ::testing::Test {
                                             allowed_client_.public_key + "\n");
     auto options = with_endpoint<BrokerOptions>("tcp://127.0.0.1:*");
     options.heartbeat = kFastHeartbeat;
+    options.unserved_timeout = 2000ms;  // a request for a service nobody serves fails after 2 s, not 30
     options.security = {server_, "", dir_.path() / "allowed"};
     broker_ = std::make_unique<Broker>(broker_context_, options);
     broker_thread_ = std::thread([this] { broker_->run(); });
@@ -301,7 +302,10 @@ TEST_F(CurveBroker, AWrongServerKeyNeverConnects) {
 TEST_F(CurveBroker, APlainWorkerIsNotServedByACurveBroker) {
   Worker& plain = start_worker(CurveSecurity{}, "plain");  // loopback, so allowed to try
   auto client = make_client(as(allowed_client_, server_.public_key), {300ms, 2});
-  EXPECT_FALSE(client.request("echo", "hello").ok());
+  const auto refused = client.request("echo", "hello");
+  EXPECT_EQ(refused.status.code(), travel::v1::STATUS_CODE_UNAVAILABLE) << refused.status.message();
+  EXPECT_NE(refused.status.message().find("no worker of service 'echo' was registered"), std::string::npos)
+      << "the plain worker registered: " << refused.status.message();
   EXPECT_EQ(plain.counters().requests_served, 0u);
   // The positive control: the same client, and a worker of the same service with keys, is served.
   Worker& keyed = start_worker(as(allowed_worker_, server_.public_key), "keyed");

@@ -170,7 +170,7 @@ int serve_command(const ServeArguments& args) {
   server.set_keep_alive_timeout(args.read_timeout_s);
   // httplib's own refusals (413 over the limit, 400 for a request it cannot read) come without a
   // body: given one in the form of the others.
-  server.set_error_handler([too_large](const httplib::Request&, httplib::Response& response) {
+  server.set_error_handler(httplib::Server::HandlerWithResponse([too_large](const httplib::Request&, httplib::Response& response) {
     if (!response.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
     if (response.status == 413) {
       too_large(response);
@@ -180,7 +180,7 @@ int serve_command(const ServeArguments& args) {
                                                        : "HTTP status " + std::to_string(status)}});
     }
     return httplib::Server::HandlerResponse::Handled;
-  });
+  }));
   const int threads = std::max(1, args.threads);
   server.new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<size_t>(threads)); };
   server.set_pre_routing_handler([&token](const httplib::Request& request, httplib::Response& response) {
