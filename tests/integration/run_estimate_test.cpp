@@ -1,6 +1,6 @@
 // `travel run --estimate` asks nothing, and its bound holds: a real run of the same config
 // against a stand-in server makes no more calls per stage than the estimate says, and no fewer
-// grounding calls than the nodes its chosen paths visit (each was grounded to be scored).
+// grounding calls than the nodes its episodes record as grounded.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -59,18 +59,24 @@ TEST(RunEstimate, AsksNothingAndBoundsTheCallsOfARealRun) {
   const auto summary = nlohmann::json::parse(read_text_file(dir.file("run/summary.json")));
   EXPECT_EQ(landmarks, summary["episodes"].get<long long>());  // one landmark call per episode
   EXPECT_EQ(landmark_requests.load(), landmarks);
-  std::set<std::pair<std::string, std::string>> chosen_nodes;  // (scan, viewpoint)
+  // Each episode grounds a node at most once, with all its landmarks (grounding_schedule.hpp),
+  // and writes the cells it did not ground as null: the nodes of its hypotheses with a grounded
+  // cell each cost one call (no reply cache here).
+  long long grounded_nodes = 0;
   for (const auto& line : read_lines(dir.path() / "run" / "episodes.jsonl")) {
     const auto e = nlohmann::json::parse(line);
+    std::set<std::string> grounded;
     const auto& hypotheses = e["hypotheses"];
-    for (const auto& k : e["chosen_per_repeat"])
-      if (k.get<int>() >= 0)
-        for (const auto& node : hypotheses.at(k.get<size_t>()))
-          chosen_nodes.emplace(e["scan"].get<std::string>(), node.get<std::string>());
+    const auto& matrices = e["grounding"];
+    ASSERT_TRUE(matrices.is_array() && matrices.size() == hypotheses.size()) << line.substr(0, 300);
+    for (size_t h = 0; h < hypotheses.size(); ++h)
+      for (const auto& row : matrices[h])
+        for (size_t k = 0; k < row.size() && k < hypotheses[h].size(); ++k)
+          if (row[k].is_number()) grounded.insert(hypotheses[h][k].get<std::string>());
+    grounded_nodes += static_cast<long long>(grounded.size());
   }
-  ASSERT_FALSE(chosen_nodes.empty());
-  EXPECT_GE(grounding_requests.load(), static_cast<int>(chosen_nodes.size()))
-      << "fewer grounding calls than the nodes of the chosen paths";
+  ASSERT_GT(grounded_nodes, 0);
+  EXPECT_GE(grounding_requests.load(), grounded_nodes) << "fewer grounding calls than the nodes the episodes grounded";
   EXPECT_LE(grounding_requests.load(), grounding);
 }
 
