@@ -12,7 +12,8 @@ namespace travel {
 
 // Reads an R2R JSON file (an array of paths, each with "instructions"). An empty `scans` keeps
 // every scan. An entry with "start" instead of "path", or a "path" of its start alone, has no
-// reference (Episode::has_reference). Throws travel::Error naming the file and the offending entry.
+// reference (Episode::has_reference). Throws travel::Error naming the file and the offending entry,
+// also for an episode id a file holds twice.
 //
 // A REVERIE file has the same shape with "objId" (the target object) and "id" ("<path_id>_<objId>")
 // in each entry; its episodes are Task::kReverie, with ids "<path_id>_<objId>_<instruction index>"

@@ -81,6 +81,36 @@ BatchHandler recording_echo_ignored() {
   };
 }
 
+// A worker that says READY and then nothing is dropped once liveness x interval has passed, and
+// not before: timed for two settings of the same interval, so the liveness is what counts.
+TEST(BrokerHeartbeat, ASilentWorkerIsDroppedAfterLivenessTimesTheIntervalAndNotBefore) {
+  for (const mdp::Heartbeat heartbeat : {mdp::Heartbeat{40ms, 4}, mdp::Heartbeat{40ms, 12}}) {
+    SCOPED_TRACE(std::to_string(heartbeat.liveness) + " x 40 ms");
+    zmq::context_t context;
+    BrokerOptions options;
+    options.endpoint = "tcp://127.0.0.1:*";
+    options.heartbeat = heartbeat;
+    Broker broker(context, options);
+    std::thread thread([&] { broker.run(); });
+    zmq::socket_t silent(context, zmq::socket_type::dealer);
+    silent.set(zmq::sockopt::linger, 0);
+    silent.connect(broker.endpoint());
+    auto ready = make_frames({"", mdp::kWorkerHeader, "", "quiet"});
+    ready[2] = make_command_frame(static_cast<std::uint8_t>(mdp::WorkerCommand::kReady));
+    const auto sent = std::chrono::steady_clock::now();
+    ASSERT_TRUE(try_send(silent, ready));
+    while (broker.counters().workers_expired == 0 && std::chrono::steady_clock::now() - sent < 10s)
+      std::this_thread::sleep_for(2ms);
+    const auto dropped_after = std::chrono::steady_clock::now() - sent;
+    broker.stop();
+    thread.join();
+    ASSERT_EQ(broker.counters().workers_expired, 1u) << "never dropped";
+    EXPECT_GE(dropped_after, heartbeat.interval * heartbeat.liveness);
+    // The broker looks once an interval; 2 s more is room for a loaded machine.
+    EXPECT_LT(dropped_after, heartbeat.interval * (heartbeat.liveness + 1) + 2s);
+  }
+}
+
 TEST_F(NetBroker, RequestReachesTheWorkerAndTheReplyComesBack) {
   start_broker();
   start_worker("echo", echo);
@@ -150,9 +180,11 @@ TEST_F(NetBroker, FullQueueRefusesTheNextRequestAtOnce) {
 
 TEST_F(NetBroker, QueuedRequestWaitsForAWorkerPastItsTimeoutWithoutBeingSentAgain) {
   start_broker();
-  auto client = make_client({100ms, 2});  // the broker's heartbeats (50 ms) keep naming it
+  // The client gives up after 2 x 300 ms without word of it; the broker's heartbeats (every
+  // 50 ms, six to a timeout: room for a loaded machine) keep naming it for 2.5 times that.
+  auto client = make_client({300ms, 2});
   const RequestId id = client.send("late", "x");
-  EXPECT_TRUE(client.poll(600ms).empty());
+  EXPECT_TRUE(client.poll(1500ms).empty());
   start_worker("late", echo);
   const auto replies = client.poll(3000ms);
   ASSERT_EQ(replies.size(), 1u);
@@ -196,15 +228,17 @@ TEST_F(NetBroker, ABusyWorkersRequestIsNeitherResentNorAnsweredTwice) {
   std::atomic<int> calls{0};
   start_worker("slow", [&](std::string_view body) {
     ++calls;
-    std::this_thread::sleep_for(400ms);
+    std::this_thread::sleep_for(1200ms);
     return echo(body);
   });
   start_worker("slow", [&](std::string_view body) {
     ++calls;
-    std::this_thread::sleep_for(400ms);
+    std::this_thread::sleep_for(1200ms);
     return echo(body);
   });
-  auto client = make_client({100ms, 2});  // shorter than the work: the heartbeats say it is held
+  // 2 x 300 ms is half the work: only the heartbeats (every 50 ms) saying it is held keep the
+  // client from sending it again.
+  auto client = make_client({300ms, 2});
   auto reply = client.request("slow", "x");
   ASSERT_TRUE(reply.ok()) << reply.status.message();
   EXPECT_EQ(reply.attempts, 1);
