@@ -32,7 +32,8 @@ ZERO = dict({"goal": 0.0, "alignment": 0.0, "length_prior": 0.0, "direction": 0.
              "goal_room": 0.0, "per_hop": 0.0}, **ACTIONS)
 TUNED = dict({"goal": 1.0, "alignment": 2.0, "length_prior": 0.15, "direction": 0.3, "floor": 0.5, "penultimate": 0.25,
               "goal_room": 1.0, "per_hop": 0.1}, **ACTIONS)
-FITTED_NO_ACTIONS = dict(FITTED_NO_ACTIONS_PLACEHOLDER, goal_room=1.0, **ACTIONS)
+FITTED_NO_ACTIONS = dict({"goal": 2.228, "alignment": 5.255, "length_prior": 0.257, "direction": 0.921, "floor": 2.104,
+                          "penultimate": 0.875, "per_hop": 0.063, "goal_room": 1.0}, **ACTIONS)
 FITTED = {"goal": 2.080, "alignment": 4.609, "length_prior": 0.254, "direction": 0.576, "floor": 0.985,
           "penultimate": 0.841, "per_hop": 0.043, "turns": 0.802, "turns_extra": 0.304, "last_turn": 0.344,
           "climbs": 1.930, "climbs_extra": 0.670, "last_seen": 0.380, "goal_room": 1.0}
