@@ -1,29 +1,15 @@
 #include "common/method/actions.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <numbers>
 #include <unordered_set>
 
+#include "common/method/letter_words.hpp"
+
 namespace travel {
 
 namespace {
-
-std::vector<std::string> lower_words(const std::string& text) {
-  std::vector<std::string> words;
-  std::string word;
-  for (char c : text) {
-    if (std::isalpha(static_cast<unsigned char>(c))) {
-      word += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    } else if (!word.empty()) {
-      words.push_back(std::move(word));
-      word.clear();
-    }
-  }
-  if (!word.empty()) words.push_back(std::move(word));
-  return words;
-}
 
 bool any_of_in(const std::vector<std::string>& words, size_t from, size_t to,
                const std::unordered_set<std::string_view>& set) {
@@ -72,7 +58,7 @@ std::string only(std::string_view actions, std::string_view letters) {
 }  // namespace
 
 std::string instruction_actions(const std::string& instruction) {
-  const std::vector<std::string> words = lower_words(instruction);
+  const std::vector<std::string> words = letter_words(instruction);
   std::string actions;
   for (size_t i = 0; i < words.size(); ++i) {
     const std::string& w = words[i];

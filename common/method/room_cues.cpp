@@ -1,33 +1,17 @@
 #include "common/method/room_cues.hpp"
 
 #include <algorithm>
-#include <cctype>
 #include <set>
 #include <vector>
 
 #include "common/core/error.hpp"
+#include "common/method/letter_words.hpp"
 
 namespace travel {
 
 namespace {
 
 using Words = std::vector<std::string>;
-
-// Lower-case runs of ASCII letters; everything else separates words.
-Words letter_words(std::string_view text) {
-  Words out;
-  std::string word;
-  for (char c : text) {
-    if (std::isalpha(static_cast<unsigned char>(c))) {
-      word += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    } else if (!word.empty()) {
-      out.push_back(std::move(word));
-      word.clear();
-    }
-  }
-  if (!word.empty()) out.push_back(std::move(word));
-  return out;
-}
 
 struct Phrase {
   size_t kind;
