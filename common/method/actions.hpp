@@ -7,6 +7,9 @@
 //   "Turn around and go straight. Take a left at the wall."        -> "AL"
 //   "Walk past the sofa on your left, then turn right upstairs."    -> "RU"  (a side is no turn)
 //   "Go down one flight of stairs and stop on the landing."         -> "D"
+// A left or right is a turn when a verb of motion ("turn", "go", "take", "veer", ...) is among
+// the three words before it, or "turn" or "and" follows it; "turn around" is A; "stairs" or
+// "steps" with "up" / "down" among the five words before, or "upstairs" / "downstairs", a climb.
 // A path's actions: each step's heading change against the direction it came from (the first
 // against the start heading) beyond kTurnDeg is a turn, beyond kAroundDeg a turn around; a step
 // that rises or falls more than kClimbM is a climb (consecutive climbs count once).

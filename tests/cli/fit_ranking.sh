@@ -27,11 +27,11 @@ PY
 "$travel" run --config "$dir/fitted.yaml" --data "$world" --split val_seen --out "$dir/run" >/dev/null 2>&1
 test -s "$dir/run/summary.json"
 # Bad input: an unknown term, a ranking that has no weights, a split that does not exist.
-if "$travel" fit-ranking --data "$world" --fixed nonsense --out "$dir/x.yaml" 2>"$dir/err.txt"; then exit 1; fi
+if "$travel" fit-ranking --data "$world" --fixed nonsense --out "$dir/x.yaml" >"$dir/err.txt" 2>&1; then exit 1; fi
 grep -q "'nonsense' is not a term" "$dir/err.txt"
-if "$travel" fit-ranking --config "$source_dir/configs/paper.yaml" --data "$world" --out "$dir/x.yaml" 2>"$dir/err.txt"; then exit 1; fi
+if "$travel" fit-ranking --config "$source_dir/configs/paper.yaml" --data "$world" --out "$dir/x.yaml" >"$dir/err.txt" 2>&1; then exit 1; fi
 grep -q "'method.ranking' must be combined" "$dir/err.txt"
-if "$travel" fit-ranking --data "$world" --split nowhere --out "$dir/x.yaml" 2>"$dir/err.txt"; then exit 1; fi
+if "$travel" fit-ranking --data "$world" --split nowhere --out "$dir/x.yaml" >"$dir/err.txt" 2>&1; then exit 1; fi
 grep -q "R2R_nowhere.json" "$dir/err.txt"
 test ! -e "$dir/x.yaml"
 echo "fit-ranking: ok"

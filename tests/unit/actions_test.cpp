@@ -12,7 +12,8 @@ TEST(Actions, WorkedExamplesOfInstructions) {
 }
 
 TEST(Actions, SidesAreNoTurnsAndClimbsCountOnce) {
-  EXPECT_EQ(instruction_actions("Walk past the table to your right and stop by the door."), "");
+  EXPECT_EQ(instruction_actions("Walk past the table on your right, then stop by the door."), "");
+  EXPECT_EQ(instruction_actions("Go past the chairs, right and down the hall."), "R");  // "right and": a turn
   EXPECT_EQ(instruction_actions("Go up the stairs, keep going upstairs, then make a right."), "UR");
   EXPECT_EQ(instruction_actions("Turn left, turn left again and turn around."), "LLA");
   EXPECT_EQ(instruction_actions("Left turn at the lamp."), "L");

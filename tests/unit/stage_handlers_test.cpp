@@ -143,7 +143,7 @@ TEST_F(AllNodesHandlers, WaypointsAreRetrievedAndPlannedThrough) {
   request.set_waypoints(2);
   v1::RetrievalReply reply;
   ASSERT_TRUE(reply.ParseFromString(
-      retrieval_handler(*world_, *backends_.retriever, *backends_.rooms)(request.SerializeAsString())));
+      retrieval_handler(*world_, *backends_.retriever, *backends_.rooms, backends_.pointer.get())(request.SerializeAsString())));
   // The hallway's two best nodes, as the retriever ranks them for the hallway alone.
   const auto hallway = backends_.retriever->retrieve(*world_->scene("demo_house"), {"hallway"}, 2);
   ASSERT_EQ(reply.waypoints_size(), 2);
@@ -168,7 +168,7 @@ TEST_F(AllNodesHandlers, WaypointsAreRetrievedAndPlannedThrough) {
   }
   request.set_node_scores(false);
   try {
-    (void)retrieval_handler(*world_, *backends_.retriever, *backends_.rooms)(request.SerializeAsString());
+    (void)retrieval_handler(*world_, *backends_.retriever, *backends_.rooms, backends_.pointer.get())(request.SerializeAsString());
     FAIL() << "waypoints without node scores were retrieved";
   } catch (const net::ServiceError& e) {
     EXPECT_NE(std::string(e.what()).find("waypoints needs node_scores"), std::string::npos) << e.what();
