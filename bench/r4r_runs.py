@@ -21,6 +21,8 @@ import sys
 import tempfile
 import time
 
+from tune_combined import to_yaml
+
 SOURCE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
 
@@ -52,17 +54,6 @@ def merged(base, over):
     for k, v in over.items():
         out[k] = merged(base.get(k, {}), v) if isinstance(v, dict) else v
     return out
-
-
-def yaml_of(node, indent=0):
-    lines = []
-    for key, value in node.items():
-        if isinstance(value, dict):
-            lines.append(" " * indent + f"{key}:")
-            lines.extend(yaml_of(value, indent + 2))
-        else:
-            lines.append(" " * indent + f"{key}: {json.dumps(value)}")
-    return lines
 
 
 def main():
@@ -102,7 +93,7 @@ def main():
     for name, over in args.trial:
         config = os.path.join(work, "config.yaml")
         with open(config, "w") as f:
-            f.write("\n".join(yaml_of(merged(base, json.loads(over)))) + "\n")
+            f.write("\n".join(to_yaml(merged(base, json.loads(over)))) + "\n")
         out = os.path.join(work, "out")
         began = time.time()
         done = subprocess.run([args.travel, "run", "--config", config, "--data", os.path.join(work, "root"),

@@ -48,14 +48,14 @@ KNOBS = [
 
 
 def to_yaml(node, indent=0):
+    """A config's nested dict as YAML lines; each value written as JSON, which YAML reads."""
     lines = []
     for key, value in node.items():
         if isinstance(value, dict):
             lines.append(" " * indent + f"{key}:")
             lines.extend(to_yaml(value, indent + 2))
         else:
-            text = "true" if value is True else "false" if value is False else value
-            lines.append(" " * indent + f"{key}: {text}")
+            lines.append(" " * indent + f"{key}: {json.dumps(value)}")
     return lines
 
 
