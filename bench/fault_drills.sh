@@ -22,6 +22,9 @@ kill_after=${KILL_AFTER:-30}
 scans=8WUmhLawc2A,JeFG25nYj2p,mJXqzFtmKg4,r1Q1Z4BcV1o,sT4fr6TAbpF
 drills=(${DRILLS:-grounding-0 landmarks-0 retrieval-0 paths-0 alignment-0 evaluator broker coordinator})
 rm -rf "$out" && mkdir -p "$out"
+# The services keep their run journals where the drills can watch them.
+{ cat "$config"; printf '\nservices:\n  journal_dir: %s\n' "$out/journals"; } >"$out/config.yaml"
+config=$out/config.yaml
 now() { date +%s.%N; }
 launcher_pid=
 cleanup() { [ -n "$launcher_pid" ] && kill -TERM "$launcher_pid" 2>/dev/null && wait "$launcher_pid" 2>/dev/null; true; }
@@ -48,7 +51,7 @@ drill() {
     --out "$dir/out" --run-id "drill-$victim" --timeout-s 120 >"$dir/submit.log" 2>&1 &
   local submit_pid=$!
   if [ "$victim" != none ]; then
-    local journal=$dir/out/coordinator.journal
+    local journal=$out/journals/drill-$victim.coordinator.journal
     for _ in $(seq 3000); do
       [ -f "$journal" ] && [ "$(($(wc -l <"$journal") - 1))" -ge "$kill_after" ] && break
       sleep 0.02

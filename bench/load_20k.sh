@@ -91,7 +91,8 @@ phase() {
   while kill -0 "$time_pid" 2>/dev/null; do
     local client finished=0
     client=$(pgrep -P "$time_pid" -x travel || true)
-    [ -f "$dir/out/coordinator.journal" ] && finished=$(($(wc -l <"$dir/out/coordinator.journal") - 1))
+    local journal="${TRAVEL_CACHE_DIR:-$HOME/.cache/travel-cpp}/journals/load-$name.coordinator.journal"
+    [ -f "$journal" ] && finished=$(($(wc -l <"$journal") - 1))
     echo "$(python3 -c "import time,sys; print(f'{time.time()-float(sys.argv[1]):.1f}')" "$started"),$finished,$(kib "$coord_pid" VmRSS),$(kib "$coord_pid" VmHWM),$(kib "$eval_pid" VmRSS),$(kib "$eval_pid" VmHWM),${client:+$(kib "$client" VmRSS)},${client:+$(kib "$client" VmHWM)}" \
       >>"$dir/samples.csv"
     sleep 1

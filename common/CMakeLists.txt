@@ -19,6 +19,7 @@
 #   net       the transport: broker, workers, clients, CURVE
 #   process   spawning and supervising processes
 #   services  the coordinator, the evaluator, the stage workers and their codec
+#   run       a run's life: in this process or through the coordinator, its driver and sharing
 set(TRAVEL_LAYER_TABLE "")
 
 function(travel_layer name)
@@ -67,10 +68,11 @@ travel_layer(report DEPENDS eval images)
 travel_layer(net DEPENDS core PUBLIC travel_proto cppzmq CLI11::CLI11 PRIVATE spdlog::spdlog)
 travel_layer(process DEPENDS core PRIVATE spdlog::spdlog)
 travel_layer(services DEPENDS eval net PUBLIC spdlog::spdlog)
+travel_layer(run DEPENDS services process PRIVATE spdlog::spdlog)
 
 # Every layer of the pipeline, for the executables that use most of them (the CLI, tests).
 add_library(travel_common INTERFACE)
-target_link_libraries(travel_common INTERFACE travel_services travel_report travel_process spdlog::spdlog)
+target_link_libraries(travel_common INTERFACE travel_run travel_services travel_report travel_process spdlog::spdlog)
 
 # The include check, before any layer compiles.
 file(GLOB_RECURSE TRAVEL_LAYER_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.hpp ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp

@@ -34,7 +34,7 @@ struct Services {
 Services* state = nullptr;
 
 void evaluate(std::string_view input) {
-  services::Evaluator evaluator(*state->world, state->method);
+  services::Evaluator evaluator(*state->world, state->method, state->scratch / "journals");
   for (auto piece : fuzz::split_pieces(input)) {
     v1::EvaluatorMessage message;
     // Reports may only go to the scratch directory, whatever out_dir the input names.

@@ -12,11 +12,9 @@
 #include "common/config/config.hpp"
 #include "common/env/r2r_episodes.hpp"
 #include "common/pipeline/episode_flow.hpp"
-#include "common/pipeline/in_process_pipeline.hpp"
+#include "common/pipeline/loaded_pipeline.hpp"
 #include "common/services/codec.hpp"
-#include "common/backends/backend_factory.hpp"
 #include "travel/v1/run.pb.h"
-#include "common/pipeline/prepare_method.hpp"
 #include "common/pipeline/planning.hpp"
 
 namespace {
@@ -60,11 +58,11 @@ int main(int argc, char** argv) {
   config.data_root = argc > 2 ? fs::path(argv[2]) : fuzz::demo_world();
   const std::string split = argc > 3 ? argv[3] : "val_seen";
   const size_t max_episodes = argc > 4 ? std::stoul(argv[4]) : 20;
-  const World world(DataRoot(config.data_root), MapKind::kConnectivity);
-  BackendSet backends = make_backends(config, {.landmarks = true, .retrieval = true, .grounding = true, .rating = false});
-  MethodOptions method = config.method;
-  prepare_method(method, world.data_root(), config.cache_dir);
-  const InProcessPipeline pipeline(world, backends.view(), method);
+  config.map = "connectivity";
+  const LoadedPipeline loaded(config, {.landmarks = true, .retrieval = true, .grounding = true, .rating = false});
+  const World& world = loaded.world();
+  const MethodOptions& method = loaded.method();
+  const InProcessPipeline& pipeline = loaded.pipeline();
 
   auto episodes = load_r2r_episodes(DataRoot(config.data_root).split(split));
   if (episodes.size() > max_episodes) episodes.resize(max_episodes);

@@ -1,10 +1,8 @@
 #include "common/eval/predictions.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <numbers>
 
-#include "common/core/error.hpp"
 #include "common/eval/result_json.hpp"
 
 namespace travel {
@@ -32,43 +30,20 @@ nlohmann::json prediction_of(const NavGraph& graph, const std::string& instr_id,
   return {{"instr_id", instr_id}, {"trajectory", trajectory}};
 }
 
-void write_predictions(const std::filesystem::path& out_dir, const World& world) {
-  const auto episodes_file = out_dir / "episodes.jsonl";
-  std::ifstream in(episodes_file);
-  if (!in) throw Error("could not read " + episodes_file.string() + " to write predictions.json");
-  const auto partial = out_dir / "predictions.json.partial";
-  std::ofstream out(partial, std::ios::trunc);
-  if (!out) throw Error("could not write " + partial.string() + ": is the output directory writable?");
-  out << "[";
-  size_t number = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++number;
-    try {
-      const auto record = nlohmann::json::parse(line);
-      const std::string id = record.at("id");
-      const double heading = record.value("heading", 0.0);
-      const Path path = record.at("chosen").is_null() ? Path{record_start(record)}
-                                                      : record.at("chosen").get<Path>();
-      // A path of one point needs no graph (a failed episode's scan may not even be readable).
-      nlohmann::json entry =
-          path.size() == 1
-              ? nlohmann::json{{"instr_id", id}, {"trajectory", {nlohmann::json::array({path[0], heading, 0.0})}}}
-              : prediction_of(world.scene(record.at("scan").get<std::string>())->full_graph(), id, path, heading);
-      if (record.value("task", "") == "reverie") {
-        const auto& pointed = record.value("pointed_object", nlohmann::json());
-        entry["predObjId"] = pointed.is_null() ? kNoObject : pointed.get<int>();
-      }
-      out << (number > 1 ? ",\n " : "\n ") << entry.dump();
-    } catch (const std::exception& e) {
-      throw Error(episodes_file.string() + " line " + std::to_string(number) + ": no prediction: " + e.what());
-    }
+nlohmann::json prediction_of_record(const World& world, const nlohmann::json& record) {
+  const std::string id = record.at("id");
+  const double heading = record.value("heading", 0.0);
+  const Path path = record.at("chosen").is_null() ? Path{record_start(record)} : record.at("chosen").get<Path>();
+  // A path of one point needs no graph (a failed episode's scan may not even be readable).
+  nlohmann::json entry =
+      path.size() == 1
+          ? nlohmann::json{{"instr_id", id}, {"trajectory", {nlohmann::json::array({path[0], heading, 0.0})}}}
+          : prediction_of(world.scene(record.at("scan").get<std::string>())->full_graph(), id, path, heading);
+  if (record.value("task", "") == "reverie") {
+    const auto& pointed = record.value("pointed_object", nlohmann::json());
+    entry["predObjId"] = pointed.is_null() ? kNoObject : pointed.get<int>();
   }
-  out << "\n]\n";
-  out.flush();
-  if (!out) throw Error("could not write " + partial.string() + ": disk full?");
-  std::error_code ec;
-  std::filesystem::rename(partial, out_dir / "predictions.json", ec);
-  if (ec) throw Error("could not move " + partial.string() + " to predictions.json: " + ec.message());
+  return entry;
 }
 
 }  // namespace travel

@@ -8,7 +8,6 @@
 //
 // A REVERIE episode's entry (instr_id "<path_id>_<objId>_<k>") also has "predObjId": the object
 // it points at from its stop, kNoObject when it points at none (or failed).
-#include <filesystem>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -23,8 +22,7 @@ inline constexpr int kNoObject = -1;  // REVERIE's predObjId of an agent that po
 
 nlohmann::json prediction_of(const NavGraph& graph, const std::string& instr_id, const Path& path, double start_heading);
 
-// OUT/predictions.json from OUT/episodes.jsonl (read one line at a time), on the world's full
-// graphs. Throws travel::Error naming the file and line at fault.
-void write_predictions(const std::filesystem::path& out_dir, const World& world);
+// The entry of one episodes.jsonl record, on the world's full graphs.
+nlohmann::json prediction_of_record(const World& world, const nlohmann::json& record);
 
 }  // namespace travel

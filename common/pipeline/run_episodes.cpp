@@ -8,6 +8,13 @@
 
 namespace travel {
 
+EpisodeResult run_metered(const InProcessPipeline& pipeline, const Episode& episode) {
+  EpisodeMeter meter;  // this episode's model usage, apart from the other threads'
+  EpisodeResult result = pipeline.run(episode);
+  result.usage.stages = meter.usage().stages;
+  return result;
+}
+
 std::vector<EpisodeResult> run_episodes(const InProcessPipeline& pipeline, const std::vector<Episode>& episodes,
                                         int threads, const ProgressFn& progress, std::vector<double>* seconds) {
   std::vector<EpisodeResult> results(episodes.size());
@@ -20,11 +27,7 @@ std::vector<EpisodeResult> run_episodes(const InProcessPipeline& pipeline, const
   auto work = [&] {
     for (size_t i = next++; i < episodes.size(); i = next++) {
       const auto start = std::chrono::steady_clock::now();
-      {
-        EpisodeMeter meter;  // this episode's model usage, apart from the other threads'
-        results[i] = pipeline.run(episodes[i]);
-        results[i].usage.stages = meter.usage().stages;
-      }
+      results[i] = run_metered(pipeline, episodes[i]);
       if (seconds) (*seconds)[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (progress) {
         std::lock_guard lock(progress_mutex);

@@ -8,6 +8,9 @@
 
 namespace travel {
 
+// One episode, with what its model calls cost apart from other threads' (EpisodeMeter).
+EpisodeResult run_metered(const InProcessPipeline& pipeline, const Episode& episode);
+
 // `progress(done, total)` is called from worker threads, serialised.
 using ProgressFn = std::function<void(size_t done, size_t total)>;
 

@@ -111,6 +111,7 @@ class Coordinator::Impl {
     kAlignment,
     kRating,
     kEvaluate,
+    kRecordOf,  // the record of an episode finished before, for a client that sent it again
     kCloseRun,
     kCapacity  // the broker's mmi.capacity answer for the service in run_id
   };
@@ -133,6 +134,7 @@ class Coordinator::Impl {
     bool open = false;  // the evaluator has accepted it
     bool reopening = false;
     std::vector<uint64_t> awaiting_reopen;  // flights to evaluate once the evaluator has it again
+    std::vector<uint64_t> records_awaiting_reopen;  // finished sequences whose record to ask for then
     bool closing = false;
     uint64_t expected = 0;
     bool close_sent = false;
@@ -152,6 +154,7 @@ class Coordinator::Impl {
   struct Finished {
     std::string run_id;
     FinishedEpisode episode;
+    std::string record, prediction;
   };
 
   struct Task {
@@ -255,7 +258,7 @@ class Coordinator::Impl {
     run.client = client;
     run.options = options;
     try {
-      run.journal = std::make_unique<RunJournal>(run_journal_file(options_.journal_dir, options), options);
+      run.journal = std::make_unique<RunJournal>(journal_file(options_.journal_dir, id, "coordinator"), options);
     } catch (const std::exception& e) {
       return reject(client, "run " + id + " cannot keep its journal: " + e.what() +
                                 " (services.journal_dir names a writable directory for it)");
@@ -294,9 +297,8 @@ class Coordinator::Impl {
     uint64_t dropped = 0;
     for (int i = 0; i < batch.episodes_size(); ++i) {
       const uint64_t sequence = first + static_cast<uint64_t>(i);
-      if (run.is_done(sequence)) {
-        const auto error = run.errors_of.find(sequence);
-        episode_done(run, batch.episodes(i).id(), sequence, error == run.errors_of.end() ? "" : error->second);
+      if (run.is_done(sequence)) {  // its record is the evaluator's
+        ask_record_of(run, sequence);
         continue;
       }
       if (run.unfinished.count(sequence)) continue;  // sent again while it runs
@@ -305,7 +307,9 @@ class Coordinator::Impl {
         continue;
       }
       run.unfinished.insert(sequence);
-      const auto [taken, fresh] = run.sequence_of_id.emplace(batch.episodes(i).id(), sequence);
+      const auto [taken, fresh] = run.options.repeated_ids()
+                                      ? std::pair{run.sequence_of_id.end(), true}
+                                      : run.sequence_of_id.emplace(batch.episodes(i).id(), sequence);
       if (!fresh && taken->second != sequence) {
         // The same id at another position: not run a second time, but an error record of its
         // own, so that the client's count and the evaluator's agree and nothing goes missing.
@@ -336,12 +340,15 @@ class Coordinator::Impl {
     }
   }
 
-  void episode_done(const Run& run, const std::string& episode_id, uint64_t sequence, const std::string& error) {
+  void episode_done(const Run& run, const Finished& finished) {
     v1::CoordinatorMessage done;
-    done.mutable_episode_done()->set_run_id(run.id);
-    done.mutable_episode_done()->set_episode_id(episode_id);
-    done.mutable_episode_done()->set_sequence(sequence);
-    done.mutable_episode_done()->set_error(error);
+    auto* episode = done.mutable_episode_done();
+    episode->set_run_id(run.id);
+    episode->set_episode_id(finished.episode.episode_id);
+    episode->set_sequence(finished.episode.sequence);
+    episode->set_error(finished.episode.error);
+    episode->set_record(finished.record);
+    episode->set_prediction(finished.prediction);
     reply_to(run.client, done);
   }
 
@@ -531,6 +538,7 @@ class Coordinator::Impl {
     release(task.service);
     if (task.stage == Stage::kOpenRun || task.stage == Stage::kCloseRun) return handle_run_reply(task, reply);
     if (task.stage == Stage::kReopenRun) return handle_reopened(task, reply);
+    if (task.stage == Stage::kRecordOf) return handle_record_of(task.run_id, task.offset, reply);
     if (!flights_.count(task.flight)) return;
     if (task.stage == Stage::kEvaluate) return handle_evaluated(task.flight, reply);
     if (!reply.ok()) {
@@ -667,7 +675,7 @@ class Coordinator::Impl {
                    flights_.at(id).flow.episode().id, reply.status.message());
       return evaluate(id);
     }
-    std::string error;
+    std::string error, record, prediction;
     if (!reply.ok())
       error = "evaluator failed to record the result: " + reply.status.message();
     else if (!evaluated.ParseFromString(reply.body))
@@ -677,8 +685,11 @@ class Coordinator::Impl {
       return reopen(run);
     } else if (evaluated.status().code() != v1::STATUS_CODE_OK)
       error = "evaluator failed to record the result: " + evaluated.status().message();
-    else
+    else {
       error = evaluated.episode_error();
+      record = std::move(*evaluated.mutable_record());
+      prediction = std::move(*evaluated.mutable_prediction());
+    }
     Flight flight = std::move(flights_.at(id));
     flights_.erase(id);
     try {
@@ -688,7 +699,8 @@ class Coordinator::Impl {
     }
     run.unfinished.erase(flight.sequence);
     mark_done(run, flight.sequence, error);
-    finished_.push_back({run.id, {flight.sequence, flight.flow.episode().id, error}});
+    finished_.push_back({run.id, {flight.sequence, flight.flow.episode().id, error}, std::move(record),
+                         std::move(prediction)});
     maybe_close(run);
   }
 
@@ -697,7 +709,8 @@ class Coordinator::Impl {
   void announce_finished() {
     if (finished_.empty()) return;
     std::set<std::string> synced;
-    for (const auto& [run_id, episode] : finished_) {
+    for (const auto& finished : finished_) {
+      const auto& run_id = finished.run_id;
       const auto run = runs_.find(run_id);
       if (run == runs_.end() || !synced.insert(run_id).second) continue;
       try {
@@ -706,10 +719,43 @@ class Coordinator::Impl {
         spdlog::error("run {}: {}: its last episodes would run again after a restart", run_id, e.what());
       }
     }
-    for (const auto& [run_id, episode] : std::exchange(finished_, {})) {
-      const auto run = runs_.find(run_id);
-      if (run != runs_.end()) episode_done(run->second, episode.episode_id, episode.sequence, episode.error);
+    for (const auto& finished : std::exchange(finished_, {})) {
+      const auto run = runs_.find(finished.run_id);
+      if (run != runs_.end()) episode_done(run->second, finished);
     }
+  }
+
+  void ask_record_of(const Run& run, uint64_t sequence) {
+    v1::EvaluatorMessage ask;
+    ask.set_run_id(run.id);
+    ask.mutable_record_of()->set_sequence(sequence);
+    send(Stage::kRecordOf, 0, kEvaluatorService, ask.SerializeAsString(), run.id, sequence);
+  }
+
+  // An episode finished before, sent again: its EpisodeDone carries the evaluator's record of
+  // it; one the evaluator has none of (it never recorded it) goes without, with its error.
+  void handle_record_of(const std::string& run_id, uint64_t sequence, const net::Reply& reply) {
+    auto it = runs_.find(run_id);
+    if (it == runs_.end()) return;
+    Run& run = it->second;
+    if (evaluator_silent(reply)) return ask_record_of(run, sequence);
+    v1::EvaluatorReply evaluated;
+    const bool parsed = reply.ok() && evaluated.ParseFromString(reply.body);
+    if (parsed && evaluated.status().code() == v1::STATUS_CODE_NOT_FOUND) {
+      run.records_awaiting_reopen.push_back(sequence);
+      return reopen(run);
+    }
+    const auto error = run.errors_of.find(sequence);
+    Finished finished{run.id, {sequence, evaluated.episode_id(), error == run.errors_of.end() ? "" : error->second}, {}, {}};
+    if (parsed && evaluated.status().code() == v1::STATUS_CODE_OK) {
+      finished.record = std::move(*evaluated.mutable_record());
+      finished.prediction = std::move(*evaluated.mutable_prediction());
+    } else {
+      const std::string why = !reply.ok() ? reply.status.message() : evaluated.status().message();
+      spdlog::error("run {}: no record of episode #{} finished before: {}", run.id, sequence, why);
+      if (finished.episode.error.empty()) finished.episode.error = "its record is lost: " + why;
+    }
+    episode_done(run, finished);
   }
 
   // No evaluator took the request (it is down, or restarting) or the broker went silent: the
@@ -743,10 +789,11 @@ class Coordinator::Impl {
     if (!ok) {
       const std::string why = !reply.ok() ? reply.status.message() : evaluator.status().message();
       spdlog::error("run {}: the evaluator did not open it again: {}", run.id, why);
-      return finish_run(it, false, "evaluator did not open the run again: " + why, "");
+      return finish_run(it, false, "evaluator did not open the run again: " + why);
     }
     for (uint64_t flight : std::exchange(run.awaiting_reopen, {}))
       if (flights_.count(flight)) evaluate(flight);
+    for (uint64_t sequence : std::exchange(run.records_awaiting_reopen, {})) ask_record_of(run, sequence);
     maybe_close(run);
   }
 
@@ -794,11 +841,12 @@ class Coordinator::Impl {
       run.close_sent = false;  // a restarted evaluator: open it again, then close
       return reopen(run);
     }
-    finish_run(it, ok, ok ? "" : "evaluator could not write the report: " + why, evaluator.summary_json());
+    finish_run(it, ok, ok ? "" : "evaluator could not conclude the run: " + why, evaluator.summary_json(),
+               evaluator.summary_md());
   }
 
   void finish_run(std::map<std::string, Run>::iterator it, bool ok, const std::string& why,
-                  const std::string& summary_json) {
+                  const std::string& summary_json = "", const std::string& summary_md = "") {
     Run& run = it->second;
     v1::CoordinatorMessage out;
     auto* finished = out.mutable_run_finished();
@@ -807,6 +855,7 @@ class Coordinator::Impl {
     finished->set_errors(run.errors);
     finished->set_out_dir(run.options.out_dir());
     finished->set_summary_json(summary_json);
+    finished->set_summary_md(summary_md);
     finished->set_stage_requests(run.stage_requests);
     *finished->mutable_status() = net::make_status(ok ? v1::STATUS_CODE_OK : v1::STATUS_CODE_INTERNAL, why);
     reply_to(run.client, out);

@@ -2,9 +2,10 @@
 // The coordinator takes runs from clients and streams their episodes through the stage
 // services, at most `window` in flight, each episode driven by its EpisodeFlow; it fans a
 // grounding round out in batches across the grounding workers and hands each finished episode
-// to the evaluator. A stage that fails for good turns the episode into an error record: every
-// submitted episode ends as a result or an explicit error. A run survives a restart of the
-// coordinator (its journal) and of the evaluator.
+// to the evaluator, whose record of it goes back to the run's client. A stage that fails for
+// good turns the episode into an error record: every submitted episode ends as a result or an
+// explicit error. A run survives a restart of the coordinator (its journal) and of the
+// evaluator.
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -26,7 +27,7 @@ struct CoordinatorOptions {
   std::string broker;  // where the stage services and the evaluator are reached
   int window = 512;    // episodes in flight at once, over all runs
   int grounding_batch_nodes = 8;  // nodes per grounding request
-  std::filesystem::path journal_dir;  // empty: each run's journal in its out_dir
+  std::filesystem::path journal_dir;  // the runs' journals (journal_dir_of(config))
   std::chrono::milliseconds status_interval{5000};  // a "load:" log line this often while busy
   net::RetryPolicy retry;
   MethodOptions method;

@@ -1,5 +1,5 @@
 #pragma once
-// The evaluator's journal of one run's results, in <out_dir>/evaluator.journal: each result as
+// The evaluator's journal of one run's results, in <journal_dir>/<run id>.evaluator.journal: each result as
 // the coordinator sent it (a base64 travel.v1.EpisodeResult), on disk before the evaluator
 // acknowledges it (common/core/append_log). The results are not kept in memory: the report is
 // written from this file when the run closes, in sequence order, the last record of a sequence
@@ -10,8 +10,10 @@
 //   {"seq":0,"id":"4332_0","result":"CgQ..."}
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "common/core/append_log.hpp"
@@ -21,9 +23,9 @@ namespace travel::services {
 
 class ResultSpool {
  public:
-  // Opens <out_dir>/evaluator.journal for `run_id`: a journal of the same run is resumed, anything
+  // Opens the run's journal in `journal_dir`: a journal of the same run is resumed, anything
   // else there is replaced. Throws travel::Error naming the file.
-  ResultSpool(const std::filesystem::path& out_dir, const std::string& run_id);
+  ResultSpool(const std::filesystem::path& journal_dir, const std::string& run_id);
 
   void append(const v1::EpisodeResult& result);
   // append() in two steps, so that a batch of results takes one disk sync (AppendLog::write).
@@ -37,12 +39,15 @@ class ResultSpool {
 
   // Each sequence's last result, in sequence order, read back from the file one at a time.
   void for_each(const std::function<void(v1::EpisodeResult&&)>& visit) const;
+  // The last result of one sequence; nullopt when it has none.
+  [[nodiscard]] std::optional<v1::EpisodeResult> read(uint64_t sequence) const;
 
   // The report is written: the journal goes.
   void remove() { log_.remove(); }
 
  private:
   static bool same_run(const std::filesystem::path& file, const std::string& run_id);
+  v1::EpisodeResult read_at(std::ifstream& in, uint64_t sequence, uint64_t offset) const;
 
   bool resumed_ = false;
   AppendLog log_;

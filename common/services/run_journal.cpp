@@ -32,9 +32,14 @@ nlohmann::json header(const v1::RunOptions& options) {
 
 }  // namespace
 
-std::filesystem::path run_journal_file(const std::filesystem::path& journal_dir, const v1::RunOptions& options) {
-  if (journal_dir.empty()) return std::filesystem::path(options.out_dir()) / "coordinator.journal";
-  return journal_dir / (file_safe(options.run_id()) + ".journal");
+std::filesystem::path journal_dir_of(const Config& config) {
+  if (!config.services.journal_dir.empty()) return config.services.journal_dir;
+  return config.cache_dir / "journals";
+}
+
+std::filesystem::path journal_file(const std::filesystem::path& journal_dir, const std::string& run_id,
+                                   const std::string& keeper) {
+  return journal_dir / (file_safe(run_id) + "." + keeper + ".journal");
 }
 
 bool RunJournal::same_run(const std::filesystem::path& file, const v1::RunOptions& options) {

@@ -4,7 +4,7 @@
 // A coordinator killed and started again reads it when the client opens the run again, and
 // runs only the episodes it does not list.
 //
-//   {"journal":"travel-coordinator","version":1,"run_id":"r1","out_dir":"/abs/out","split":"val_seen"}
+//   {"journal":"travel-coordinator","version":1,"run_id":"r1","out_dir":"","split":"val_seen"}
 //   {"done":0,"id":"4332_0","error":""}
 #include <cstdint>
 #include <filesystem>
@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "common/config/config.hpp"
 #include "common/core/append_log.hpp"
 #include "travel/v1/run.pb.h"
 
@@ -23,9 +24,14 @@ struct FinishedEpisode {
   std::string error;  // empty: the episode has a result
 };
 
-// Where the journal of a run goes: <journal_dir>/<run id>.journal, or with no journal_dir
-// <out_dir>/coordinator.journal.
-std::filesystem::path run_journal_file(const std::filesystem::path& journal_dir, const v1::RunOptions& options);
+// Where the coordinator and the evaluator keep their runs' journals: services.journal_dir, or
+// <cache_dir>/journals.
+std::filesystem::path journal_dir_of(const Config& config);
+
+// <journal_dir>/<run id>.<keeper>.journal, the id made a file name ('/' and the like as '_');
+// `keeper` is "coordinator" or "evaluator".
+std::filesystem::path journal_file(const std::filesystem::path& journal_dir, const std::string& run_id,
+                                   const std::string& keeper);
 
 class RunJournal {
  public:

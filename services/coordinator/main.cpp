@@ -11,6 +11,7 @@
 #include "common/config/config.hpp"
 #include "common/net/termination_signal.hpp"
 #include "common/services/coordinator.hpp"
+#include "common/services/run_journal.hpp"
 #include "common/core/option_text.hpp"
 #include "common/net/security_flags.hpp"
 #include "common/net/service_process.hpp"
@@ -40,7 +41,7 @@ int main(int argc, char** argv) {
     options.broker = broker.value_or(config.services.broker);
     options.window = config.services.window;
     options.grounding_batch_nodes = config.services.grounding_batch_nodes;
-    options.journal_dir = config.services.journal_dir;
+    options.journal_dir = travel::services::journal_dir_of(config);
     options.retry.timeout = std::chrono::milliseconds(config.services.request_timeout_ms);
     options.retry.max_attempts = config.services.request_retries;
     options.retry.deadline = std::chrono::milliseconds(config.services.request_deadline_ms);

@@ -73,7 +73,7 @@ class ServicesFaults : public ::testing::TestWithParam<std::string> {
 
   // Episodes the coordinator has journaled as finished so far.
   size_t journaled() const {
-    const auto lines = read_lines(dir_.path() / "out" / "coordinator.journal");
+    const auto lines = read_lines(dir_.path() / "journals" / "drill.coordinator.journal");
     return lines.empty() ? 0 : lines.size() - 1;
   }
 
@@ -97,8 +97,8 @@ class ServicesFaults : public ::testing::TestWithParam<std::string> {
     }
     EXPECT_EQ(ids.size(), baseline_.size()) << "an episode is missing or twice";
     // The run is over: neither journal is left behind.
-    EXPECT_FALSE(std::filesystem::exists(dir_.path() / "out" / "coordinator.journal"));
-    EXPECT_FALSE(std::filesystem::exists(dir_.path() / "out" / "evaluator.journal"));
+    EXPECT_FALSE(std::filesystem::exists(dir_.path() / "journals" / "drill.coordinator.journal"));
+    EXPECT_FALSE(std::filesystem::exists(dir_.path() / "journals" / "drill.evaluator.journal"));
   }
 
   TempDir dir_;
@@ -118,7 +118,7 @@ TEST_P(ServicesFaults, ProcessKilledMidRunIsRestartedAndTheRunCompletesUnchanged
   if (victim == "coordinator") {
     // Stopped, its journal torn as if it died writing a record, then killed.
     ::kill(*pid, SIGSTOP);
-    std::ofstream(dir_.path() / "out" / "coordinator.journal", std::ios::app) << R"({"done":99999,"id":"tor)";
+    std::ofstream(dir_.path() / "journals" / "drill.coordinator.journal", std::ios::app) << R"({"done":99999,"id":"tor)";
   }
   ::kill(*pid, SIGKILL);
   const auto result = finish_travel(submit, dir_.file("submit.stderr"), 120s);

@@ -70,7 +70,7 @@ inline std::filesystem::path write_services_config(const TempDir& dir, const Ser
       "  workers: " + c.workers + "\n  heartbeat_ms: " + std::to_string(c.heartbeat_ms) +
       "\n  liveness: " + std::to_string(c.liveness) + "\n  request_timeout_ms: " + std::to_string(c.request_timeout_ms) +
       "\n  request_retries: " + std::to_string(c.request_retries) + "\n  window: " + std::to_string(c.window) +
-      "\n  log_dir: " + dir.file("logs") + "\n";
+      "\n  log_dir: " + dir.file("logs") + "\n  journal_dir: " + dir.file("journals") + "\n";
   return dir.write("services.yaml", yaml);
 }
 

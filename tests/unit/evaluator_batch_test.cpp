@@ -52,8 +52,8 @@ TEST(EvaluatorBatch, EachMessageGetsItsOwnAnswerAndTheResultsAreJournaledBeforeT
   if (!fs::exists(demo)) GTEST_SKIP() << "no demo world at " << demo << " (python3 tools/demo_world/make_demo_world.py data/demo)";
   const World world(DataRoot(demo), MapKind::kConnectivity);
   MethodOptions method;
-  services::Evaluator evaluator(world, method);
   testing::TempDir out;
+  services::Evaluator evaluator(world, method, out.path() / "journals");
   v1::EvaluatorReply reply;
   ASSERT_TRUE(reply.ParseFromString(evaluator.handle(open_message("r1", out.path()))));
   ASSERT_EQ(reply.status().code(), v1::STATUS_CODE_OK) << reply.status().message();
@@ -77,7 +77,7 @@ TEST(EvaluatorBatch, EachMessageGetsItsOwnAnswerAndTheResultsAreJournaledBeforeT
   ASSERT_TRUE(reply.ParseFromString(outcomes[6].reply));
   EXPECT_EQ(reply.status().code(), v1::STATUS_CODE_NOT_FOUND);
   // The journal header and the five results are in the file when the batch's answers exist.
-  EXPECT_EQ(lines_of(out.path() / "evaluator.journal"), 6u);
+  EXPECT_EQ(lines_of(out.path() / "journals" / "r1.evaluator.journal"), 6u);
 
   v1::EvaluatorMessage close;
   close.mutable_close_run()->set_run_id("r1");
@@ -95,8 +95,8 @@ TEST(EvaluatorBatch, ARestartedCoordinatorsResumedOpenOfAClosedRunKeepsTheCloseA
   const fs::path demo = fs::path(TRAVEL_SOURCE_DIR) / "data" / "demo";
   if (!fs::exists(demo)) GTEST_SKIP() << "no demo world at " << demo << " (python3 tools/demo_world/make_demo_world.py data/demo)";
   const World world(DataRoot(demo), MapKind::kConnectivity);
-  services::Evaluator evaluator(world, MethodOptions{});
   testing::TempDir out;
+  services::Evaluator evaluator(world, MethodOptions{}, out.path() / "journals");
   const auto answer = [&](const std::string& body) {
     v1::EvaluatorReply reply;
     EXPECT_TRUE(reply.ParseFromString(evaluator.handle(body)));
@@ -131,9 +131,9 @@ TEST(EvaluatorBatch, ARunWhoseEvaluatorOptionsDifferIsRefusedAndTheRunsOptionsAr
   const fs::path demo = fs::path(TRAVEL_SOURCE_DIR) / "data" / "demo";
   if (!fs::exists(demo)) GTEST_SKIP() << "no demo world at " << demo << " (python3 tools/demo_world/make_demo_world.py data/demo)";
   const World world(DataRoot(demo), MapKind::kConnectivity);
-  services::Evaluator evaluator(world, MethodOptions{});
-  evaluator.check_options(run_options(parse_config("", "")), "travel-evaluator (test)");
   testing::TempDir out;
+  services::Evaluator evaluator(world, MethodOptions{}, out.path() / "journals");
+  evaluator.check_options(run_options(parse_config("", "")), "travel-evaluator (test)");
   const auto open_with = [&](const std::string& run_id, const std::string& yaml) {
     v1::EvaluatorMessage m;
     m.mutable_open_run()->set_run_id(run_id);
@@ -161,6 +161,64 @@ TEST(EvaluatorBatch, ARunWhoseEvaluatorOptionsDifferIsRefusedAndTheRunsOptionsAr
   const auto summary = nlohmann::json::parse(in);
   EXPECT_EQ(summary["options"]["backends.grounding.threshold"], "0.5");
   EXPECT_EQ(summary["options_digest"], options_digest(run_options(parse_config("backends: {grounding: {threshold: 0.5}}", ""))));
+}
+
+// Each result is answered with its record (the episodes.jsonl line and predictions.json entry);
+// asked for again by sequence (a client that sent a finished episode again), the same record; a
+// run without an out_dir leaves no file on the evaluator's host but its journal, until closed.
+TEST(EvaluatorBatch, EachResultIsAnsweredWithItsRecordAndARunWithoutOutDirWritesNoFiles) {
+  const fs::path demo = fs::path(TRAVEL_SOURCE_DIR) / "data" / "demo";
+  if (!fs::exists(demo)) GTEST_SKIP() << "no demo world at " << demo << " (python3 tools/demo_world/make_demo_world.py data/demo)";
+  const World world(DataRoot(demo), MapKind::kConnectivity);
+  testing::TempDir dir;
+  services::Evaluator evaluator(world, MethodOptions{}, dir.path() / "journals");
+  const auto answer = [&](const v1::EvaluatorMessage& m) {
+    v1::EvaluatorReply reply;
+    EXPECT_TRUE(reply.ParseFromString(evaluator.handle(m.SerializeAsString())));
+    return reply;
+  };
+  v1::EvaluatorMessage open;
+  open.mutable_open_run()->set_run_id("r2");
+  ASSERT_EQ(answer(open).status().code(), v1::STATUS_CODE_OK);
+  std::vector<std::string> records;
+  for (uint64_t s = 0; s < 2; ++s) {
+    v1::EvaluatorMessage m;
+    m.ParseFromString(failed_result("r2", s));
+    const auto reply = answer(m);
+    ASSERT_EQ(reply.status().code(), v1::STATUS_CODE_OK) << reply.status().message();
+    const auto record = nlohmann::json::parse(reply.record());
+    EXPECT_EQ(record["id"], "101_" + std::to_string(s));
+    EXPECT_EQ(record["error"], "landmarks service failed: test");
+    EXPECT_EQ(nlohmann::json::parse(reply.prediction()),
+              (nlohmann::json{{"instr_id", "101_" + std::to_string(s)}, {"trajectory", {{"bed_1", 0.0, 0.0}}}}));
+    records.push_back(reply.record());
+  }
+  v1::EvaluatorMessage again;
+  again.set_run_id("r2");
+  again.mutable_record_of()->set_sequence(1);
+  const auto repeated = answer(again);
+  ASSERT_EQ(repeated.status().code(), v1::STATUS_CODE_OK) << repeated.status().message();
+  EXPECT_EQ(repeated.record(), records[1]);
+  EXPECT_EQ(repeated.episode_id(), "101_1");
+  again.mutable_record_of()->set_sequence(7);
+  EXPECT_EQ(answer(again).status().code(), v1::STATUS_CODE_INVALID_ARGUMENT);
+  again.set_run_id("not-open");
+  EXPECT_EQ(answer(again).status().code(), v1::STATUS_CODE_NOT_FOUND);
+
+  v1::EvaluatorMessage close;
+  close.mutable_close_run()->set_run_id("r2");
+  close.mutable_close_run()->set_episodes(2);
+  const auto closed = answer(close);
+  ASSERT_EQ(closed.status().code(), v1::STATUS_CODE_OK) << closed.status().message();
+  const auto summary = nlohmann::json::parse(closed.summary_json());
+  EXPECT_EQ(summary["episodes"], 2);
+  EXPECT_EQ(summary["errors"], 2);
+  EXPECT_EQ(summary["run_id"], "r2");
+  EXPECT_NE(closed.summary_md().find("|"), std::string::npos) << closed.summary_md();
+  // Nothing but the journals directory, and it is empty now.
+  std::vector<std::string> left;
+  for (const auto& entry : fs::recursive_directory_iterator(dir.path())) left.push_back(entry.path().string());
+  EXPECT_EQ(left, (std::vector<std::string>{(dir.path() / "journals").string()}));
 }
 
 }  // namespace

@@ -55,7 +55,7 @@ TEST(EvaluatorReport, KeptLinesAndTheJournalWriteTheSameReport) {
   std::vector<std::pair<std::string, std::string>> reports;  // episodes.jsonl, summary.json
   const size_t whole = services::Evaluator::kDefaultKeptBudgetBytes;
   for (const size_t budget : {whole, size_t{0}, size_t{6000}}) {
-    services::Evaluator evaluator(world, method, nlohmann::json::object(), budget);
+    services::Evaluator evaluator(world, method, dir.path() / "journals", nlohmann::json::object(), budget);
     const fs::path out = dir.path() / ("budget-" + std::to_string(budget));
     v1::EvaluatorMessage open;
     open.mutable_open_run()->set_run_id("r");

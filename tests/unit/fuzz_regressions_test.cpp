@@ -222,7 +222,7 @@ TEST(FuzzRegressions, ServiceRequests) {
       (void)handlers[pick](body);
       return;
     }
-    services::Evaluator evaluator(world, method);
+    services::Evaluator evaluator(world, method, reports / "journals");
     while (body.size() >= 2) {  // 2-byte little-endian length, then one EvaluatorMessage
       const size_t length = std::min<size_t>(static_cast<uint8_t>(body[0]) | static_cast<uint8_t>(body[1]) << 8, body.size() - 2);
       v1::EvaluatorMessage message;

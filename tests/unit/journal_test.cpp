@@ -78,10 +78,10 @@ v1::RunOptions run_options(const std::string& id, const std::filesystem::path& o
 TEST(RunJournal, ResumesTheSameRunAndReplacesAnother) {
   TempDir dir;
   const auto options = run_options("run-1", dir.path() / "out");
-  const auto file = services::run_journal_file({}, options);
-  EXPECT_EQ(file, dir.path() / "out" / "coordinator.journal");
-  EXPECT_EQ(services::run_journal_file(dir.path() / "j", run_options("a/b c", dir.path())),
-            dir.path() / "j" / "a_b_c.journal");
+  const auto file = services::journal_file(dir.path() / "j", "run-1", "coordinator");
+  EXPECT_EQ(file, dir.path() / "j" / "run-1.coordinator.journal");
+  EXPECT_EQ(services::journal_file(dir.path() / "j", "a/b c", "evaluator"), dir.path() / "j" / "a_b_c.evaluator.journal");
+  EXPECT_EQ(services::journal_file(dir.path() / "j", ".hidden", "evaluator"), dir.path() / "j" / "_.hidden.evaluator.journal");
   {
     services::RunJournal journal(file, options);
     EXPECT_FALSE(journal.resumed());
@@ -132,13 +132,16 @@ TEST(ResultSpool, KeepsTheLastResultPerSequenceOnDiskAndReadsThemBackInOrder) {
     spool.append(result(3, "c", "second try"));
     EXPECT_EQ(spool.size(), 2u);
   }
-  std::ofstream(dir.path() / "evaluator.journal", std::ios::app) << R"({"seq":7,"result":"CgI)";  // torn
+  std::ofstream(dir.path() / "run-1.evaluator.journal", std::ios::app) << R"({"seq":7,"result":"CgI)";  // torn
   services::ResultSpool spool(dir.path(), "run-1");
   EXPECT_TRUE(spool.resumed());
   spool.append(result(2, "b", ""));
   std::vector<std::string> seen;
   spool.for_each([&](v1::EpisodeResult&& r) { seen.push_back(r.episode().id() + ":" + r.note()); });
   EXPECT_EQ(seen, (std::vector<std::string>{"a:", "b:", "c:second try"}));
+  ASSERT_TRUE(spool.read(3));
+  EXPECT_EQ(spool.read(3)->note(), "second try");
+  EXPECT_FALSE(spool.read(7));
 
   services::ResultSpool other(dir.path(), "run-2");
   EXPECT_FALSE(other.resumed());

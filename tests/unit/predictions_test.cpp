@@ -1,6 +1,7 @@
 // The R2R results format: one point per viewpoint of the chosen path, each heading the direction
-// of travel into it, worked by hand on viewpoints one metre apart along +x.
+// of travel into it, worked by hand on viewpoints one metre apart along +x; and the run's files.
 #include "common/eval/predictions.hpp"
+#include "common/eval/run_files.hpp"
 
 #include <gtest/gtest.h>
 
@@ -30,27 +31,52 @@ TEST(Predictions, EachPointFacesTheWayItWasReachedAndTheStartKeepsTheEpisodesHea
   EXPECT_EQ(back["trajectory"][1][2], 0.0);
 }
 
-TEST(Predictions, WrittenFromEpisodesJsonlWithAFailedEpisodeAtItsStart) {
+TEST(Predictions, MadeFromRecordsWithAFailedEpisodeAtItsStart) {
   testing::TempDir dir;
   dir.write("data/mp3d/connectivity/line_connectivity.json", testing::line_connectivity_json({"a", "b", "c"}));
   World world(DataRoot(dir.path() / "data"), MapKind::kConnectivity);
-  dir.write("out/episodes.jsonl",
-            R"({"id": "1_0", "scan": "line", "heading": 0.5, "chosen": ["a", "b"], "reference": ["a", "b", "c"]})"
-            "\n"
-            R"({"id": "1_1", "scan": "gone", "heading": 2.0, "chosen": null, "reference": ["c", "b"]})"
-            "\n");
-  write_predictions(dir.path() / "out", world);
-  const auto predictions = nlohmann::json::parse(testing::read_text_file(dir.file("out/predictions.json")));
-  ASSERT_EQ(predictions.size(), 2u);
-  EXPECT_EQ(predictions[0]["trajectory"].size(), 2u);
-  EXPECT_EQ(predictions[1], (nlohmann::json{{"instr_id", "1_1"}, {"trajectory", {{"c", 2.0, 0.0}}}}));
-  dir.write("out/episodes.jsonl", "{\"id\": \"2_0\", \"scan\": \"line\", \"chosen\": [\"a\", \"z\"], \"reference\": [\"a\"]}\n");
-  try {
-    write_predictions(dir.path() / "out", world);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("episodes.jsonl line 1"), std::string::npos) << e.what();
+  const auto there = prediction_of_record(world, nlohmann::json::parse(
+      R"({"id": "1_0", "scan": "line", "heading": 0.5, "chosen": ["a", "b"], "reference": ["a", "b", "c"]})"));
+  EXPECT_EQ(there["trajectory"].size(), 2u);
+  const auto failed = prediction_of_record(world, nlohmann::json::parse(
+      R"({"id": "1_1", "scan": "gone", "heading": 2.0, "chosen": null, "reference": ["c", "b"]})"));
+  EXPECT_EQ(failed, (nlohmann::json{{"instr_id", "1_1"}, {"trajectory", {{"c", 2.0, 0.0}}}}));
+  const auto reverie = prediction_of_record(world, nlohmann::json::parse(
+      R"({"id": "2_5_0", "scan": "line", "task": "reverie", "chosen": ["a"], "reference": ["a"], "pointed_object": 17})"));
+  EXPECT_EQ(reverie["predObjId"], 17);
+  EXPECT_THROW(prediction_of_record(world, nlohmann::json::parse(
+                   R"({"id": "2_0", "scan": "line", "chosen": ["a", "z"], "reference": ["a"]})")),
+               std::exception);
+}
+
+// The run's files: records in any order come out in sequence order, repeats ignored, each
+// file whole only when finished; a record that never came is named.
+TEST(RunFiles, WritesRecordsInSequenceOrderAndNamesAMissingOne) {
+  testing::TempDir dir;
+  {
+    RunFiles files(dir.path() / "out");
+    files.add({2, "c", "", R"({"id":"c"})", R"({"instr_id":"c"})"});
+    files.add({0, "a", "", R"({"id":"a"})", R"({"instr_id":"a"})"});
+    EXPECT_FALSE(std::filesystem::exists(dir.path() / "out" / "episodes.jsonl"));
+    files.add({1, "b", "boom", R"({"id":"b"})", R"({"instr_id":"b"})"});
+    files.add({0, "a", "", R"({"id":"again"})", R"({"instr_id":"again"})"});
+    EXPECT_EQ(files.added(), 3u);
+    files.finish({{"episodes", 3}}, "# summary\n");
   }
+  EXPECT_EQ(testing::read_text_file(dir.file("out/episodes.jsonl")), "{\"id\":\"a\"}\n{\"id\":\"b\"}\n{\"id\":\"c\"}\n");
+  EXPECT_EQ(testing::read_text_file(dir.file("out/predictions.json")),
+            "[\n {\"instr_id\":\"a\"},\n {\"instr_id\":\"b\"},\n {\"instr_id\":\"c\"}\n]\n");
+  EXPECT_EQ(nlohmann::json::parse(testing::read_text_file(dir.file("out/summary.json")))["episodes"], 3);
+  EXPECT_EQ(testing::read_text_file(dir.file("out/summary.md")), "# summary\n");
+  RunFiles gap(dir.path() / "gap");
+  gap.add({1, "b", "", "{}", "{}"});
+  try {
+    gap.finish(nlohmann::json::object(), "");
+    FAIL() << "a run with a gap finished";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("episode #0 never came"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "gap" / "episodes.jsonl"));
 }
 
 }  // namespace

@@ -8,8 +8,8 @@
 #include "common/core/error.hpp"
 #include "common/env/r2r_episodes.hpp"
 #include "common/env/task.hpp"
-#include "common/eval/predictions.hpp"
-#include "common/eval/report_writer.hpp"
+#include "common/eval/run_files.hpp"
+#include "common/eval/run_tally.hpp"
 #include "common/eval/summary.hpp"
 #include "common/eval/trajectory_scoring.hpp"
 
@@ -59,8 +59,9 @@ int eval_command(const EvalArguments& args) {
                        {"data_root", std::filesystem::absolute(args.data).string()},
                        {"missing", scored.missing},
                        {"unknown", scored.unknown}};
-  write_report(args.out, scored.results, summary, extra);
-  write_predictions(args.out, world);
+  RunFiles files(args.out);
+  for (size_t i = 0; i < scored.results.size(); ++i) files.add(make_run_record(world, scored.results[i], i));
+  files.finish(summary_document(summary, extra), summary_to_markdown(summary));
   if (summary.errors > 0) spdlog::warn("{}", failures_line(summary));
   spdlog::info("{} episodes ({} errors, {} without a trajectory): nDTW {:.1f}, SR {:.1f}, SPL {:.1f} -> {}",
                summary.episodes, summary.errors, scored.missing.size(), 100 * summary.overall.ndtw,

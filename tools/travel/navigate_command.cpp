@@ -12,7 +12,7 @@
 #include "common/report/bev_plot.hpp"
 #include "common/report/episode_record.hpp"
 #include "common/report/floor_levels.hpp"
-#include "navigator.hpp"
+#include "common/run/navigator.hpp"
 
 namespace travel::cli {
 
@@ -61,7 +61,7 @@ int navigate_command(const NavigateArguments& args) {
   const auto navigator =
       args.coordinator ? std::make_unique<Navigator>(config, *args.coordinator,
                                                      net::resolve_security({}, args.security, {.connects = true}))
-                       : std::make_unique<Navigator>(config);
+                       : std::make_unique<Navigator>(config, 1);
   Episode episode;
   try {
     episode = navigator->episode({args.scan, args.start, args.instruction, args.id, args.heading});

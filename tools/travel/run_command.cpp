@@ -6,31 +6,24 @@
 
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <set>
 
 #include "command_config.hpp"
-#include "common/pipeline/prepare_method.hpp"
+#include "common/backends/call_estimate.hpp"
 #include "common/config/config.hpp"
-#include "common/pipeline/run_options.hpp"
 #include "common/core/error.hpp"
-#include "common/core/progress.hpp"
+#include "common/core/option_text.hpp"
 #include "common/env/r2r_episodes.hpp"
 #include "common/env/task.hpp"
-#include "common/eval/observations_missing.hpp"
-#include "common/eval/predictions.hpp"
-#include "common/eval/report_writer.hpp"
-#include "common/eval/summary.hpp"
-#include "common/eval/timing.hpp"
-#include "common/core/json_file.hpp"
-#include "common/core/option_text.hpp"
-#include "common/pipeline/run_episodes.hpp"
-#include "common/backends/backend_factory.hpp"
-#include "common/backends/call_estimate.hpp"
+#include "common/eval/run_files.hpp"
 #include "common/net/security_flags.hpp"
-#include "common/process/process.hpp"
+#include "common/pipeline/loaded_pipeline.hpp"
+#include "common/pipeline/run_options.hpp"
+#include "common/run/coordinator_run.hpp"
+#include "common/run/in_process_run.hpp"
+#include "common/run/launched_services.hpp"
+#include "common/run/run_driver.hpp"
 #include "common/services/curve_config.hpp"
-#include "submit_command.hpp"
 
 namespace travel::cli {
 
@@ -103,85 +96,6 @@ void add_task_fields(const RunArguments& args, nlohmann::json& summary) {
   if (args.task == "reverie") summary["oracle_object_names"] = args.oracle_object_names;
 }
 
-// --mode services: the same episodes through the real service pipeline. travel-launch (from
-// beside this executable) starts every process on private ipc:// endpoints in a temporary
-// directory, with a copy of the config that carries this command line's overrides; the run is
-// submitted as `travel submit` would, and the launcher is stopped with SIGTERM afterwards.
-class ServicesRun {
- public:
-  explicit ServicesRun(const RunArguments& args, const Config& config) : out_(std::filesystem::absolute(args.out)) {
-    std::string pattern = (std::filesystem::temp_directory_path() / "travel-run-XXXXXX").string();
-    if (!::mkdtemp(pattern.data())) throw Error("could not create a temporary directory in " + pattern);
-    dir_ = pattern;
-    try {
-      start(config);
-    } catch (...) {
-      stop();
-      throw;
-    }
-  }
-  ~ServicesRun() { stop(); }
-  ServicesRun(const ServicesRun&) = delete;
-  ServicesRun& operator=(const ServicesRun&) = delete;
-
-  const std::string& coordinator() const { return coordinator_; }
-  const std::filesystem::path& out() const { return out_; }
-
- private:
-  void start(const Config& config) {
-    const auto config_file = dir_ / "config.yaml";
-    write_config(config, config_file);
-    std::error_code error;
-    const auto bin_dir = std::filesystem::read_symlink("/proc/self/exe", error).parent_path();
-    const auto logs = out_ / "logs";
-    launcher_ = deploy::Process::spawn({.executable = (bin_dir / "travel-launch").string(),
-                                        .args = {"--config", config_file.string(), "--ipc-dir", dir_.string(),
-                                                 "--log-dir", logs.string(), "--bin-dir", bin_dir.string()},
-                                        .log_file = logs / "launcher.log"});
-    const std::string prefix = "ready coordinator=";
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
-    while (coordinator_.empty()) {
-      auto line = launcher_.read_line(std::chrono::milliseconds(500));
-      if (line && line->rfind(prefix, 0) == 0) coordinator_ = line->substr(prefix.size());
-      if (!line && (!launcher_.running() || launcher_.stdout_fd() < 0 || launcher_.try_reap() ||
-                    std::chrono::steady_clock::now() > deadline))
-        throw Error("travel-launch did not get the services ready; see " + (logs / "launcher.log").string() +
-                    " and the process logs beside it");
-    }
-    spdlog::info("services ready (coordinator {}, logs in {})", coordinator_, logs.string());
-  }
-
-  void stop() noexcept {
-    if (launcher_.running()) {
-      const auto status = launcher_.terminate(std::chrono::seconds(30));
-      if (!status.success()) spdlog::warn("travel-launch {}", status.describe());
-    }
-    std::error_code ignored;
-    std::filesystem::remove_all(dir_, ignored);
-  }
-
-  // The user's config with this run's data root, cache, split, scans, map and seed written in.
-  static void write_config(const Config& config, const std::filesystem::path& file) {
-    YAML::Node root = YAML::LoadFile(config.source.string());
-    if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
-    root["data_root"] = std::filesystem::absolute(config.data_root).string();
-    if (!config.observations.empty()) root["observations"] = std::filesystem::absolute(config.observations).string();
-    root["cache_dir"] = std::filesystem::absolute(config.cache_dir).string();
-    root["split"] = config.split;
-    root["map"] = config.map;
-    if (!config.scans.empty()) root["scans"] = config.scans;
-    root["method"]["seed"] = config.method.seed;
-    const YAML::Node& retrieval = config.retrieval.options;
-    if (retrieval && retrieval.IsMap() && retrieval["use_objects"])
-      root["backends"]["retrieval"]["use_objects"] = retrieval["use_objects"].as<bool>();
-    std::ofstream(file) << YAML::Dump(root) << "\n";
-  }
-
-  std::filesystem::path out_, dir_;
-  deploy::Process launcher_;
-  std::string coordinator_;
-};
-
 void print_timing(const std::string& mode, const nlohmann::json& t) {
   std::string line = fmt::format("timing ({}): wall {:.2f} s, {:.1f} episodes/s, latency p50 {:.1f} ms, p99 {:.1f} ms",
                                  mode, t["wall_seconds"].get<double>(), t["episodes_per_second"].get<double>(),
@@ -192,43 +106,43 @@ void print_timing(const std::string& mode, const nlohmann::json& t) {
   spdlog::info("{}", line);
 }
 
+// The run's files from what the run gave, with the fields only this command knows.
+int conclude(const RunArguments& args, const Config& config, DrivenRun& driven, RunFiles& files, size_t submitted,
+             double seconds, nlohmann::json timing, const std::string& mode) {
+  nlohmann::json& summary = driven.closing.summary;
+  summary["wall_seconds"] = seconds;
+  summary["timing"] = std::move(timing);
+  add_task_fields(args, summary);
+  if (!driven.closing.ok) summary["error"] = driven.closing.error;
+  files.finish(summary, driven.closing.summary_md);
+  print_timing(mode, summary["timing"]);
+  if (const auto dir = report_dir(args)) write_report_for_run(args.out, *dir, config.data_root, args.report_selection);
+  return report_run(driven, submitted, args.out.string());
+}
+
+// --mode services: the same episodes through the real service pipeline, every service started
+// here for this run (LaunchedServices) and the run submitted as `travel submit` would.
 int run_services(const RunArguments& args, const Config& config, const std::vector<Episode>& episodes) {
   const auto start = std::chrono::steady_clock::now();
-  SubmitResult result;
+  RunFiles files(args.out);
+  DrivenRun driven;
   double startup_seconds = 0;
   {
-    ServicesRun services(args, config);
+    LaunchedServices services(config, std::filesystem::absolute(args.out) / "logs");
     startup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    SubmitOptions options;
-    options.run_id = "travel-run-" + std::to_string(::getpid());
-    options.out_dir = services.out();
-    options.progress_label = "travel run";
-    options.split = config.split;
-    options.security = net::resolve_security(curve_files(config.services.security), {}, {.connects = true});
-    options.silence_timeout = std::chrono::milliseconds(
-        std::max(60000, 2 * config.services.request_timeout_ms * std::max(1, config.services.request_retries)));
-    result = submit_episodes(services.coordinator(), episodes, options);
+    CoordinatorRun run(services.coordinator(),
+                       {.run_id = "travel-run-" + std::to_string(::getpid()),
+                        .split = config.split,
+                        .silence_timeout = std::chrono::milliseconds(std::max(
+                            60000, 2 * config.services.request_timeout_ms * std::max(1, config.services.request_retries))),
+                        .security = net::resolve_security(curve_files(config.services.security), {}, {.connects = true})});
+    driven = drive_run(run, episodes, &files, "travel run");
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   spdlog::info("services run of {} episodes took {:.2f} s (start-up and shut-down included)", episodes.size(), seconds);
-  // The evaluator wrote the report; the timing only the client and this command see is added.
-  const auto summary_file = std::filesystem::path(args.out) / "summary.json";
-  if (result.report_written && std::filesystem::exists(summary_file)) {
-    nlohmann::json timing = submission_timing(result, seconds);
-    timing["startup_seconds"] = startup_seconds;
-    try {
-      nlohmann::json summary = read_json_file(summary_file);
-      summary["wall_seconds"] = seconds;
-      summary["timing"] = timing;
-      add_task_fields(args, summary);
-      std::ofstream(summary_file, std::ios::trunc) << summary.dump(2) << '\n';
-    } catch (const std::exception& e) {
-      spdlog::warn("could not add the timing to {}: {}", summary_file.string(), e.what());
-    }
-    print_timing("services", timing);
-    if (const auto dir = report_dir(args)) write_report_for_run(args.out, *dir, config.data_root, args.report_selection);
-  }
-  return report_submission(result, episodes.size());
+  nlohmann::json timing = run_timing(driven.closing, seconds, /*through_services=*/true);
+  timing["startup_seconds"] = startup_seconds;
+  return conclude(args, config, driven, files, episodes.size(), seconds, std::move(timing), "services");
 }
 
 int print_estimate(const Config& config, const DataRoot& root, const std::vector<Episode>& episodes) {
@@ -273,46 +187,19 @@ int run_command(const RunArguments& args) {
   if (args.mode == "services") return run_services(args, config, episodes);
 
   const auto start = std::chrono::steady_clock::now();
-  World world(root, parse_map_kind(config.map), {.cache_dir = config.cache_dir});
-  const BackendSet backends = make_backends(config);
-  MethodOptions method = config.method;
-  prepare_method(method, root, config.cache_dir);
-  const InProcessPipeline pipeline(world, backends.view(), method);
-  std::set<std::string> episode_scans;
-  for (const auto& episode : episodes) episode_scans.insert(episode.scan);
-  const ObservationsMissing observations_missing = find_observations_missing(world, episode_scans);
-  Progress progress("travel run", episodes.size());
-  std::vector<double> latency_seconds;
-  const auto processing_start = std::chrono::steady_clock::now();
-  const auto results = run_episodes(
-      pipeline, episodes, in_process_threads(config), [&](size_t done, size_t total) { progress.update(done); (void)total; },
-      &latency_seconds);
-  const double processing_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - processing_start).count();
-  progress.finish();
+  RunFiles files(args.out);
+  const LoadedPipeline loaded(config);
+  nlohmann::json fields = run_summary_fields(config);
+  fields.update(nlohmann::json{{"mode", args.mode}, {"split", config.split}});
+  InProcessRun run(loaded, in_process_threads(config), fields);
+  const double startup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  DrivenRun driven = drive_run(run, episodes, &files, "travel run");
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-
-  Summary summary = summarize(results, config.method.repeats, config.method.success_ndtw);
-  summary.observations_missing = observations_missing;
-  summary.retrieval_precision = precision_of_results(world, results);
-  nlohmann::json extra = run_summary_fields(config);
-  extra.update(nlohmann::json{{"mode", args.mode}, {"split", config.split}, {"wall_seconds", seconds}});
-  add_task_fields(args, extra);
-  extra["model_calls"] = backends.model_calls_json();  // run-wide, by stage; {} with embedded backends only
-  extra["timing"] = timing_json(seconds, results.size(), latency_seconds);
-  extra["timing"]["startup_seconds"] = seconds - processing_seconds;  // world, backends
-  extra["timing"]["run_seconds"] = processing_seconds;
-  write_report(args.out, results, summary, extra);
-  write_predictions(args.out, world);
-  if (summary.errors > 0) spdlog::warn("{}", failures_line(summary));
-  spdlog::info("{} episodes ({} errors) in {:.2f} s: nDTW {:.1f}, accuracy {:.1f}, SR {:.1f}, SPL {:.1f} -> {}",
-               summary.episodes, summary.errors, seconds, 100 * summary.overall.ndtw, 100 * summary.overall.accuracy,
-               100 * summary.overall.sr, 100 * summary.overall.spl, args.out.string());
-  print_timing("in-process", extra["timing"]);
-  if (const auto dir = report_dir(args)) write_report_for_run(args.out, *dir, config.data_root, args.report_selection);
-  for (const auto& r : results)
-    if (!r.ok()) spdlog::warn("episode {}: {}", r.episode.id, r.error);
-  return summary.errors == 0 ? 0 : 1;
+  driven.closing.summary["model_calls"] = loaded.backends().model_calls_json();  // run-wide, by stage
+  nlohmann::json timing = run_timing(driven.closing, seconds, /*through_services=*/false);
+  timing["startup_seconds"] = startup_seconds;  // world, backends
+  timing["run_seconds"] = seconds - startup_seconds;
+  return conclude(args, config, driven, files, episodes.size(), seconds, std::move(timing), "in-process");
 }
 
 }  // namespace travel::cli

@@ -14,7 +14,7 @@
 #include "command_config.hpp"
 #include "common/core/option_text.hpp"
 #include "common/net/termination_signal.hpp"
-#include "navigator.hpp"
+#include "common/run/navigator.hpp"
 
 // After Eigen (through navigator.hpp): a system header httplib pulls in defines `res`.
 #include <httplib.h>
@@ -152,7 +152,7 @@ int serve_command(const ServeArguments& args) {
   const auto navigator = args.coordinator
                              ? std::make_unique<Navigator>(config, *args.coordinator,
                                                            net::resolve_security({}, args.security, {.connects = true}))
-                             : std::make_unique<Navigator>(config);
+                             : std::make_unique<Navigator>(config, std::max(1, args.threads));
 
   const std::filesystem::path given_root = navigator->data_root().root();
   std::string absolute_root = std::filesystem::absolute(given_root).lexically_normal().string();

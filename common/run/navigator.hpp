@@ -1,9 +1,8 @@
 #pragma once
 // What `travel navigate` and `travel serve` share: checking a navigation request against the
-// map, and answering it in-process (one pipeline kept for every request, safe to call from many
-// threads) or through running services.
+// map, and answering it from one long-lived run (shared_run.hpp), in this process or through
+// running services; safe to call from many threads.
 #include <memory>
-#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -12,9 +11,12 @@
 #include "common/core/error.hpp"
 #include "common/domain/episode.hpp"
 #include "common/env/world.hpp"
-#include "common/net/security_flags.hpp"
+#include "common/net/curve.hpp"
 
-namespace travel::cli {
+namespace travel {
+
+class LoadedPipeline;
+class SharedRun;
 
 // A request the map cannot answer: `field` names what is wrong ("scan", "start", ...).
 class BadNavigation : public Error {
@@ -35,8 +37,9 @@ struct NavigationRequest {
 
 class Navigator {
  public:
-  // In-process: builds the world, the backends and the pipeline of `config` once.
-  explicit Navigator(const Config& config);
+  // In-process: builds the world, the backends and the pipeline of `config` once; `threads`
+  // episodes run at once (0: one per core).
+  Navigator(const Config& config, int threads);
   // Through running services at `coordinator`.
   Navigator(const Config& config, std::string coordinator, net::CurveSecurity security);
   ~Navigator();
@@ -51,12 +54,10 @@ class Navigator {
   const DataRoot& data_root() const { return root_; }
 
  private:
-  struct InProcess;
   DataRoot root_;
   std::unique_ptr<World> graphs_;  // graphs only, for checking requests
-  std::unique_ptr<InProcess> in_process_;
-  std::string coordinator_;
-  net::CurveSecurity security_;
+  std::unique_ptr<LoadedPipeline> loaded_;
+  std::unique_ptr<SharedRun> run_;
 };
 
-}  // namespace travel::cli
+}  // namespace travel
