@@ -3,9 +3,11 @@
 instructions (105 requests, embedded backends), in-process and in front of running services
 (travel-launch on private ipc:// endpoints). Each request is one POST /v1/navigate from one of
 CONCURRENCY client threads; every answer must be 200 with the path `travel run` chose for that
-episode. BENCHMARKS.md "travel serve".
+episode. Last, the services' per-request overhead: their median latency less the in-process
+median of the same round. BENCHMARKS.md "travel serve".
 
-    python3 bench/serve_throughput.py [--bin build/bin] [--data ../shared/data] [--concurrency 8] [--rounds 3]
+    python3 bench/serve_throughput.py [--bin build/bin] [--data ../shared/data] [--scans A,B] [--concurrency 8] [--rounds 3]
+    python3 bench/serve_throughput.py --data data/demo --scans "" --concurrency 1   # the demo world, one at a time
 """
 import argparse
 import concurrent.futures
@@ -53,12 +55,14 @@ def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--bin", default="build/bin")
     parser.add_argument("--data", default="../shared/data")
+    parser.add_argument("--scans", default=FIVE, help="comma separated; empty: every scan of val seen")
     parser.add_argument("--concurrency", type=int, default=8)
     parser.add_argument("--rounds", type=int, default=3)
     args = parser.parse_args()
     travel = os.path.join(args.bin, "travel")
     with tempfile.TemporaryDirectory() as tmp:
-        subprocess.run([travel, "run", "--data", args.data, "--scans", FIVE, "--out", os.path.join(tmp, "run")],
+        selection = ["--scans", args.scans] if args.scans else []
+        subprocess.run([travel, "run", "--data", args.data, "--out", os.path.join(tmp, "run")] + selection,
                        check=True, capture_output=True)
         episodes = [json.loads(line) for line in open(os.path.join(tmp, "run", "episodes.jsonl"))]
         config = os.path.join(tmp, "config.yaml")
@@ -87,6 +91,10 @@ def main():
     print("|---|---|---|---|---|---|")
     for mode, r, rps, p50, p99, same in rows:
         print(f"| {mode} | {r} | {rps:.1f} | {1000 * p50:.1f} | {1000 * p99:.1f} | {'yes' if same else 'NO'} |")
+    local = {r: p50 for mode, r, _, p50, _, _ in rows if mode == "in-process"}
+    overhead = [1000 * (p50 - local[r]) for mode, r, _, p50, _, _ in rows if mode == "services"]
+    print(f"services' per-request overhead at p50, by round: {', '.join(f'{o:.1f} ms' for o in overhead)}; "
+          f"median {statistics.median(overhead):.1f} ms")
     return 0 if all(row[-1] for row in rows) else 1
 
 

@@ -189,6 +189,8 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
   reader.read(services, "worker_batch", "services", s.worker_batch);
   if (s.worker_batch < 1 || s.worker_batch > 1024) reader.fail("services.worker_batch", "must be between 1 and 1024");
   reader.read(services, "log_dir", "services", s.log_dir);
+  reader.read(services, "journal_dir", "services", s.journal_dir);
+  if (!s.journal_dir.empty()) s.journal_dir = expand_home(s.journal_dir).string();
   if (services && services["security"]) {
     const YAML::Node security = services["security"];
     reader.check_keys(security, "services.security", {"secret_key", "server_public_key", "allow_list"});

@@ -41,7 +41,7 @@ struct ServicesConfig {
     std::filesystem::path server_public_key;  // the broker's and coordinator's PREFIX.pub (to connect)
     std::filesystem::path allow_list;         // broker and coordinator: the public keys they accept
   } security;
-  std::string journal_dir;  // the coordinator's run journals; empty: in each run's out_dir
+  std::string journal_dir;  // the coordinator's and the evaluator's run journals; empty: <cache_dir>/journals
 };
 
 struct Config {

@@ -50,14 +50,16 @@ void RunFiles::add(RunRecord record) {
 void RunFiles::write_ready() {
   for (auto it = waiting_.begin(); it != waiting_.end() && it->first == next_; it = waiting_.erase(it), ++next_) {
     episodes_ << it->second.line << '\n';
-    predictions_ << (next_ > 0 ? ",\n " : "\n ") << it->second.prediction;
+    predictions_ << (written_++ > 0 ? ",\n " : "\n ") << it->second.prediction;
   }
 }
 
 void RunFiles::finish(const nlohmann::json& summary, const std::string& summary_md) {
-  if (!waiting_.empty())
-    throw Error("the run's record of episode #" + std::to_string(next_) + " never came: " + dir_.string() +
-                " has the " + std::to_string(next_) + " episodes before it");
+  for (const auto& [sequence, record] : waiting_) {  // past a gap: in order all the same
+    episodes_ << record.line << '\n';
+    predictions_ << (written_++ > 0 ? ",\n " : "\n ") << record.prediction;
+  }
+  waiting_.clear();
   predictions_ << "\n]\n";
   complete(episodes_, dir_ / "episodes.jsonl");
   complete(predictions_, dir_ / "predictions.json");

@@ -24,8 +24,8 @@ class RunFiles {
   void add(RunRecord record);
   [[nodiscard]] uint64_t added() const { return added_; }
 
-  // Every sequence below added() is in: the files are completed and summary.json (the document
-  // as given) and summary.md written. Throws travel::Error naming a sequence that never came.
+  // The files are completed (records past a gap, which only a malformed run has, still in
+  // sequence order) and summary.json (the document as given) and summary.md written.
   void finish(const nlohmann::json& summary, const std::string& summary_md);
 
   [[nodiscard]] const std::filesystem::path& dir() const { return dir_; }
@@ -38,6 +38,7 @@ class RunFiles {
   std::map<uint64_t, RunRecord> waiting_;  // ahead of next_
   uint64_t next_ = 0;                      // the next sequence to write
   uint64_t added_ = 0;                     // distinct sequences added
+  uint64_t written_ = 0;                   // entries in predictions.json so far
 };
 
 }  // namespace travel

@@ -25,7 +25,10 @@ Navigator::Navigator(const Config& config, std::string coordinator, net::CurveSe
     : root_(run_data_root(config)), graphs_(graphs_of(config, root_)) {
   run_ = std::make_unique<SharedRun>([coordinator = std::move(coordinator), security = std::move(security)] {
     return std::make_unique<CoordinatorRun>(
-        coordinator, CoordinatorRunOptions{.run_id = "travel-navigate-" + default_run_id(), .repeated_ids = true,
+        coordinator, CoordinatorRunOptions{.run_id = "travel-navigate-" + default_run_id(),
+                                           .evaluator_out_dir = "",
+                                           .split = "",
+                                           .repeated_ids = true,
                                            .security = security});
   });
 }

@@ -7,7 +7,7 @@
 #   export TRAVEL_DATA=/path/to/data TRAVEL_KEYS=$PWD/keys TRAVEL_REPORTS=$PWD/reports
 #   podman-compose -p travel -f deploy/compose/compose.yaml up -d     # or docker-compose
 #   travel submit --coordinator tcp://$(podman inspect -f '{{range .NetworkSettings.Networks}}{{.IPAddress}}{{end}}' travel_coordinator_1):5556 \
-#     --data "$TRAVEL_DATA" --split val_seen --out /reports/run1 \
+#     --data "$TRAVEL_DATA" --split val_seen --out out/run1 \
 #     --secret-key keys/client.key --server-public-key keys/server/server.pub
 #   podman-compose -p travel -f deploy/compose/compose.yaml down; podman network rm travel_default
 #   (podman-compose 1.0.3 leaves the network behind; docker-compose down removes it)
@@ -17,8 +17,10 @@
 #   worker/worker.key worker/server.pub                  (every other container's)
 # `allowed` lists server.pub (the coordinator is the broker's client too), worker.pub and the
 # client's public key. TRAVEL_DATA is mounted read-only at
-# /data; the evaluator writes the reports under TRAVEL_REPORTS (mounted at /reports, writable by
-# uid 10001). Every process reads the image's /etc/travel/local.yaml (configs/local.yaml).
+# /data. The client writes the run's files (--out) on its own host from the records the
+# services send back; `--evaluator-out /reports/run1` has the evaluator write a copy under
+# TRAVEL_REPORTS too (mounted at /reports, writable by uid 10001). Every process reads the
+# image's /etc/travel/local.yaml (configs/local.yaml).
 # tests/deploy/containers.sh runs exactly this file.
 version: "3"
 

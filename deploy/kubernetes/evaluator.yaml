@@ -1,5 +1,6 @@
-# Computes the metrics and writes the reports: submit with --out /reports/<run>. One replica
-# (the reports of a run are written by one evaluator).
+# Scores each episode and sends its record back to the client, which writes the run's files
+# where it runs; `travel submit --evaluator-out /reports/<run>` also has a copy written to this
+# volume. One replica (a run is scored and journaled by one evaluator).
 apiVersion: apps/v1
 kind: Deployment
 metadata:

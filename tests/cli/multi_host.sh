@@ -7,6 +7,10 @@
 # of val seen go through it, and episodes.jsonl must equal the in-process run's byte for byte.
 # Also: a grounding worker in C whose key is not on the allow-list is refused (logged by the
 # broker with its address and key) and serves nothing; a plain-tcp worker is refused at start.
+# The clients' results come back over the wire: host A's processes run in a mount namespace of
+# their own in which the clients' directory (their --out, and their TMPDIR) is an empty tmpfs,
+# and `travel submit --out`, `travel navigate --coordinator` and `travel serve --coordinator`
+# run on host B, each getting its full results there.
 # Skips (77) when not root, when `ip netns` does not work here, or without any data.
 set -euo pipefail
 travel="$1"; source_dir="$2"
@@ -82,9 +86,13 @@ start=$EPOCHREALTIME
   fail "in-process run"
 in_process_s=$(awk "BEGIN {print $EPOCHREALTIME - $start}")
 
-# Host A: the launcher's processes (no grounding workers of its own).
-mkdir -p "$work/logs"
-ip netns exec "$ns_a" "$bin/travel-launch" --config "$config" --data "$data" --log-dir "$work/logs" \
+# Host A: the launcher's processes (no grounding workers of its own), which cannot see the
+# clients' directory: the evaluator cannot write their results for them.
+mkdir -p "$work/logs" "$work/client/tmp"
+touch "$work/client/on-the-clients-file-system"
+ip netns exec "$ns_a" unshare --mount --propagation private \
+  bash -c 'mount -t tmpfs travel-host-a "$1" && shift && exec "$@"' hide "$work/client" \
+  "$bin/travel-launch" --config "$config" --data "$data" --log-dir "$work/logs" \
   > "$work/launch.out" 2> "$work/launch.log" &
 pids+=($!)
 wait_for_line() {  # FILE TEXT SECONDS
@@ -128,6 +136,55 @@ cmp "$work/in-process/episodes.jsonl" "$work/multi-host/episodes.jsonl" ||
 episodes=$(wc -l < "$work/multi-host/episodes.jsonl")
 errors=$(python3 -c "import json; print(json.load(open('$work/multi-host/summary.json'))['errors'])")
 [ "$errors" = 0 ] || fail "$errors episodes ended in error"
+
+# Clients on host B, their directory out of host A's sight.
+ip netns exec "$ns_a" nsenter --target "$(pgrep -f "travel-evaluator.*$config" | head -1)" --mount \
+  test -e "$work/client/on-the-clients-file-system" && fail "host A's evaluator sees the clients' directory"
+client_keys=(--secret-key "$work/keys/client.key" --server-public-key "$work/keys/server.pub")
+export TMPDIR="$work/client/tmp"
+start=$EPOCHREALTIME
+ip netns exec "$ns_b" "$travel" submit --coordinator "$coordinator" "${selection[@]}" --out "$work/client/submit" \
+  "${client_keys[@]}" > "$work/submit-b.log" 2>&1 || fail "travel submit from host B"
+client_submit_s=$(awk "BEGIN {print $EPOCHREALTIME - $start}")
+for file in episodes.jsonl predictions.json summary.md; do
+  cmp "$work/in-process/$file" "$work/client/submit/$file" || fail "host B's $file differs from the in-process run's"
+done
+# One episode of the split, asked of the services by travel navigate and travel serve on host B.
+read -r scan start heading instruction < <(python3 - "$data/r2r/R2R_val_seen.json" "$scans" <<'PY'
+import json, sys
+scans = set(filter(None, sys.argv[2].split(",")))
+e = next(e for e in json.load(open(sys.argv[1])) if not scans or e["scan"] in scans)
+print(e["scan"], e["path"][0], e.get("heading", 0.0), e["instructions"][0].replace("\n", " "))
+PY
+)
+"$travel" navigate --config "$source_dir/configs/local.yaml" --data "$data" --scan "$scan" --start "$start" \
+  --heading "$heading" --json "$instruction" > "$work/navigate-here.json" 2> "$work/navigate-here.log" ||
+  fail "travel navigate in process"
+ip netns exec "$ns_b" "$travel" navigate --config "$config" --data "$data" --coordinator "$coordinator" \
+  "${client_keys[@]}" --scan "$scan" --start "$start" --heading "$heading" --json "$instruction" \
+  > "$work/navigate-b.json" 2> "$work/navigate-b.log" || fail "travel navigate --coordinator from host B"
+cmp "$work/navigate-here.json" "$work/navigate-b.json" || fail "host B's navigate record differs from the in-process one"
+ip netns exec "$ns_b" "$travel" serve --config "$config" --data "$data" --coordinator "$coordinator" \
+  "${client_keys[@]}" --http 127.0.0.1:0 > "$work/serve-b.out" 2> "$work/serve-b.log" &
+serve_pid=$!
+pids+=($serve_pid)
+wait_for_line "$work/serve-b.out" "listening http://127.0.0.1:" 60 || fail "travel serve on host B did not listen"
+url=$(sed -n 's/^listening //p' "$work/serve-b.out")
+for round in 1 2; do
+  ip netns exec "$ns_b" python3 - "$url" "$scan" "$start" "$heading" "$instruction" > "$work/serve-b-$round.json" <<'PY' ||
+import json, sys, urllib.request
+url, scan, start, heading, instruction = sys.argv[1:]
+body = json.dumps({"scan": scan, "start": start, "heading": float(heading), "instruction": instruction}).encode()
+request = urllib.request.Request(url + "/v1/navigate", body, {"Content-Type": "application/json"})
+print(json.dumps(json.load(urllib.request.urlopen(request, timeout=60)), sort_keys=True))
+PY
+    fail "travel serve --coordinator on host B: request $round"
+  python3 -c "import json,sys; print(json.dumps(json.load(open(sys.argv[1])), sort_keys=True))" "$work/navigate-here.json" |
+    cmp - "$work/serve-b-$round.json" || fail "host B's serve answer $round differs from the in-process record"
+done
+kill "$serve_pid"; wait "$serve_pid" 2>/dev/null || true
+[ -z "$(ls -A "$work/client/tmp")" ] || fail "the clients left files in their TMPDIR: $(ls "$work/client/tmp")"
+echo "host B: travel submit ($episodes episodes, ${client_submit_s}s), travel navigate and two travel serve requests got their full results over the wire"
 
 # Both remote hosts served grounding; the stranger served nothing.
 kill "$stranger_pid"; wait "$stranger_pid" 2>/dev/null || true

@@ -146,7 +146,8 @@ submit() {
   local name=$1 coordinator=$2 kill_target=${3:-}
   [ -z "$kill_target" ] || podman kill -s STOP "$kill_target" > /dev/null || fail "podman kill -s STOP $kill_target"
   local start=$EPOCHREALTIME
-  "$travel" submit --coordinator "$coordinator" "${selection[@]}" --out "/reports/$name" --run-id "$id-$name" \
+  "$travel" submit --coordinator "$coordinator" "${selection[@]}" --out "$work/client-$name" \
+    --evaluator-out "/reports/$name" --run-id "$id-$name" \
     --secret-key "$keys/client.key" --server-public-key "$keys/server.pub" --timeout-s 120 \
     > "$work/submit-$name.log" 2>&1 &
   local pid=$!
@@ -164,9 +165,13 @@ submit() {
   submit_s=$(elapsed "$start")
   [ -z "$kill_target" ] ||
     echo "$name: killed $kill_target mid-run (${progress:-no episodes} done); the run finished $(elapsed "$killed_at") s later"
-  local out="$reports/$name"
+  # The client's files, written from the records the services sent back, and the evaluator's
+  # own copy in its container's volume.
+  local out="$work/client-$name"
   cmp -s "$work/in-process/episodes.jsonl" "$out/episodes.jsonl" ||
     fail "$name: episodes.jsonl differs from the in-process run's ($(diff "$work/in-process/episodes.jsonl" "$out/episodes.jsonl" | head -c 300))"
+  cmp -s "$out/episodes.jsonl" "$reports/$name/episodes.jsonl" ||
+    fail "$name: the evaluator's episodes.jsonl in its volume differs from the client's"
   python3 - "$work/in-process/episodes.jsonl" "$out/episodes.jsonl" "$out/summary.json" "$name" <<'PY' || fail "$name: results"
 import json, sys
 expected = [json.loads(line)["id"] for line in open(sys.argv[1])]

@@ -14,6 +14,7 @@ TEST(Config, DefaultsWhenEmpty) {
   EXPECT_EQ(c.method.repeats, 3);
   EXPECT_EQ(c.landmarks.kind, "embedded");
   EXPECT_EQ(c.services.workers.at("grounding"), 2);
+  EXPECT_EQ(c.services.journal_dir, "");  // services::journal_dir_of: <cache_dir>/journals
 }
 
 TEST(Config, ReadsFieldsAndBackendOptions) {
@@ -25,6 +26,7 @@ backends:
   grounding: {kind: embedded, threshold: 0.7}
 services:
   workers: {grounding: 4}
+  journal_dir: /var/lib/travel/journals
 )", "x.yaml");
   EXPECT_EQ(c.split, "train");
   EXPECT_EQ(c.scans, (std::vector<std::string>{"a", "b"}));
@@ -34,6 +36,7 @@ services:
   EXPECT_FALSE(c.grounding.options["kind"]);
   EXPECT_EQ(c.services.workers.at("grounding"), 4);
   EXPECT_EQ(c.services.workers.at("paths"), 1);
+  EXPECT_EQ(c.services.journal_dir, "/var/lib/travel/journals");
 }
 
 TEST(Config, UnknownKeyIsNamedWithItsPath) {

@@ -50,8 +50,8 @@ TEST(Predictions, MadeFromRecordsWithAFailedEpisodeAtItsStart) {
 }
 
 // The run's files: records in any order come out in sequence order, repeats ignored, each
-// file whole only when finished; a record that never came is named.
-TEST(RunFiles, WritesRecordsInSequenceOrderAndNamesAMissingOne) {
+// file whole only when finished, even past a gap.
+TEST(RunFiles, WritesRecordsInSequenceOrderOnlyWholeWhenFinished) {
   testing::TempDir dir;
   {
     RunFiles files(dir.path() / "out");
@@ -69,14 +69,12 @@ TEST(RunFiles, WritesRecordsInSequenceOrderAndNamesAMissingOne) {
   EXPECT_EQ(nlohmann::json::parse(testing::read_text_file(dir.file("out/summary.json")))["episodes"], 3);
   EXPECT_EQ(testing::read_text_file(dir.file("out/summary.md")), "# summary\n");
   RunFiles gap(dir.path() / "gap");
-  gap.add({1, "b", "", "{}", "{}"});
-  try {
-    gap.finish(nlohmann::json::object(), "");
-    FAIL() << "a run with a gap finished";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("episode #0 never came"), std::string::npos) << e.what();
-  }
+  gap.add({3, "d", "", R"({"id":"d"})", R"({"instr_id":"d"})"});
+  gap.add({1, "b", "", R"({"id":"b"})", R"({"instr_id":"b"})"});
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "gap" / "episodes.jsonl"));
+  gap.finish(nlohmann::json::object(), "");
+  EXPECT_EQ(testing::read_text_file(dir.file("gap/episodes.jsonl")), "{\"id\":\"b\"}\n{\"id\":\"d\"}\n");
+  EXPECT_EQ(nlohmann::json::parse(testing::read_text_file(dir.file("gap/predictions.json"))).size(), 2u);
 }
 
 }  // namespace

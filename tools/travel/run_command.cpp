@@ -132,6 +132,7 @@ int run_services(const RunArguments& args, const Config& config, const std::vect
     startup_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     CoordinatorRun run(services.coordinator(),
                        {.run_id = "travel-run-" + std::to_string(::getpid()),
+                        .evaluator_out_dir = "",
                         .split = config.split,
                         .silence_timeout = std::chrono::milliseconds(std::max(
                             60000, 2 * config.services.request_timeout_ms * std::max(1, config.services.request_retries))),

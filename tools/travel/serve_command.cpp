@@ -6,6 +6,7 @@
 #include <netinet/in.h>
 #include <sys/socket.h>
 
+#include <atomic>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -149,6 +150,13 @@ int serve_command(const ServeArguments& args) {
   const std::string token = args.token_file ? read_token(*args.token_file) : "";
 
   const Config config = command_config(args.config, {args.data, args.observations, args.map});
+  // Before any thread starts (the navigator's): the signals are blocked in every later thread.
+  httplib::Server server;
+  std::atomic<bool> stop_requested{false};
+  net::TerminationSignalWatcher signals([&server, &stop_requested](int) {
+    stop_requested = true;
+    server.stop();
+  });
   const auto navigator = args.coordinator
                              ? std::make_unique<Navigator>(config, *args.coordinator,
                                                            net::resolve_security({}, args.security, {.connects = true}))
@@ -164,7 +172,6 @@ int serve_command(const ServeArguments& args) {
     reply(response, 413, {{"error", "the body is over " + std::to_string(max_body) + " bytes (--max-body-bytes)"},
                           {"field", "body"}});
   };
-  httplib::Server server;
   server.set_payload_max_length(max_body);  // checked against Content-Length before the body is read
   server.set_read_timeout(std::chrono::seconds(args.read_timeout_s));
   server.set_keep_alive_timeout(args.read_timeout_s);
@@ -236,7 +243,7 @@ int serve_command(const ServeArguments& args) {
   const int bound = port == 0 ? server.bind_to_any_port(host) : (server.bind_to_port(host, port) ? port : -1);
   if (bound <= 0) throw Error("--http " + args.http + ": could not bind (in use, or not an address of this host)");
   raise_listen_backlog(bound);
-  net::TerminationSignalWatcher signals([&server](int) { server.stop(); });
+  if (stop_requested) return 0;
   std::cout << "listening http://" << host << ":" << bound << std::endl;
   spdlog::info("travel serve: {} on http://{}:{}", args.coordinator ? "services at " + *args.coordinator : "in-process",
                host, bound);
