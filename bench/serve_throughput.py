@@ -7,7 +7,7 @@ episode. Last, the services' per-request overhead: their median latency less the
 median of the same round. BENCHMARKS.md "travel serve".
 
     python3 bench/serve_throughput.py [--bin build/bin] [--data ../shared/data] [--scans A,B] [--concurrency 8] [--rounds 3]
-    python3 bench/serve_throughput.py --data data/demo --scans "" --concurrency 1   # the demo world, one at a time
+    python3 bench/serve_throughput.py --data data/demo --scans "" --concurrency 1 --repeat 8   # the demo world, one at a time
 """
 import argparse
 import concurrent.futures
@@ -58,13 +58,14 @@ def main():
     parser.add_argument("--scans", default=FIVE, help="comma separated; empty: every scan of val seen")
     parser.add_argument("--concurrency", type=int, default=8)
     parser.add_argument("--rounds", type=int, default=3)
+    parser.add_argument("--repeat", type=int, default=1, help="ask each episode this many times per round")
     args = parser.parse_args()
     travel = os.path.join(args.bin, "travel")
     with tempfile.TemporaryDirectory() as tmp:
         selection = ["--scans", args.scans] if args.scans else []
         subprocess.run([travel, "run", "--data", args.data, "--out", os.path.join(tmp, "run")] + selection,
                        check=True, capture_output=True)
-        episodes = [json.loads(line) for line in open(os.path.join(tmp, "run", "episodes.jsonl"))]
+        episodes = [json.loads(line) for line in open(os.path.join(tmp, "run", "episodes.jsonl"))] * args.repeat
         config = os.path.join(tmp, "config.yaml")
         with open(config, "w") as f:
             f.write(f"data_root: {os.path.abspath(args.data)}\n")
