@@ -132,6 +132,25 @@ TEST_P(ServicesFaults, ProcessKilledMidRunIsRestartedAndTheRunCompletesUnchanged
       << read_text_file(services.launcher_log);
 }
 
+// A client killed mid-run and started again with the same run id: the coordinator, which kept
+// the run going, answers each episode it had finished with the evaluator's record of it and
+// runs only the rest; the second client's files are whole and identical to in-process.
+using ServicesClientRestart = ServicesFaults;
+TEST_F(ServicesClientRestart, AClientKilledMidRunAndStartedAgainGetsEveryRecord) {
+  auto services = launch_services(dir_, write_services_config(dir_, setup()));
+  auto first = start_submit(services);
+  wait_until_mid_run(first);
+  first.signal(SIGKILL);
+  first.wait(10s);
+  ASSERT_FALSE(std::filesystem::exists(dir_.path() / "out" / "episodes.jsonl")) << "the first client finished";
+  auto again = start_submit(services);
+  const auto result = finish_travel(again, dir_.file("submit.stderr"), 120s);
+  expect_complete_and_identical(result);
+  const std::string log = services.log("coordinator");
+  EXPECT_NE(log.find("run drill opened again by client"), std::string::npos) << log;
+  ASSERT_EQ(services.stop(), 0);
+}
+
 INSTANTIATE_TEST_SUITE_P(EachProcess, ServicesFaults,
                          ::testing::Values("grounding-0", "landmarks-0", "retrieval-0", "paths-0", "alignment-0",
                                            "evaluator", "broker", "coordinator"),
