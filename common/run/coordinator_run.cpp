@@ -38,12 +38,15 @@ CoordinatorRun::CoordinatorRun(const std::string& coordinator, CoordinatorRunOpt
   if (options_.run_id.empty()) options_.run_id = default_run_id();
   open();
   while (!accepted_) {
-    if (!pump(Clock::now() + std::chrono::milliseconds(200)) &&
-        Clock::now() - last_heard_ > options_.silence_timeout)
-      throw Error(fmt::format("the coordinator at {} sent nothing for {} s: is it running (travel-launch prints "
-                              "'ready coordinator=ENDPOINT'), and is the endpoint right?",
-                              connection_.endpoint(), std::chrono::duration<double>(options_.silence_timeout).count()));
+    if (!pump(Clock::now() + std::chrono::milliseconds(200)) && Clock::now() - last_heard_ > options_.silence_timeout)
+      throw silent();
   }
+}
+
+Error CoordinatorRun::silent() const {
+  return Error(fmt::format("the coordinator at {} sent nothing for {} s: is it running (travel-launch prints "
+                           "'ready coordinator=ENDPOINT'), and is the endpoint right?",
+                           connection_.endpoint(), std::chrono::duration<double>(options_.silence_timeout).count()));
 }
 
 void CoordinatorRun::open() {
@@ -67,11 +70,7 @@ std::optional<RunRecord> CoordinatorRun::next(std::chrono::milliseconds timeout)
   const auto deadline = Clock::now() + timeout;
   while (ready_.empty()) {
     if (!pump(deadline)) {
-      if (unfinished() > 0 && Clock::now() - last_heard_ > options_.silence_timeout)
-        throw Error(fmt::format("the coordinator at {} sent nothing for {} s: is it running (travel-launch prints "
-                                "'ready coordinator=ENDPOINT'), and is the endpoint right?",
-                                connection_.endpoint(),
-                                std::chrono::duration<double>(options_.silence_timeout).count()));
+      if (unfinished() > 0 && Clock::now() - last_heard_ > options_.silence_timeout) throw silent();
       return std::nullopt;
     }
   }
@@ -88,9 +87,7 @@ RunClosing CoordinatorRun::close() {
   if (accepted_) stream();
   while (!run_finished_) {
     if (!pump(Clock::now() + std::chrono::milliseconds(200)) && Clock::now() - last_heard_ > options_.silence_timeout)
-      throw Error(fmt::format("the coordinator at {} did not finish run {} within {} s of its last word",
-                              connection_.endpoint(), options_.run_id,
-                              std::chrono::duration<double>(options_.silence_timeout).count()));
+      throw silent();
   }
   closing_.run_seconds = std::chrono::duration<double>(Clock::now() - opened_).count();
   return closing_;

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "common/core/error.hpp"
 #include "common/net/curve.hpp"
 #include "common/run/coordinator_connection.hpp"
 #include "common/run/run.hpp"
@@ -52,6 +53,7 @@ class CoordinatorRun : public Run {
   using Clock = CoordinatorConnection::Clock;
   // Handles what the connection brings by `deadline`; false when nothing came.
   bool pump(Clock::time_point deadline);
+  Error silent() const;  // the coordinator said nothing for the silence timeout
   void open();
   void on_accepted(const v1::RunAccepted& accepted);
   void stream();

@@ -29,9 +29,6 @@ Coordinator::Impl::Impl(zmq::context_t& context, CoordinatorOptions options)
   }
 }
 
-// One zmq::poll waits on the clients and the broker at once (until the next attempt of a
-// request times out, at most 100 ms so that stop() is seen), so neither side waits for the
-// other's poll to time out.
 void Coordinator::Impl::run(const std::atomic<bool>& stopping) {
   while (!stopping) {
     zmq::pollitem_t items[] = {{frontend_.handle(), 0, ZMQ_POLLIN, 0}, {client_.socket_handle(), 0, ZMQ_POLLIN, 0}};
@@ -144,8 +141,6 @@ void Coordinator::Impl::reject(const std::string& client, const std::string& why
   reply_to(client, m);
 }
 
-// One line every status_interval while anything is in flight: what the memory bound is
-// about (episodes held, requests outstanding).
 void Coordinator::Impl::log_load() {
   const auto now = std::chrono::steady_clock::now();
   if (now < next_status_ || (flights_.empty() && runs_.empty())) return;

@@ -36,14 +36,12 @@ void Coordinator::Impl::transmit(ServiceLoad& load, Outgoing outgoing) {
   tasks_[id] = std::move(outgoing.task);
 }
 
-// A request of `service` is no longer outstanding: the next waiting ones go out.
 void Coordinator::Impl::release(const std::string& service) {
   ServiceLoad& load = load_[service];
   if (load.outstanding > 0) --load.outstanding;
   release_waiting(load);
 }
 
-// Once a second, each service in use is asked what its workers take at once.
 void Coordinator::Impl::ask_capacities() {
   const auto now = std::chrono::steady_clock::now();
   if (now < next_capacity_query_) return;
@@ -57,7 +55,6 @@ void Coordinator::Impl::ask_capacity(const std::string& service) {
   tasks_[id] = Task{RunCall::kCapacity, Step::kEvaluation, 0, 0, service, {}};
 }
 
-// "<capacity> <queue limit>": the limit follows the capacity, within the broker's queue.
 void Coordinator::Impl::on_capacity(const std::string& service, const net::Reply& reply) {
   asking_capacity_.erase(service);
   std::istringstream text(reply.body);

@@ -32,7 +32,6 @@ void Coordinator::Impl::start(Run& run, uint64_t sequence, Episode episode) {
   request_next(id);
 }
 
-// What the episode's flow needs next, as a request to its stage service.
 void Coordinator::Impl::request_next(uint64_t id) {
   const EpisodeFlow& flow = flights_.at(id).flow;
   switch (flow.step()) {
@@ -161,8 +160,6 @@ void Coordinator::Impl::on_paths(uint64_t id, v1::PathsReply&& reply) {
   request_next(id);
 }
 
-// A grounding round's nodes go out in batches across the grounding workers; the flow takes
-// the round when all have answered.
 void Coordinator::Impl::request_grounding_round(uint64_t id) {
   Flight& f = flights_.at(id);
   const auto& round = f.flow.grounding_round();

@@ -7,8 +7,6 @@
 
 namespace travel::services {
 
-// A new run, a run this coordinator knows (a client that reconnected), or a run its journal
-// knows (this coordinator was restarted).
 void Coordinator::Impl::open_run(const std::string& client, const v1::RunOptions& options) {
   const std::string& id = options.run_id();
   if (id.empty()) return reject(client, "run id is empty");
@@ -49,9 +47,6 @@ void Coordinator::Impl::open_run(const std::string& client, const v1::RunOptions
   spdlog::info("run {} opened by client {}", id, hex(client));
 }
 
-// Queues the batch's episodes that are neither finished (those are answered again at once)
-// nor already queued or in flight, up to the run's window of unfinished episodes. One whose
-// id an earlier position of the run holds is queued to end as an error record saying so.
 void Coordinator::Impl::receive_episodes(Run& run, const v1::EpisodeBatch& batch) {
   const uint64_t first = batch.has_first_sequence() ? batch.first_sequence() : run.next_sequence;
   uint64_t dropped = 0;
@@ -142,8 +137,6 @@ void Coordinator::Impl::handle_evaluated(uint64_t id, const net::Reply& reply) {
   maybe_close(run);
 }
 
-// The episodes finished in one turn of the loop: their journal records go to disk with one
-// sync per run, and only then do their clients hear of them.
 void Coordinator::Impl::announce_finished() {
   if (finished_.empty()) return;
   std::set<std::string> synced;
@@ -170,8 +163,6 @@ void Coordinator::Impl::ask_record_of(const Run& run, uint64_t sequence) {
   send_call(RunCall::kRecordOf, run.id, ask.SerializeAsString(), sequence);
 }
 
-// An episode finished before, sent again: its EpisodeDone carries the evaluator's record of
-// it; one the evaluator has none of (it never recorded it) goes without, with its error.
 void Coordinator::Impl::handle_record_of(const std::string& run_id, uint64_t sequence, const net::Reply& reply) {
   auto it = runs_.find(run_id);
   if (it == runs_.end()) return;
@@ -196,9 +187,6 @@ void Coordinator::Impl::handle_record_of(const std::string& run_id, uint64_t seq
   episode_done(run, finished);
 }
 
-// No evaluator took the request (it is down, or restarting) or the broker went silent: the
-// evaluator is the only one that writes the record, so it is asked again rather than the
-// episode given up.
 bool Coordinator::Impl::evaluator_silent(const net::Reply& reply) {
   return reply.status.code() == v1::STATUS_CODE_DEADLINE_EXCEEDED ||
          reply.status.code() == v1::STATUS_CODE_UNAVAILABLE;
