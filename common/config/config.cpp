@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "common/core/error.hpp"
+#include "common/env/task.hpp"
 
 namespace travel {
 
@@ -122,7 +123,7 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
   const YAML::Node method = root["method"];
   reader.check_keys(method, "method", {"top_k", "repeats", "seed", "success_ndtw", "ranking", "hypotheses", "routes",
                                        "max_hops", "keep_hypotheses", "waypoints", "weights", "lazy_grounding",
-                                       "lazy_round_nodes"});
+                                       "lazy_round_nodes", "length_prior_from"});
   reader.read(method, "top_k", "method", c.method.top_k);
   reader.read(method, "repeats", "method", c.method.repeats);
   reader.read(method, "seed", "method", c.method.seed);
@@ -135,6 +136,7 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
   reader.read(method, "waypoints", "method", c.method.waypoints);
   reader.read(method, "lazy_grounding", "method", c.method.lazy_grounding);
   reader.read(method, "lazy_round_nodes", "method", c.method.lazy_round_nodes);
+  reader.read_choice(method, "length_prior_from", "method", parse_task, c.method.length_prior_from);
   if (method) {
     const YAML::Node weights = method["weights"];
     std::set<std::string> names = {"goal_room"};

@@ -3,6 +3,7 @@
 #include <memory>
 #include <string>
 
+#include "common/domain/episode.hpp"
 #include "common/method/combined_ranking.hpp"
 #include "common/method/length_prior.hpp"
 
@@ -38,6 +39,9 @@ struct MethodOptions {
   RankingWeights weights;    // combined ranking
   // combined ranking: P(hops | words) from the training split (load_length_prior).
   std::shared_ptr<const LengthPrior> length_prior;
+  // Whose training split the length prior is counted on (config method.length_prior_from:
+  // r2r | reverie): REVERIE's short instructions say nothing of the route's length as R2R's do.
+  Task length_prior_from = Task::kR2R;
   // Ground lazily (common/pipeline/grounding_schedule.hpp): stop grounding hypotheses that can
   // no longer matter. The choice, its tie breaks and the kept hypotheses stay the same.
   bool lazy_grounding = true;

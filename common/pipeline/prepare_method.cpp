@@ -11,7 +11,7 @@ void prepare_method(MethodOptions& options, const DataRoot& root, const std::fil
                     const std::string& split) {
   if (options.ranking != Ranking::kCombined || options.length_prior) return;
   options.length_prior =
-      std::make_shared<const LengthPrior>(fitted_length_prior(root.split(split), cache_subdir(cache_dir, "length-prior")));
+      std::make_shared<const LengthPrior>(fitted_length_prior(root.split(split, options.length_prior_from), cache_subdir(cache_dir, "length-prior")));
 }
 
 }  // namespace travel

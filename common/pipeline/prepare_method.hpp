@@ -8,7 +8,8 @@
 
 namespace travel {
 
-// Fits the length prior on `split` of the data root when the ranking needs one; throws
+// Fits the length prior on `split` of the data root (of the task options.length_prior_from
+// names) when the ranking needs one; throws
 // travel::Error naming the file when it is missing.
 // The length prior is kept in cache_dir/length-prior (empty: not kept).
 void prepare_method(MethodOptions& options, const DataRoot& root, const std::filesystem::path& cache_dir,

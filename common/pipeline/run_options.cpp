@@ -6,6 +6,7 @@
 
 #include "common/core/stable_hash.hpp"
 #include "common/backends/backend_factory.hpp"
+#include "common/env/task.hpp"
 
 namespace travel {
 
@@ -91,6 +92,8 @@ OptionEntries run_options(const Config& config) {
   if (m.waypoints != 0) out["method.waypoints"] = std::to_string(m.waypoints);
   out["method.lazy_grounding"] = bool_text(m.lazy_grounding);
   out["method.lazy_round_nodes"] = std::to_string(m.lazy_round_nodes);
+  // Only when not R2R's, so that the digest of every earlier run stays what it was.
+  if (m.length_prior_from != Task::kR2R) out["method.length_prior_from"] = to_string(m.length_prior_from);
   for (size_t t = 0; t < kRankingTermCount; ++t)
     out["method.weights." + std::string(kRankingTermNames[t])] = number_text(m.weights.terms[t]);
   out["method.weights.goal_room"] = number_text(m.weights.goal_room);
@@ -110,7 +113,7 @@ OptionEntries stage_options(const OptionEntries& run, const std::string& stage) 
       {"retrieval", {"map", "backends.retrieval.", "backends.grounding.kind", "backends.grounding.threshold"}},
       {"paths", {"map", "method.hypotheses", "method.routes", "method.max_hops"}},
       {"grounding", {"backends.grounding."}},
-      {"alignment", {"method.ranking", "method.weights."}},
+      {"alignment", {"method.ranking", "method.weights.", "method.length_prior_from"}},
       {"rating", {"backends.rating."}},
       {"evaluator", {"map", "method.repeats", "method.success_ndtw"}},
   };

@@ -94,8 +94,23 @@ TEST(Config, WaypointsAreNoneByDefaultAndAllNodesOnly) {
 }
 
 TEST(Config, ShippedConfigsParse) {
-  for (const char* name : {"configs/local.yaml", "configs/paper.yaml", "configs/r4r.yaml"})
+  for (const char* name : {"configs/local.yaml", "configs/paper.yaml", "configs/r4r.yaml", "configs/reverie.yaml",
+                           "configs/hand-weighted.yaml"})
     EXPECT_NO_THROW(load_config(std::filesystem::path(TRAVEL_SOURCE_DIR) / name)) << name;
+  EXPECT_EQ(load_config(std::filesystem::path(TRAVEL_SOURCE_DIR) / "configs/reverie.yaml").method.length_prior_from,
+            Task::kReverie);
+}
+
+TEST(Config, LengthPriorFromNamesATask) {
+  EXPECT_EQ(parse_config("", "").method.length_prior_from, Task::kR2R);
+  EXPECT_EQ(parse_config("method: {length_prior_from: reverie}", "c.yaml").method.length_prior_from, Task::kReverie);
+  try {
+    parse_config("method: {length_prior_from: r4r}", "c.yaml");
+    FAIL() << "r4r accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("method.length_prior_from"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("r2r, reverie"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

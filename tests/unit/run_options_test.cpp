@@ -62,6 +62,16 @@ TEST(RunOptions, EachStageReadsItsOwn) {
   EXPECT_NE(stage_options(other, "retrieval"), stage_options(run, "retrieval"));
 }
 
+TEST(RunOptions, TheLengthPriorsTaskIsTheAlignmentWorkersAndOnlyWhenNotR2R) {
+  const auto r2r = options_of("method: {length_prior_from: r2r}");
+  EXPECT_EQ(r2r.count("method.length_prior_from"), 0u);  // the digest of every earlier run is kept
+  EXPECT_EQ(options_digest(r2r), options_digest(options_of("")));
+  const auto reverie = options_of("method: {length_prior_from: reverie}");
+  EXPECT_EQ(reverie.at("method.length_prior_from"), "reverie");
+  EXPECT_EQ(stage_options(reverie, "alignment").at("method.length_prior_from"), "reverie");
+  EXPECT_EQ(stage_options(reverie, "grounding"), stage_options(r2r, "grounding"));
+}
+
 TEST(RunOptions, AWorkerWithOtherOptionsRefusesNamingItsKeys) {
   const auto run = stage_options(options_of(""), "grounding");
   const auto mine = stage_options(options_of("backends: {grounding: {threshold: 0.5, graded: false}}"), "grounding");
