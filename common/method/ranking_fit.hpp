@@ -16,7 +16,8 @@
 
 namespace travel {
 
-// One episode's hypotheses: terms (hypotheses x kRankingTermCount) and each one's nDTW.
+// One episode's hypotheses: terms (hypotheses x kRankingTermCount) and each one's quality in
+// [0, 1] (`ndtw`: R2R's nDTW; a REVERIE episode's SPL, common/pipeline/ranking_examples.hpp).
 struct RankingExample {
   std::string scan;
   Eigen::MatrixXd terms;

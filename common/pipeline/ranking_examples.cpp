@@ -2,6 +2,7 @@
 
 #include "common/core/error.hpp"
 #include "common/metrics/path_metrics.hpp"
+#include "common/pipeline/scoring.hpp"
 
 namespace travel {
 
@@ -14,7 +15,9 @@ std::vector<RankingExample> ranking_examples(const std::vector<EpisodeResult>& r
     if (r.grounding.size() != r.hypotheses.size())
       throw Error("episode " + r.episode.id + ": " + std::to_string(r.grounding.size()) + " grounding matrices for " +
                   std::to_string(r.hypotheses.size()) + " hypotheses (fit with lazy_grounding off)");
-    const NavGraph& graph = world.scene(r.episode.scan)->full_graph();
+    const auto scene = world.scene(r.episode.scan);
+    const NavGraph& graph = scene->full_graph();
+    const bool object_goal = r.episode.task == Task::kReverie;
     const InstructionCues cues = read_cues(r.episode.instruction);
     RankingExample& e = examples.emplace_back();
     e.scan = r.episode.scan;
@@ -23,8 +26,12 @@ std::vector<RankingExample> ranking_examples(const std::vector<EpisodeResult>& r
     for (size_t h = 0; h < r.hypotheses.size(); ++h) {
       const RankingTerms t = ranking_terms(path_features(r.hypotheses[h]), r.grounding[h], cues, *options.length_prior);
       for (size_t k = 0; k < kRankingTermCount; ++k) e.terms(static_cast<Eigen::Index>(h), static_cast<Eigen::Index>(k)) = t[k];
-      e.ndtw[static_cast<Eigen::Index>(h)] = metrics::ndtw(graph, r.hypotheses[h].path, r.episode.reference);
+      e.ndtw[static_cast<Eigen::Index>(h)] =
+          object_goal ? score_path(world, *scene, r.episode, r.hypotheses[h].path, std::nullopt).spl
+                      : metrics::ndtw(graph, r.hypotheses[h].path, r.episode.reference);
     }
+    // No hypothesis of a REVERIE episode sees its target: nothing to prefer, nothing to learn.
+    if (object_goal && e.ndtw.maxCoeff() <= 0) examples.pop_back();
   }
   return examples;
 }

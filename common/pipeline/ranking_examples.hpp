@@ -1,6 +1,9 @@
 #pragma once
 // What travel fit-ranking learns from: every hypothesis of each finished episode with a
-// reference, as its ranking terms and its nDTW against the reference (on the full graph).
+// reference, as its ranking terms and its quality: R2R its nDTW against the reference (on the
+// full graph); REVERIE its SPL as REVERIE scores it (the target seen from its end, times
+// shortest / max(shortest, length)), where an episode none of whose hypotheses sees the target
+// is left out.
 #include <vector>
 
 #include "common/env/world.hpp"

@@ -26,6 +26,19 @@ assert before == after, "the rest of the config is not the input's"
 PY
 "$travel" run --config "$dir/fitted.yaml" --data "$world" --split val_seen --out "$dir/run" >/dev/null 2>&1
 test -s "$dir/run/summary.json"
+# REVERIE (the demo world has its val seen only; it stands in for a training split here): each
+# hypothesis scored by REVERIE's SPL, and the fitted config runs as a REVERIE run.
+"$travel" fit-ranking --task reverie --config "$source_dir/configs/hand-weighted.yaml" --data "$world" \
+  --split val_seen --out "$dir/reverie.yaml" >"$dir/reverie-log.txt" 2>&1
+grep -qE "all [0-9]+ episodes: chosen SPL [0-9.]+ -> [0-9.]+, success [0-9.]+ -> [0-9.]+" "$dir/reverie-log.txt"
+head -1 "$dir/reverie.yaml" | grep -q "fitted by travel fit-ranking on val_seen of REVERIE"
+"$travel" run --task reverie --config "$dir/reverie.yaml" --data "$world" --split val_seen --out "$dir/reverie-run" \
+  >/dev/null 2>&1
+grep -q '"task": "reverie"' "$dir/reverie-run/summary.json"
+if "$travel" fit-ranking --task reverie --data "$world" --split train --out "$dir/x.yaml" >"$dir/err.txt" 2>&1; then
+  exit 1
+fi
+grep -q "REVERIE_train.json" "$dir/err.txt"
 # Bad input: an unknown term, a ranking that has no weights, a split that does not exist.
 if "$travel" fit-ranking --data "$world" --fixed nonsense --out "$dir/x.yaml" >"$dir/err.txt" 2>&1; then exit 1; fi
 grep -q "'nonsense' is not a term" "$dir/err.txt"

@@ -13,6 +13,7 @@
 #include "common/core/option_text.hpp"
 #include "common/core/progress.hpp"
 #include "common/env/r2r_episodes.hpp"
+#include "common/env/task.hpp"
 #include "common/pipeline/prepare_method.hpp"
 #include "common/pipeline/ranking_examples.hpp"
 #include "common/pipeline/run_episodes.hpp"
@@ -24,6 +25,11 @@ void add_fit_ranking_options(CLI::App& command, FitRankingArguments& args) {
   command.add_option("--data", args.data, option_text::kData);
   command.add_option("--observations", args.observations, option_text::kObservations);
   command.add_option("--split", args.split, "the training split to fit on (never an evaluation split)")
+      ->capture_default_str();
+  command.add_option("--task", args.task,
+                     "r2r | reverie: REVERIE's split (reverie/REVERIE_<split>.json), each hypothesis scored by "
+                     "REVERIE's SPL, captions only")
+      ->check(CLI::IsMember({"r2r", "reverie"}))
       ->capture_default_str();
   command.add_option("--scans", args.scans, option_text::kScans)->delimiter(',');
   command.add_option("--fixed", args.fixed, "terms whose weights stay as the config has them (e.g. turns,climbs)")
@@ -37,19 +43,21 @@ struct Choice {
   double ndtw = 0, accuracy = 0;
 };
 
-// The mean nDTW of the hypotheses `weights` choose, and the share above `success_ndtw`.
-Choice chosen(const std::vector<RankingExample>& examples, const RankingWeights& weights, double success_ndtw) {
+// The mean quality (nDTW, REVERIE: SPL) of the hypotheses `weights` choose, and the share
+// above `success` (R2R: success_ndtw; REVERIE: 0, the target seen).
+Choice chosen(const std::vector<RankingExample>& examples, const RankingWeights& weights, double success) {
   Choice c;
   for (const auto& e : examples) {
     const double ndtw = e.ndtw[static_cast<Eigen::Index>(best_hypothesis(e, weights))];
     c.ndtw += ndtw;
-    c.accuracy += ndtw > success_ndtw ? 1.0 : 0.0;
+    c.accuracy += ndtw > success ? 1.0 : 0.0;
   }
   if (!examples.empty()) c.ndtw /= static_cast<double>(examples.size()), c.accuracy /= static_cast<double>(examples.size());
   return c;
 }
 
-void write_config(const Config& config, const RankingWeights& w, size_t examples, const std::filesystem::path& file) {
+void write_config(const Config& config, Task task, const RankingWeights& w, size_t examples,
+                  const std::filesystem::path& file) {
   YAML::Node root = YAML::LoadFile(config.source.string());
   if (!root || root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
   YAML::Node weights = root["method"]["weights"];
@@ -58,7 +66,7 @@ void write_config(const Config& config, const RankingWeights& w, size_t examples
   std::ofstream out(file);
   if (!out) throw Error("cannot write " + file.string());
   out << "# " << config.source.filename().string() << " with method.weights fitted by travel fit-ranking on "
-      << config.split << " (" << examples << " episodes)\n"
+      << config.split << (task == Task::kReverie ? " of REVERIE" : "") << " (" << examples << " episodes)\n"
       << YAML::Dump(root) << "\n";
 }
 
@@ -81,10 +89,18 @@ int fit_ranking_command(const FitRankingArguments& args) {
   if (!args.scans.empty()) config.scans = args.scans;
   if (config.method.ranking != Ranking::kCombined)
     throw Error(config.source.string() + ": 'method.ranking' must be combined to fit its weights");
+  const Task task = parse_task(args.task);
+  // As a REVERIE run: the objects' names are its answer key, so perception reads captions only.
+  if (task == Task::kReverie && config.retrieval.kind == "embedded") {
+    if (!config.retrieval.options || !config.retrieval.options.IsMap())
+      config.retrieval.options = YAML::Node(YAML::NodeType::Map);
+    config.retrieval.options["use_objects"] = false;
+  }
   const DataRoot root = run_data_root(config);
+  const std::filesystem::path split_file = root.split(config.split, task);
   const std::set<std::string> scans(config.scans.begin(), config.scans.end());
-  const auto episodes = load_r2r_episodes(root.split(config.split), scans);
-  if (episodes.empty()) throw Error("no episodes in " + root.split(config.split).string() + " for the selected scans");
+  const auto episodes = load_r2r_episodes(split_file, scans, task);
+  if (episodes.empty()) throw Error("no episodes in " + split_file.string() + " for the selected scans");
 
   World world(root, parse_map_kind(config.map), {.cache_dir = config.cache_dir});
   const BackendSet backends = make_backends(config);
@@ -98,7 +114,10 @@ int fit_ranking_command(const FitRankingArguments& args) {
   const auto results = run_episodes(pipeline, episodes, config.threads, [&](size_t done, size_t) { progress.update(done); });
   progress.finish();
   const std::vector<RankingExample> examples = ranking_examples(results, world, method);
-  if (examples.empty()) throw Error("no episode of " + root.split(config.split).string() + " has hypotheses to learn from");
+  if (examples.empty()) throw Error("no episode of " + split_file.string() + " has hypotheses to learn from");
+  const double success = task == Task::kReverie ? 0.0 : method.success_ndtw;
+  const char* quality = task == Task::kReverie ? "SPL" : "nDTW";
+  const char* share = task == Task::kReverie ? "success" : "accuracy";
 
   // Held out by scan first (sorted scans, alternating), to show the fit generalises; then on all.
   std::set<std::string> example_scans;
@@ -114,18 +133,19 @@ int fit_ranking_command(const FitRankingArguments& args) {
   const RankingWeights& start = config.method.weights;
   if (!half_a.empty() && !half_b.empty()) {
     const RankingWeights half = fit_ranking(half_a, start, options);
-    const Choice before = chosen(half_b, start, method.success_ndtw), after = chosen(half_b, half, method.success_ndtw);
-    spdlog::info("fitted on half the scans, on the other half ({} episodes): chosen nDTW {:.2f} -> {:.2f}, "
-                 "accuracy {:.2f} -> {:.2f}",
-                 half_b.size(), 100 * before.ndtw, 100 * after.ndtw, 100 * before.accuracy, 100 * after.accuracy);
+    const Choice before = chosen(half_b, start, success), after = chosen(half_b, half, success);
+    spdlog::info("fitted on half the scans, on the other half ({} episodes): chosen {} {:.2f} -> {:.2f}, "
+                 "{} {:.2f} -> {:.2f}",
+                 half_b.size(), quality, 100 * before.ndtw, 100 * after.ndtw, share, 100 * before.accuracy,
+                 100 * after.accuracy);
   }
   const RankingWeights fitted = fit_ranking(examples, start, options);
-  const Choice before = chosen(examples, start, method.success_ndtw), after = chosen(examples, fitted, method.success_ndtw);
-  spdlog::info("all {} episodes: chosen nDTW {:.2f} -> {:.2f}, accuracy {:.2f} -> {:.2f}", examples.size(),
-               100 * before.ndtw, 100 * after.ndtw, 100 * before.accuracy, 100 * after.accuracy);
+  const Choice before = chosen(examples, start, success), after = chosen(examples, fitted, success);
+  spdlog::info("all {} episodes: chosen {} {:.2f} -> {:.2f}, {} {:.2f} -> {:.2f}", examples.size(), quality,
+               100 * before.ndtw, 100 * after.ndtw, share, 100 * before.accuracy, 100 * after.accuracy);
   for (size_t t = 0; t < kRankingTermCount; ++t)
     spdlog::info("  {:<13} {:+.4f} -> {:+.4f}", kRankingTermNames[t], start.terms[t], fitted.terms[t]);
-  write_config(config, fitted, examples.size(), args.out);
+  write_config(config, task, fitted, examples.size(), args.out);
   spdlog::info("-> {}", args.out.string());
   return 0;
 }
