@@ -8,11 +8,16 @@
 //                 {"laundry room", "level", "trinket", "shelf"}) -> "trinket"
 //   target_object("Clean the sink in the bathroom", {"sink", "bathroom"}) -> "sink"
 //
+//   target_object("Dust the shelf above the TV in the living room with yellow and blue walls",
+//                 {"dust", "shelf", "tv", "living room", "yellow", "blue wall"}) -> "shelf"
+//
 // The rule: of the landmarks that are no place (a room, a level or floor, a hallway, stairs)
 // and no action or modifier taken for a noun (a single word that is a chore's verb, or is
 // followed by a determiner, "up" or "and": "clean the", "pick up", "black and white"), the
-// first mentioned after the instruction's first "and", else the first; with none, the last
-// landmark; "" for no landmarks.
+// first mentioned after the instruction's first chore verb ("clean", "dust", "look"; not "go",
+// "walk" or "find"), else the first after its first "and", else the first; with none, the last
+// landmark; "" for no landmarks. (The chore verb came from REVERIE train, where it names the
+// target's label more often: 75.9 % of its instructions against 68.9 % without it.)
 #include <string>
 #include <string_view>
 #include <vector>

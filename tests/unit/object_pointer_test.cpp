@@ -89,6 +89,17 @@ TEST(ObjectTarget, TheFirstObjectAfterThePlaceIsTheTarget) {
             "couch cushion");
   EXPECT_EQ(target_object("go to the lounge and fix the cushion on the chair", {"lounge", "fix", "cushion", "chair"}),
             "cushion");
+  // The first object after the first chore verb (REVERIE train's instructions).
+  EXPECT_EQ(target_object("Dust the shelf above the TV in the living room with yellow and blue walls",
+                          {"dust", "shelf", "tv", "living room", "yellow", "blue wall"}),
+            "shelf");
+  EXPECT_EQ(target_object("Go to the bathroom with a small round mirror in level 2 and look at the mirror and smile",
+                          {"bathroom", "small round mirror", "mirror", "smile"}),
+            "mirror");
+  EXPECT_EQ(target_object("Walk to the bedroom with the red chair and fluff the pillow",  // walking is no chore
+                          {"bedroom", "red chair", "pillow"}),
+            "pillow");
+  EXPECT_EQ(target_object("Clean the bathroom", {"bathroom"}), "bathroom");  // no object: the last landmark
   EXPECT_TRUE(names_a_place("Laundry Room"));
   EXPECT_FALSE(names_a_place("coffee table"));
 }
