@@ -6,7 +6,10 @@
 // its heading sector and its view's elevation row (down, level, up), whose caption is read. Its
 // score is the target's similarity to those captions (PhraseMatcher, weighted by each box's
 // area), plus kSizeWeight times its area (the share of a view it fills, summed over its boxes, at
-// most 1): a near, large object is the likelier referent. Ties: the lower object id.
+// most 1), which only breaks near-ties towards the larger box. Ties: the lower object id.
+// kSizeWeight was chosen on REVERIE train (BENCHMARKS.md "REVERIE"): RGS 11.3 at 0.5, 10.4 at 1,
+// 12.6 at 0 (the caption alone); then, with the chore-verb target, 13.3 at 0, 13.4 at 0.02,
+// 12.3 at -0.02. Taking the largest caption similarity of its boxes instead of their mean gave 10.5.
 //
 // The oracle (PhraseMatcher options use_objects, a run's --oracle-object-names) also reads each
 // candidate's name: its similarity to the target is added, counted twice.
@@ -28,7 +31,7 @@ struct PointedObject {
 
 class ObjectPointer {
  public:
-  static constexpr double kSizeWeight = 0.5;
+  static constexpr double kSizeWeight = 0.02;
 
   explicit ObjectPointer(std::shared_ptr<const PhraseMatcher> matcher);
 
