@@ -1,0 +1,58 @@
+# REVERIE's configuration (`travel run --task reverie --config configs/reverie.yaml`): the embedded
+# setup of configs/hand-weighted.yaml with two changes, each measured on REVERIE train
+# (BENCHMARKS.md "REVERIE"): the length prior counted on REVERIE train, whose short instructions
+# say nothing of the route's length as R2R's do, and the combined ranking's weights fitted on
+# REVERIE train by
+#   travel fit-ranking --task reverie --split train --config <configs/hand-weighted.yaml with
+#     length_prior_from: reverie> --fixed direction,turns,turns_extra,last_turn --out <file>
+# where the right hypotheses are those from whose end the target is seen (each scored by its SPL).
+# REVERIE's instructions name a goal, not turns: fitted too, the turn terms gained nothing on
+# held-out train scans; kept at the hand weights' values, the fit gains there.
+# Nothing here was chosen on val seen. A REVERIE run reads captions only (the objects' names are
+# the benchmark's answer key) unless --oracle-object-names says otherwise.
+# Relative paths resolve against the current directory; ~ is the home directory.
+data_root: ../shared/data
+split: val_seen
+map: connectivity
+threads: 0                 # in-process threads, 0 = one per core
+
+method:
+  hypotheses: all_nodes
+  routes: metres
+  ranking: combined
+  max_hops: 7
+  keep_hypotheses: 3
+  top_k: 3
+  repeats: 3
+  seed: 0
+  success_ndtw: 0.87
+  lazy_round_nodes: 8
+  length_prior_from: reverie # P(hops | words) counted on REVERIE train, not R2R train
+  weights:                 # fitted on REVERIE train (travel fit-ranking --task reverie), from
+                           # configs/hand-weighted.yaml's; direction and the turns fixed at its
+    goal: 2.819            # the goal's retrieval score (the target's, for REVERIE)
+    alignment: 2.976       # landmark coverage along the path
+    length_prior: 0.556    # log P(steps | instruction words), counted on REVERIE train
+    direction: 0.300       # the first step turns as the instruction says
+    floor: 0.176           # the height change agrees with the stairs said
+    penultimate: 1.087     # the second-to-last landmark seen at the goal
+    per_hop: 0.218         # subtracted per step of the path
+    turns: 0.000           # the instruction's turns the path makes, in order
+    turns_extra: 0.000     # subtracted per turn of the path not said
+    last_turn: 0.000       # the last turns agree
+    climbs: 2.173          # the instruction's climbs the path makes, in order
+    climbs_extra: 0.072    # subtracted per climb of the path not said
+    last_seen: 1.453       # the last landmark's best grounding on the path
+    goal_room: 1.0         # all_nodes: goal score + this x the goal's room evidence (not fitted)
+
+backends:
+  landmarks:
+    kind: embedded
+  retrieval:
+    kind: embedded
+    support_weight: 1.0    # retrieval score = similarity + support_weight * support
+  grounding:
+    kind: embedded
+    threshold: 0.6         # a source "supports" a landmark at this cosine similarity
+    graded: true           # graded cells max(0, (similarity - graded_floor) / (1 - graded_floor))
+    graded_floor: 0.6
