@@ -2,7 +2,9 @@
 """Golden results: the numbers the README and BENCHMARKS.md quote, pinned.
 
 For each case (configs/paper.yaml and configs/local.yaml, on the paper's five scans and on all
-of val seen; configs/r4r.yaml on R4R val seen, made by `travel data make-r4r`) this runs `travel run` (in-process; the five-scan cases through the services too),
+of val seen; configs/r4r.yaml on R4R val seen, made by `travel data make-r4r`; configs/reverie.yaml
+on REVERIE val seen, captions only and, as a labelled oracle, with the objects' names) this runs
+`travel run` (in-process; the five-scan, R4R and REVERIE cases through the services too),
 checks every reported number with tools/verify_metrics/verify_metrics.py (an implementation of
 its own), and compares the summary numbers and a hash of every episode's chosen paths with
 tests/golden/<case>.json. Any difference fails, printing the old and the new value.
@@ -39,17 +41,31 @@ CASES = [
     # R4R val seen, on a data root whose val seen and train are R4R's (r4r_root).
     ("r4r-valseen", "configs/r4r.yaml", None, ["in-process", "services"],
      "`configs/r4r.yaml` on **R4R** val seen: waypoint hypotheses"),
+    # REVERIE val seen (reverie/REVERIE_val_seen.json), scored as REVERIE scores it.
+    ("reverie-valseen", "configs/reverie.yaml", None, ["in-process", "services"],
+     "`travel run --task reverie --config configs/reverie.yaml` (fitted on REVERIE train)"),
+    ("reverie-oracle-valseen", "configs/reverie.yaml", None, ["in-process"],
+     "oracle: the same with `--oracle-object-names` (reads the answer key; no comparison)"),
 ]
 R4R_CASES = {"r4r-valseen"}
+# The REVERIE cases' extra arguments of `travel run`, and the perception the README names.
+REVERIE_CASES = {"reverie-valseen": (["--task", "reverie"], "captions only"),
+                 "reverie-oracle-valseen": (["--task", "reverie", "--oracle-object-names"], "object names + captions")}
+REVERIE_METRICS = ["rgs", "rgspl"]
+# Published REVERIE results quoted beside ours (val unseen, which is not here): not measured.
+REVERIE_ANCHORS = ["| DUET, supervised (val unseen) | pixels | 47.0 | – | 33.7 | 32.2 | – |",
+                   "| MapGPT + GPT-4V, zero-shot (500-episode val-unseen subset) | pixels | 31.6 | – | 20.3 | – | – |",
+                   "| NavGPT re-run, zero-shot | pixels | 19.2 | – | – | – | – |"]
 METRICS = ["hypothesis_accuracy", "ndtw", "ndtw_std", "accuracy", "accuracy_std", "sr", "spl", "ne", "osr", "sdtw",
            "cls", "tl", "unreachable_on_map", "exact_goal"]
 README_BEGIN, README_END = "<!-- golden results: begin -->", "<!-- golden results: end -->"
+REVERIE_BEGIN, REVERIE_END = "<!-- golden reverie results: begin -->", "<!-- golden reverie results: end -->"
 BENCH_BEGIN, BENCH_END = "<!-- golden tables: begin -->", "<!-- golden tables: end -->"
 
 
-def run(travel, data, config, scans, mode, out):
+def run(travel, data, config, scans, mode, out, extra=()):
     command = [travel, "run", "--mode", mode, "--config", os.path.join(SOURCE, config), "--data", data,
-               "--split", "val_seen", "--out", out]
+               "--split", "val_seen", "--out", out, *extra]
     if scans:
         command += ["--scans", scans]
     done = subprocess.run(command, capture_output=True, text=True)
@@ -75,7 +91,7 @@ def r4r_root(travel, data, tmp):
 
 
 def chosen_paths_hash(out):
-    """sha256 of every episode's chosen path per repeat, in id order."""
+    """sha256 of every episode's chosen path per repeat (REVERIE's: and the object pointed at), in id order."""
     lines = []
     with open(os.path.join(out, "episodes.jsonl")) as f:
         for line in f:
@@ -83,6 +99,8 @@ def chosen_paths_hash(out):
             hypotheses = e.get("hypotheses") or []
             paths = [hypotheses[k] if k >= 0 else None for k in (e.get("chosen_per_repeat") or [])]
             lines.append(e["id"] + "\t" + json.dumps(paths, separators=(",", ":")))
+            if e.get("task") == "reverie":
+                lines[-1] += f"\t{e.get('pointed_object', -1)}"
     return hashlib.sha256("\n".join(sorted(lines)).encode()).hexdigest()
 
 
@@ -93,16 +111,21 @@ def rounded(value):
 def record(out, config, scans):
     with open(os.path.join(out, "summary.json")) as f:
         s = json.load(f)
-    return {
+    reverie = s.get("task") == "reverie"
+    extra = REVERIE_METRICS if reverie else []
+    r = {
         "config": config, "split": "val_seen", "scans": scans.split(",") if scans else "all",
         "episodes": s["episodes"], "errors": s["errors"], "options_digest": s["options_digest"],
-        "overall": {k: rounded(s["overall"][k]) for k in METRICS},
-        "per_scan": {scan: {k: rounded(m[k]) for k in ("episodes", "hypothesis_accuracy", "ndtw", "ndtw_std",
-                                                         "accuracy", "accuracy_std", "sr", "spl", "ne", "osr", "tl")}
+        "overall": {k: rounded(s["overall"][k]) for k in METRICS + extra},
+        "per_scan": {scan: {k: rounded(m[k]) for k in ["episodes", "hypothesis_accuracy", "ndtw", "ndtw_std",
+                                                         "accuracy", "accuracy_std", "sr", "spl", "ne", "osr", "tl"] + extra}
                      for scan, m in sorted(s["per_scan"].items())},
         "retrieval_precision_at_10": {k: rounded(v) for k, v in s["retrieval_precision_at_10"].items()},
         "chosen_paths_sha256": chosen_paths_hash(out),
     }
+    if reverie:
+        r["task"], r["oracle_object_names"] = "reverie", s["oracle_object_names"]
+    return r
 
 
 def differences(old, new, where=""):
@@ -124,6 +147,8 @@ def readme_rows(records):
     rows = ["| configuration | episodes | hypothesis accuracy | nDTW | accuracy | SR | SPL |",
             "|---|---|---|---|---|---|---|"]
     for name, _, scans, _, label in CASES:
+        if name in REVERIE_CASES:
+            continue
         r, o = records[name], records[name]["overall"]
         slice_ = f"five scans ({r['episodes']})" if scans else f"all ({r['episodes']:,})"
         if name in R4R_CASES:
@@ -134,6 +159,16 @@ def readme_rows(records):
     return "\n".join(rows)
 
 
+def reverie_rows(records):
+    rows = ["| configuration | perception | SR | OSR | SPL | RGS | RGSPL |", "|---|---|---|---|---|---|---|"]
+    for name, _, _, _, label in CASES:
+        if name in REVERIE_CASES:
+            o = records[name]["overall"]
+            rows.append(f"| {label} | {REVERIE_CASES[name][1]} | {pct(o['sr'])} | {pct(o['osr'])} | {pct(o['spl'])} | "
+                        f"{pct(o['rgs'])} | {pct(o['rgspl'])} |")
+    return "\n".join(rows + REVERIE_ANCHORS)
+
+
 def bench_tables(records, today=None):
     today = today or datetime.date.today().isoformat()
     text = [f"Written by `python3 tests/golden/golden.py --travel build/bin/travel --update` on {today}; "
@@ -141,12 +176,22 @@ def bench_tables(records, today=None):
             "", "| case | episodes | hypothesis accuracy | nDTW | accuracy | NE | SR | OSR | SPL | SDTW | CLS | TL | exact goal | P@10 near goal / by name (pairs) |",
             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for name, config, scans, modes, _ in CASES:
+        if name in REVERIE_CASES:
+            continue
         r, o, p = records[name], records[name]["overall"], records[name]["retrieval_precision_at_10"]
         text.append(f"| {name} (`{config}`, {' and '.join(modes)}) | {r['episodes']} | {pct(o['hypothesis_accuracy'])} | "
                     f"{pct(o['ndtw'])} ± {pct(o['ndtw_std'])} | {pct(o['accuracy'])} ± {pct(o['accuracy_std'])} | "
                     f"{o['ne']:.2f} | {pct(o['sr'])} | {pct(o['osr'])} | {pct(o['spl'])} | {pct(o['sdtw'])} | "
                     f"{pct(o['cls'])} | {o['tl']:.2f} | {pct(o['exact_goal'])} | {pct(p['near_goal'])} / "
                     f"{pct(p['by_name'])} ({p['pairs']}) |")
+    text += ["", "REVERIE val seen, scored as REVERIE's eval_release.py scores it (`travel run --task reverie`):", "",
+             "| case | episodes | SR | OSR | SPL | RGS | RGSPL | NE | nDTW | TL |", "|---|---|---|---|---|---|---|---|---|---|"]
+    for name, config, _, modes, _ in CASES:
+        if name in REVERIE_CASES:
+            r, o = records[name], records[name]["overall"]
+            text.append(f"| {name} (`{config}` {' '.join(REVERIE_CASES[name][0])}, {' and '.join(modes)}) | "
+                        f"{r['episodes']} | {pct(o['sr'])} | {pct(o['osr'])} | {pct(o['spl'])} | {pct(o['rgs'])} | "
+                        f"{pct(o['rgspl'])} | {o['ne']:.2f} | {pct(o['ndtw'])} | {o['tl']:.2f} |")
     for name in ("paper-five", "local-five"):
         text += ["", f"Per scan, {name}:", "", "| scan | hypothesis accuracy | nDTW | accuracy | SR | SPL |",
                  "|---|---|---|---|---|---|"]
@@ -181,6 +226,7 @@ def docs_differences(records):
     written = between(bench, BENCH_BEGIN, BENCH_END)
     date = re.search(r"--update` on (\d{4}-\d{2}-\d{2});", written)
     for path, found, expected in ((readme, between(readme, README_BEGIN, README_END), readme_rows(records)),
+                                  (readme, between(readme, REVERIE_BEGIN, REVERIE_END), reverie_rows(records)),
                                   (bench, written, bench_tables(records, date.group(1) if date else "?"))):
         found_lines, expected_lines = found.split("\n"), expected.split("\n")
         for number, (have, want) in enumerate(zip(found_lines, expected_lines), 1):
@@ -228,15 +274,25 @@ def main():
         for name, config, scans, modes, _ in CASES:
             if name not in args.cases.split(","):
                 continue
+            if name in REVERIE_CASES and not os.path.isfile(os.path.join(args.data, "reverie", "REVERIE_val_seen.json")):
+                failures.append(f"{name}: no REVERIE data at {args.data}/reverie (README \"REVERIE\" says where it comes from)")
+                continue
             outputs = []
             data = r4r_root(args.travel, args.data, tmp) if name in R4R_CASES else args.data
             for mode in modes:
                 out = os.path.join(tmp, f"{name}-{mode}")
-                run(args.travel, data, config, scans, mode, out)
+                run(args.travel, data, config, scans, mode, out, REVERIE_CASES.get(name, ([], ""))[0])
                 check = subprocess.run([sys.executable, os.path.join(SOURCE, "tools", "verify_metrics", "verify_metrics.py"),
                                         out, data], capture_output=True, text=True)
                 if check.returncode != 0:
                     failures.append(f"{name} ({mode}): the independent check disagrees:\n{check.stdout}")
+                if name in REVERIE_CASES:  # predictions.json as REVERIE's eval_release.py reads and scores it
+                    check = subprocess.run([sys.executable, os.path.join(SOURCE, "tools", "verify_metrics",
+                                                                         "check_reverie_submission.py"),
+                                            os.path.join(out, "predictions.json"), data, "--run", out],
+                                           capture_output=True, text=True)
+                    if check.returncode != 0:
+                        failures.append(f"{name} ({mode}): predictions.json is no REVERIE submission:\n{check.stdout}")
                 outputs.append(record(out, config, scans))
                 if name in R4R_CASES:
                     outputs[-1]["data"] = "R4R val seen and train (travel data make-r4r)"
@@ -261,6 +317,7 @@ def main():
         print("updated tests/golden/ for " + ", ".join(sorted(records)) + " (README.md and BENCHMARKS.md need every case)")
     elif args.update:
         replace_between(os.path.join(SOURCE, "README.md"), README_BEGIN, README_END, readme_rows(records))
+        replace_between(os.path.join(SOURCE, "README.md"), REVERIE_BEGIN, REVERIE_END, reverie_rows(records))
         replace_between(os.path.join(SOURCE, "BENCHMARKS.md"), BENCH_BEGIN, BENCH_END, bench_tables(records))
         print("updated tests/golden/*.json, README.md and BENCHMARKS.md")
     else:
