@@ -93,8 +93,8 @@ TEST(ObjectTarget, TheFirstObjectAfterThePlaceIsTheTarget) {
   EXPECT_EQ(target_object("Dust the shelf above the TV in the living room with yellow and blue walls",
                           {"dust", "shelf", "tv", "living room", "yellow", "blue wall"}),
             "shelf");
-  EXPECT_EQ(target_object("Go to the bathroom with a small round mirror in level 2 and look at the mirror and smile",
-                          {"bathroom", "small round mirror", "mirror", "smile"}),
+  EXPECT_EQ(target_object("Go to the bathroom with the black and white tiles and look at the mirror",  // not "and"'s
+                          {"bathroom", "black", "white tile", "mirror"}),
             "mirror");
   EXPECT_EQ(target_object("Walk to the bedroom with the red chair and fluff the pillow",  // walking is no chore
                           {"bedroom", "red chair", "pillow"}),
