@@ -86,6 +86,13 @@ std::filesystem::path resolve_project_file(const std::filesystem::path& relative
 
 DataRoot run_data_root(const Config& config) { return DataRoot(config.data_root, config.observations); }
 
+void set_reverie_perception(Config& config, bool oracle_object_names) {
+  if (config.retrieval.kind != "embedded") return;
+  if (!config.retrieval.options || !config.retrieval.options.IsMap())
+    config.retrieval.options = YAML::Node(YAML::NodeType::Map);
+  config.retrieval.options["use_objects"] = oracle_object_names;
+}
+
 Config parse_config(const std::string& yaml_text, const std::filesystem::path& source) {
   Config c;
   c.source = source;

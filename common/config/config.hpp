@@ -65,6 +65,10 @@ struct Config {
 // The data root a run reads: data_root with the observations overlay, if any.
 DataRoot run_data_root(const Config& config);
 
+// REVERIE's target is named by the annotators' object labels, so a run that read them would
+// know where the target is: an embedded retrieval reads the objects' names only as an oracle.
+void set_reverie_perception(Config& config, bool oracle_object_names);
+
 // Throws travel::Error naming the file and key at fault.
 Config load_config(const std::filesystem::path& file);
 Config parse_config(const std::string& yaml_text, const std::filesystem::path& source);

@@ -8,13 +8,12 @@
 #include <set>
 
 #include "command_config.hpp"
-#include "common/backends/backend_factory.hpp"
+#include "common/pipeline/loaded_pipeline.hpp"
 #include "common/core/error.hpp"
 #include "common/core/option_text.hpp"
 #include "common/core/progress.hpp"
 #include "common/env/r2r_episodes.hpp"
 #include "common/env/task.hpp"
-#include "common/pipeline/prepare_method.hpp"
 #include "common/pipeline/ranking_examples.hpp"
 #include "common/pipeline/run_episodes.hpp"
 
@@ -90,26 +89,20 @@ int fit_ranking_command(const FitRankingArguments& args) {
   if (config.method.ranking != Ranking::kCombined)
     throw Error(config.source.string() + ": 'method.ranking' must be combined to fit its weights");
   const Task task = parse_task(args.task);
-  // As a REVERIE run: the objects' names are its answer key, so perception reads captions only.
-  if (task == Task::kReverie && config.retrieval.kind == "embedded") {
-    if (!config.retrieval.options || !config.retrieval.options.IsMap())
-      config.retrieval.options = YAML::Node(YAML::NodeType::Map);
-    config.retrieval.options["use_objects"] = false;
-  }
+  if (task == Task::kReverie) set_reverie_perception(config, false);  // captions only, as a REVERIE run
   const DataRoot root = run_data_root(config);
   const std::filesystem::path split_file = root.split(config.split, task);
   const std::set<std::string> scans(config.scans.begin(), config.scans.end());
   const auto episodes = load_r2r_episodes(split_file, scans, task);
   if (episodes.empty()) throw Error("no episodes in " + split_file.string() + " for the selected scans");
 
-  World world(root, parse_map_kind(config.map), {.cache_dir = config.cache_dir});
-  const BackendSet backends = make_backends(config);
-  MethodOptions method = config.method;
-  method.keep_hypotheses = 1 << 20;  // every hypothesis, with its whole grounding
-  method.lazy_grounding = false;
-  method.repeats = 1;
-  prepare_method(method, root, config.cache_dir);
-  const InProcessPipeline pipeline(world, backends.view(), method);
+  config.method.keep_hypotheses = 1 << 20;  // every hypothesis, with its whole grounding
+  config.method.lazy_grounding = false;
+  config.method.repeats = 1;
+  const LoadedPipeline loaded(config);
+  const World& world = loaded.world();
+  const MethodOptions& method = loaded.method();
+  const InProcessPipeline& pipeline = loaded.pipeline();
   Progress progress("travel fit-ranking", episodes.size());
   const auto results = run_episodes(pipeline, episodes, config.threads, [&](size_t done, size_t) { progress.update(done); });
   progress.finish();

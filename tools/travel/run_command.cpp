@@ -79,13 +79,7 @@ Config effective_config(const RunArguments& args) {
   if (!args.scans.empty()) config.scans = args.scans;
   if (args.threads) config.threads = *args.threads;
   if (args.seed) config.method.seed = *args.seed;
-  // REVERIE's target is named by the annotators' object labels: a run that read them would know
-  // where the target is. Its embedded perception is the captions alone unless asked to be an oracle.
-  if (args.task == "reverie" && config.retrieval.kind == "embedded") {
-    if (!config.retrieval.options || !config.retrieval.options.IsMap())
-      config.retrieval.options = YAML::Node(YAML::NodeType::Map);
-    config.retrieval.options["use_objects"] = args.oracle_object_names;
-  }
+  if (args.task == "reverie") set_reverie_perception(config, args.oracle_object_names);
   if (args.oracle_object_names && args.task != "reverie")
     throw Error("--oracle-object-names is REVERIE's (--task reverie): R2R runs read the objects as their config says");
   return config;
