@@ -20,8 +20,7 @@ class RunTally {
       : world_(world), repeats_(method.repeats), success_ndtw_(method.success_ndtw) {}
 
   void add(uint64_t sequence, EpisodeResult&& evaluated);
-  [[nodiscard]] size_t size() const { return kept_.size(); }
-  // About what one kept result costs in memory.
+  // About what the kept results cost in memory.
   [[nodiscard]] size_t bytes() const { return bytes_; }
   void clear();
 

@@ -72,7 +72,7 @@ std::vector<Trajectory> read_episodes_jsonl(const std::filesystem::path& file, c
     if (line.empty()) continue;
     try {
       const auto record = nlohmann::json::parse(line);
-      Trajectory t{record.at("id").get<std::string>(), {}, number - 1};
+      Trajectory t{record.at("id").get<std::string>(), {}, number - 1, std::nullopt};
       t.path = record.at("chosen").is_null() ? Path{record_start(record)}
                                              : record.at("chosen").get<Path>();
       t.pointed_object = pointed_object_of(record, "pointed_object");

@@ -35,7 +35,6 @@ class CoordinatorConnection {
   void wake() noexcept { wakeup_.notify(); }
 
   const std::string& endpoint() const { return endpoint_; }
-  const net::CurveSecurity& security() const { return security_; }
 
  private:
   bool connection_changed();

@@ -47,8 +47,6 @@ class CoordinatorRun : public Run {
   [[nodiscard]] uint64_t unfinished() const override { return episodes_.size() - taken_; }
   RunClosing close() override;
 
-  const std::string& run_id() const { return options_.run_id; }
-
  private:
   using Clock = CoordinatorConnection::Clock;
   // Handles what the connection brings by `deadline`; false when nothing came.

@@ -93,9 +93,9 @@ void SharedRun::drive() {
       answered_.notify_all();
     } catch (const std::exception& e) {
       spdlog::error("{}", e.what());
-      for (auto& [ticket, episode] : batch) {
-        std::lock_guard lock(mutex_);
-        if (!answers_.count(ticket)) failures_[ticket] = e.what();
+      {
+        std::lock_guard lock(mutex_);  // a batch the run could not take: not yet in ticket_of_
+        for (const auto& [ticket, episode] : batch) failures_[ticket] = e.what();
       }
       fail_unfinished(e.what());
     }
