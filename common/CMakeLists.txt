@@ -4,7 +4,8 @@
 # below fails the build on any other include (cmake/check_layers.cmake).
 #
 #   core      errors, files, hashing, caches, progress
-#   domain    the vocabulary: viewpoints, paths, episodes, goals, grounding, hypotheses
+#   domain    the vocabulary: viewpoints, paths, episodes, goals, grounding, hypotheses, and
+#             what comes back: episode results, path metrics, model-call counts, run summaries
 #   env       the world: navigation graphs, observations, R2R episode files, the data root
 #   metrics   path metrics (nDTW, SPL, ...)
 #   images    image files and panorama views

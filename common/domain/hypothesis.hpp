@@ -1,5 +1,6 @@
 #pragma once
 #include <string>
+#include <vector>
 
 #include "common/domain/types.hpp"
 
@@ -15,10 +16,15 @@ struct Hypothesis {
   // above the start in metres.
   double first_turn_deg = 0.0;
   double rise = 0.0;
-  // The path's length in metres, and its turns and climbs as letters in order
-  // (common/method/actions.hpp).
-  double metres = 0.0;
-  std::string actions;
+  // Its turns and climbs as letters in order (common/method/actions.hpp).
+  std::string actions{};
+};
+
+// Step 5's outcome: a score per hypothesis and the one chosen in each repeat (an index into
+// the hypotheses, -1 = stay at the start).
+struct Alignment {
+  std::vector<double> scores;
+  std::vector<int> chosen;
 };
 
 }  // namespace travel

@@ -1,5 +1,7 @@
 #include "common/eval/result_json.hpp"
 
+#include "common/model_client/call_counters.hpp"
+
 namespace travel {
 
 namespace {

@@ -2,7 +2,7 @@
 // One line of episodes.jsonl.
 #include <nlohmann/json.hpp>
 
-#include "common/pipeline/episode_result.hpp"
+#include "common/domain/episode_result.hpp"
 
 namespace travel {
 

@@ -11,9 +11,10 @@
 #include <utility>
 
 #include "common/backends/backends.hpp"
-#include "common/env/world.hpp"
-#include "common/pipeline/episode_result.hpp"
+#include "common/domain/episode_result.hpp"
+#include "common/domain/run_summary.hpp"
 #include "common/domain/types.hpp"
+#include "common/env/world.hpp"
 
 namespace travel {
 
@@ -21,12 +22,6 @@ struct RetrievalQuery {
   std::string scan;
   std::string landmark;
   std::set<ViewpointId> goals;  // of every episode whose last landmark it is, in that scan
-};
-
-struct RetrievalPrecision {
-  int pairs = 0;
-  double near_goal = 0;  // mean over pairs
-  double by_name = 0;
 };
 
 // The queries of a run's episodes.jsonl: each episode's last landmark and reference goal.

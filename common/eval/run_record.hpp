@@ -5,8 +5,8 @@
 #include <cstdint>
 #include <string>
 
+#include "common/domain/episode_result.hpp"
 #include "common/env/world.hpp"
-#include "common/pipeline/episode_result.hpp"
 
 namespace travel {
 

@@ -7,10 +7,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/domain/episode_result.hpp"
 #include "common/env/world.hpp"
 #include "common/eval/summary.hpp"
 #include "common/method/method_options.hpp"
-#include "common/pipeline/episode_result.hpp"
 
 namespace travel {
 

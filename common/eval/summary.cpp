@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "common/model_client/call_counters.hpp"
+
 namespace travel {
 
 namespace {

@@ -12,11 +12,11 @@
 #include <string>
 #include <vector>
 
-#include "common/domain/types.hpp"
 #include "common/domain/episode.hpp"
+#include "common/domain/episode_result.hpp"
+#include "common/domain/types.hpp"
 #include "common/env/world.hpp"
 #include "common/method/method_options.hpp"
-#include "common/pipeline/episode_result.hpp"
 
 namespace travel {
 

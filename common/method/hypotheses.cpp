@@ -70,7 +70,6 @@ void describe_geometry(const NavGraph& map, double heading, Hypothesis& h) {
   PathGeometry g = path_geometry(map, heading, path);
   h.first_turn_deg = g.first_turn_deg;
   h.rise = g.rise;
-  h.metres = g.metres;
   h.actions = std::move(g.actions);
 }
 
@@ -80,7 +79,6 @@ PathGeometry path_geometry(const NavGraph& map, double heading, const std::vecto
   std::vector<Eigen::Vector3d> positions;
   positions.reserve(path.size());
   for (int i : path) positions.push_back(map.position(i));
-  for (size_t k = 1; k < positions.size(); ++k) g.metres += (positions[k] - positions[k - 1]).norm();
   const Eigen::Vector3d& start = positions.front();
   g.rise = positions.back().z() - start.z();
   if (positions.size() < 2) return g;
@@ -96,13 +94,13 @@ PathGeometry path_geometry(const NavGraph& map, double heading, const std::vecto
   return g;
 }
 
-PathFeatures path_features(double goal_score, size_t path_nodes, double first_turn_deg, double rise, double metres,
+PathFeatures path_features(double goal_score, size_t path_nodes, double first_turn_deg, double rise,
                            std::string actions) {
-  return {goal_score, static_cast<int>(path_nodes) - 1, first_turn_deg, rise, metres, std::move(actions)};
+  return {goal_score, static_cast<int>(path_nodes) - 1, first_turn_deg, rise, std::move(actions)};
 }
 
 PathFeatures path_features(const Hypothesis& h) {
-  return path_features(h.goal_score, h.path.size(), h.first_turn_deg, h.rise, h.metres, h.actions);
+  return path_features(h.goal_score, h.path.size(), h.first_turn_deg, h.rise, h.actions);
 }
 
 std::vector<PathFeatures> path_features(const std::vector<Hypothesis>& hypotheses) {

@@ -25,11 +25,10 @@ struct PathFeatures {
   int hops = 0;  // path nodes - 1
   double first_turn_deg = 0.0;
   double rise = 0.0;
-  double metres = 0.0;
   std::string actions;
 };
 // Of a path of `path_nodes` nodes, however its hypothesis is held.
-PathFeatures path_features(double goal_score, size_t path_nodes, double first_turn_deg, double rise, double metres,
+PathFeatures path_features(double goal_score, size_t path_nodes, double first_turn_deg, double rise,
                            std::string actions);
 PathFeatures path_features(const Hypothesis& hypothesis);
 std::vector<PathFeatures> path_features(const std::vector<Hypothesis>& hypotheses);
@@ -54,13 +53,12 @@ HypothesisSet plan_hypotheses(const NavGraph& map, const ViewpointId& start, con
 // Every node's score in map order: its first entry in `goals`, 0 where it has none.
 std::vector<double> node_scores(const NavGraph& map, const std::vector<ScoredNode>& goals);
 
-// Fills first_turn_deg, rise, metres and actions. `heading` is the simulator's: radians, 0
+// Fills first_turn_deg, rise and actions. `heading` is the simulator's: radians, 0
 // facing +y, clockwise.
 void describe_geometry(const NavGraph& map, double heading, Hypothesis& hypothesis);
 struct PathGeometry {
   double first_turn_deg = 0.0;
   double rise = 0.0;
-  double metres = 0.0;
   std::string actions;
 };
 // The same of a path given by map indices, start first.

@@ -7,6 +7,7 @@
 //   DTW = 0 + 0 + 1 + 2 = 3, nDTW = exp(-3 / (3 * 4)) = 0.7788,
 //   NE = d((3,0),(3,2)) = 2 < 3 so success, SDTW = 0.7788;
 //   the prediction's first two nodes end 4 from the goal: SDTW = 0.
+#include "common/domain/path_metrics.hpp"
 #include "common/domain/types.hpp"
 #include "common/env/nav_graph.hpp"
 
@@ -29,17 +30,6 @@ double navigation_error(const NavGraph& g, const Path& prediction, const Path& r
 // Oracle success: some node of the prediction is within the threshold of the goal.
 bool oracle_success(const NavGraph& g, const Path& prediction, const Path& reference,
                     double threshold = kSuccessDistance);
-
-struct PathMetrics {
-  double ne = 0, tl = 0, dtw = 0, ndtw = 0, sdtw = 0, cls = 0, spl = 0;
-  bool sr = false, osr = false;
-  bool exact_goal = false;  // the prediction stops at the reference's goal viewpoint itself
-  // REVERIE's scoring (common/metrics/object_goal_metrics.hpp): sr, osr, spl and sdtw are then
-  // by the target's visibility, and remote grounding is scored.
-  bool object_goal = false;
-  bool rgs = false;  // the object pointed at is the target
-  double rgspl = 0;  // rgs * shortest / max(shortest, TL)
-};
 
 // Every metric above for one prediction; SPL = success * shortest / max(shortest, TL) where
 // shortest is the geodesic distance from the reference's start to its goal.

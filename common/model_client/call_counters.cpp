@@ -2,20 +2,9 @@
 
 namespace travel::model {
 
-CallCountersSnapshot& CallCountersSnapshot::operator+=(const CallCountersSnapshot& o) {
-  for (const auto& f : kCallCounterFields) this->*f.value += o.*f.value;
-  return *this;
-}
-
-bool CallCountersSnapshot::empty() const {
-  for (const auto& f : kCallCounterFields)
-    if (this->*f.value != 0) return false;
-  return true;
-}
-
 nlohmann::json to_json(const CallCountersSnapshot& c) {
   nlohmann::json out = nlohmann::json::object();
-  for (const auto& f : kCallCounterFields)
+  for (const auto& f : kCallCountFields)
     if (f.value != &CallCountersSnapshot::cost_nano_usd) out[f.name] = c.*f.value;
   out["cost_usd"] = static_cast<double>(c.cost_nano_usd) * 1e-9;
   return out;
@@ -50,7 +39,8 @@ UsageSink* UsageScope::current() { return current_sink; }
 
 CallCountersSnapshot CallCounters::snapshot() const {
   CallCountersSnapshot s;
-  for (const auto& f : kCallCounterFields) s.*f.value = (this->*f.counter).load();
+  for (size_t i = 0; i < std::size(kCallCountFields); ++i)
+    s.*kCallCountFields[i].value = (this->*kCounterOfField[i]).load();
   return s;
 }
 

@@ -8,6 +8,7 @@
 // to ("grounding"), so the pipeline learns what one episode cost without reading global
 // counters that concurrent episodes also move.
 #include <atomic>
+#include <iterator>
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -16,27 +17,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/domain/call_counts.hpp"
+
 namespace travel::model {
-
-struct CallCountersSnapshot {
-  int64_t calls = 0;             // answers obtained from the server (not the cache)
-  int64_t http_requests = 0;     // attempts sent, retries included
-  int64_t retries = 0;
-  int64_t failures = 0;          // calls that gave up
-  int64_t prompt_tokens = 0;
-  int64_t completion_tokens = 0;
-  int64_t cache_hits = 0;
-  int64_t cache_misses = 0;
-  int64_t malformed_replies = 0; // replies the backend could not parse
-  int64_t fallbacks = 0;         // answers the embedded backend gave instead
-  int64_t cost_nano_usd = 0;     // the tokens at the backend's `pricing`, in 1e-9 USD
-
-  CallCountersSnapshot& operator+=(const CallCountersSnapshot& other);
-  // Whether a model was asked at all (a cache answer counts): every ask records a cache hit,
-  // a cache miss or an HTTP request.
-  bool asked_a_model() const { return cache_hits + cache_misses + http_requests + failures > 0; }
-  bool empty() const;
-};
 
 nlohmann::json to_json(const CallCountersSnapshot& counters);
 
@@ -59,28 +42,16 @@ class CallCounters {
   std::string stage_;
 };
 
-// The counts of one unit of work (an episode), by stage; safe to add to from many threads.
-// Every counter once: its name (the proto's ModelCalls field and the JSON key; cost_nano_usd is
-// written as cost_usd, in USD) and where it lives in each struct.
-struct CallCounterField {
-  const char* name;
-  int64_t CallCountersSnapshot::*value;
-  CallCounters::Field counter;
+// Each count's live counter, in the order of kCallCountFields.
+inline constexpr CallCounters::Field kCounterOfField[] = {
+    &CallCounters::calls,        &CallCounters::http_requests,     &CallCounters::retries,
+    &CallCounters::failures,     &CallCounters::prompt_tokens,     &CallCounters::completion_tokens,
+    &CallCounters::cache_hits,   &CallCounters::cache_misses,      &CallCounters::malformed_replies,
+    &CallCounters::fallbacks,    &CallCounters::cost_nano_usd,
 };
-inline constexpr CallCounterField kCallCounterFields[] = {
-    {"calls", &CallCountersSnapshot::calls, &CallCounters::calls},
-    {"http_requests", &CallCountersSnapshot::http_requests, &CallCounters::http_requests},
-    {"retries", &CallCountersSnapshot::retries, &CallCounters::retries},
-    {"failures", &CallCountersSnapshot::failures, &CallCounters::failures},
-    {"prompt_tokens", &CallCountersSnapshot::prompt_tokens, &CallCounters::prompt_tokens},
-    {"completion_tokens", &CallCountersSnapshot::completion_tokens, &CallCounters::completion_tokens},
-    {"cache_hits", &CallCountersSnapshot::cache_hits, &CallCounters::cache_hits},
-    {"cache_misses", &CallCountersSnapshot::cache_misses, &CallCounters::cache_misses},
-    {"malformed_replies", &CallCountersSnapshot::malformed_replies, &CallCounters::malformed_replies},
-    {"fallbacks", &CallCountersSnapshot::fallbacks, &CallCounters::fallbacks},
-    {"cost_nano_usd", &CallCountersSnapshot::cost_nano_usd, &CallCounters::cost_nano_usd},
-};
+static_assert(std::size(kCounterOfField) == std::size(kCallCountFields));
 
+// The counts of one unit of work (an episode), by stage; safe to add to from many threads.
 class UsageSink {
  public:
   void add(const std::string& stage, CallCounters::Field field, int64_t n);

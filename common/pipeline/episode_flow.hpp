@@ -10,8 +10,8 @@
 
 #include "common/backends/backends.hpp"
 #include "common/backends/object_pointer.hpp"
+#include "common/domain/episode_result.hpp"
 #include "common/env/world.hpp"
-#include "common/pipeline/episode_result.hpp"
 #include "common/pipeline/grounding_schedule.hpp"
 #include "common/pipeline/ranking.hpp"
 #include "common/pipeline/scoring.hpp"

@@ -1,10 +1,10 @@
 #pragma once
 // The whole TRAVEL procedure for one episode in this process: the baseline the service
 // pipeline is compared against, result for result.
+#include "common/backends/backends.hpp"
+#include "common/domain/episode_result.hpp"
 #include "common/env/world.hpp"
 #include "common/method/method_options.hpp"
-#include "common/pipeline/episode_result.hpp"
-#include "common/backends/backends.hpp"
 
 namespace travel {
 

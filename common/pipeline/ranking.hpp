@@ -7,20 +7,16 @@
 
 #include "common/backends/path_rater.hpp"
 #include "common/domain/episode.hpp"
+#include "common/domain/episode_result.hpp"
 #include "common/env/scene.hpp"
 #include "common/method/combined_ranking.hpp"
 #include "common/method/hypotheses.hpp"
 #include "common/method/hypothesis_table.hpp"
 #include "common/method/instruction_cues.hpp"
 #include "common/method/method_options.hpp"
-#include "common/pipeline/episode_result.hpp"
 
 namespace travel {
 
-struct Alignment {
-  std::vector<double> scores;
-  std::vector<int> chosen;  // per repeat
-};
 // The ranking score of one hypothesis (alignment: Pano2Land; combined: combined_score);
 // `cues` are only read by the combined ranking.
 double ranking_score(const PathFeatures& path, const GroundingMatrix& matrix, const InstructionCues& cues,

@@ -6,10 +6,10 @@
 // is left out.
 #include <vector>
 
+#include "common/domain/episode_result.hpp"
 #include "common/env/world.hpp"
 #include "common/method/method_options.hpp"
 #include "common/method/ranking_fit.hpp"
-#include "common/pipeline/episode_result.hpp"
 
 namespace travel {
 

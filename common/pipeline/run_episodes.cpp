@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <atomic>
-#include <chrono>
 #include <mutex>
 #include <thread>
+
+#include "common/pipeline/episode_meter.hpp"
 
 namespace travel {
 
@@ -16,9 +17,8 @@ EpisodeResult run_metered(const InProcessPipeline& pipeline, const Episode& epis
 }
 
 std::vector<EpisodeResult> run_episodes(const InProcessPipeline& pipeline, const std::vector<Episode>& episodes,
-                                        int threads, const ProgressFn& progress, std::vector<double>* seconds) {
+                                        int threads, const ProgressFn& progress) {
   std::vector<EpisodeResult> results(episodes.size());
-  if (seconds) seconds->assign(episodes.size(), 0.0);
   if (threads <= 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads = std::max(1, std::min<int>(threads, static_cast<int>(episodes.size())));
   std::atomic<size_t> next{0};
@@ -26,9 +26,7 @@ std::vector<EpisodeResult> run_episodes(const InProcessPipeline& pipeline, const
   size_t done = 0;
   auto work = [&] {
     for (size_t i = next++; i < episodes.size(); i = next++) {
-      const auto start = std::chrono::steady_clock::now();
       results[i] = run_metered(pipeline, episodes[i]);
-      if (seconds) (*seconds)[i] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       if (progress) {
         std::lock_guard lock(progress_mutex);
         progress(++done, episodes.size());

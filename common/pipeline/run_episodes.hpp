@@ -14,10 +14,7 @@ EpisodeResult run_metered(const InProcessPipeline& pipeline, const Episode& epis
 // `progress(done, total)` is called from worker threads, serialised.
 using ProgressFn = std::function<void(size_t done, size_t total)>;
 
-// `seconds`, when given, receives each episode's processing time (pipeline.run and its usage
-// accounting, on its thread), in input order.
 std::vector<EpisodeResult> run_episodes(const InProcessPipeline& pipeline, const std::vector<Episode>& episodes,
-                                        int threads, const ProgressFn& progress = {},
-                                        std::vector<double>* seconds = nullptr);
+                                        int threads, const ProgressFn& progress = {});
 
 }  // namespace travel

@@ -3,10 +3,10 @@
 #include <string>
 
 #include "common/domain/episode.hpp"
+#include "common/domain/episode_result.hpp"
 #include "common/env/scene.hpp"
 #include "common/env/world.hpp"
 #include "common/method/method_options.hpp"
-#include "common/pipeline/episode_result.hpp"
 
 namespace travel {
 

@@ -63,7 +63,6 @@ void to_proto(const std::vector<Hypothesis>& hypotheses, google::protobuf::Repea
     for (const auto& vp : h.path) m->add_path(vp);
     m->set_first_turn_deg(h.first_turn_deg);
     m->set_rise(h.rise);
-    m->set_metres(h.metres);
     m->set_actions(h.actions);
   }
 }
@@ -71,7 +70,7 @@ void to_proto(const std::vector<Hypothesis>& hypotheses, google::protobuf::Repea
 std::vector<Hypothesis> from_proto(const google::protobuf::RepeatedPtrField<v1::Hypothesis>& hypotheses) {
   std::vector<Hypothesis> out;
   for (const auto& h : hypotheses)
-    out.push_back({h.goal(), h.goal_score(), to_vector(h.path()), h.first_turn_deg(), h.rise(), h.metres(), h.actions()});
+    out.push_back({h.goal(), h.goal_score(), to_vector(h.path()), h.first_turn_deg(), h.rise(), h.actions()});
   return out;
 }
 
@@ -85,7 +84,6 @@ void add_path_columns(const HypothesisTable& table, Message* out) {
   out->mutable_goal_scores()->Add(table.goal_scores.begin(), table.goal_scores.end());
   out->mutable_first_turn_deg()->Add(table.first_turn_deg.begin(), table.first_turn_deg.end());
   out->mutable_rise()->Add(table.rise.begin(), table.rise.end());
-  out->mutable_metres()->Add(table.metres.begin(), table.metres.end());
   for (const auto& a : table.actions) out->add_actions(a);
 }
 
@@ -108,7 +106,6 @@ HypothesisTable from_proto(v1::HypothesisTable&& m) {
   t.goal_scores = to_vector(m.goal_scores());
   t.first_turn_deg = to_vector(m.first_turn_deg());
   t.rise = to_vector(m.rise());
-  t.metres = to_vector(m.metres());
   t.actions.reserve(static_cast<size_t>(m.actions_size()));
   for (auto& a : *m.mutable_actions()) t.actions.push_back(std::move(a));
   if (const auto problem = t.problem(); !problem.empty())
@@ -169,12 +166,11 @@ RankingInputs from_proto(const v1::AlignmentRequest& m) {
     return net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT, "travel.v1.AlignmentRequest: " + why);
   };
   const int n = m.path_ends_size();
-  if (m.goal_scores_size() != n || m.first_turn_deg_size() != n || m.rise_size() != n || m.metres_size() != n ||
+  if (m.goal_scores_size() != n || m.first_turn_deg_size() != n || m.rise_size() != n ||
       m.actions_size() != n)
     throw invalid(std::to_string(n) + " path_ends but " + std::to_string(m.goal_scores_size()) + " goal_scores, " +
                   std::to_string(m.first_turn_deg_size()) + " first_turn_deg, " + std::to_string(m.rise_size()) +
-                  " rise, " + std::to_string(m.metres_size()) + " metres and " + std::to_string(m.actions_size()) +
-                  " actions");
+                  " rise and " + std::to_string(m.actions_size()) + " actions");
   check_shape(m.node_cells());
   const size_t rows = m.node_cells().row_count(), nodes = m.node_cells().column_count();
   const std::vector<int32_t> path_nodes = to_vector(m.path_nodes()), path_ends = to_vector(m.path_ends());
@@ -187,7 +183,7 @@ RankingInputs from_proto(const v1::AlignmentRequest& m) {
   for (int h = 0; h < n; ++h) {
     const size_t begin = h == 0 ? 0 : static_cast<size_t>(path_ends[h - 1]), end = static_cast<size_t>(path_ends[h]);
     in.paths.push_back(
-        path_features(m.goal_scores(h), end - begin, m.first_turn_deg(h), m.rise(h), m.metres(h), m.actions(h)));
+        path_features(m.goal_scores(h), end - begin, m.first_turn_deg(h), m.rise(h), m.actions(h)));
     GroundingMatrix& matrix = in.matrices.emplace_back(rows);
     for (size_t i = 0; i < rows; ++i) {
       matrix[i].reserve(end - begin);
@@ -199,11 +195,11 @@ RankingInputs from_proto(const v1::AlignmentRequest& m) {
 
 namespace {
 
-// The ModelCalls field of each counter, by name (kCallCounterFields names the proto's fields).
+// The ModelCalls field of each counter, by name (kCallCountFields names the proto's fields).
 const std::vector<const google::protobuf::FieldDescriptor*>& model_calls_fields() {
   static const auto fields = [] {
     std::vector<const google::protobuf::FieldDescriptor*> out;
-    for (const auto& f : model::kCallCounterFields) {
+    for (const auto& f : model::kCallCountFields) {
       const auto* field = v1::EpisodeResult::ModelCalls::descriptor()->FindFieldByName(f.name);
       if (!field || field->cpp_type() != google::protobuf::FieldDescriptor::CPPTYPE_INT64)
         throw Error(std::string("travel.v1.EpisodeResult.ModelCalls has no int64 field ") + f.name);
@@ -222,7 +218,7 @@ void to_proto(const EpisodeUsage& u, v1::EpisodeResult::Usage* usage) {
     auto& calls = (*usage->mutable_stages())[stage];
     const auto* reflection = calls.GetReflection();
     for (size_t i = 0; i < fields.size(); ++i)
-      reflection->SetInt64(&calls, fields[i], c.*model::kCallCounterFields[i].value);
+      reflection->SetInt64(&calls, fields[i], c.*model::kCallCountFields[i].value);
   }
   usage->set_grounding_counted(u.grounding_counted);
   usage->set_grounding_nodes(u.grounding_nodes);
@@ -235,7 +231,7 @@ EpisodeUsage from_proto(const v1::EpisodeResult::Usage& m) {
   for (const auto& [stage, calls] : m.stages()) {
     auto& c = u.stages[stage];
     const auto* reflection = calls.GetReflection();
-    for (size_t i = 0; i < fields.size(); ++i) c.*model::kCallCounterFields[i].value = reflection->GetInt64(calls, fields[i]);
+    for (size_t i = 0; i < fields.size(); ++i) c.*model::kCallCountFields[i].value = reflection->GetInt64(calls, fields[i]);
   }
   u.grounding_counted = m.grounding_counted();
   u.grounding_nodes = m.grounding_nodes();

@@ -4,8 +4,8 @@
 #include <string_view>
 #include <vector>
 
+#include "common/domain/episode_result.hpp"
 #include "common/method/hypothesis_table.hpp"
-#include "common/pipeline/episode_result.hpp"
 #include "common/pipeline/grounding_schedule.hpp"
 #include "travel/v1/pipeline.pb.h"
 

@@ -7,7 +7,7 @@
 #include "common/model_client/model_errors.hpp"
 #include "common/net/service_error.hpp"
 #include "common/pipeline/episode_flow.hpp"
-#include "common/pipeline/episode_usage.hpp"
+#include "common/pipeline/episode_meter.hpp"
 #include "common/services/codec.hpp"
 #include "travel/v1/pipeline.pb.h"
 #include "common/pipeline/ranking.hpp"

@@ -57,7 +57,7 @@ TEST(EpisodeFlow, TopKAsksForTenGoalsAndPlansToTopK) {
   ASSERT_EQ(flow.step(), Step::kRetrieval);
   EXPECT_EQ(flow.retrieval_ask().k, kRetrievedLast);
   EXPECT_FALSE(flow.retrieval_ask().node_scores);
-  flow.take_retrieval({ranking(map), {}, {}});
+  flow.take_retrieval({ranking(map), {}, {}, {}});
   ASSERT_EQ(flow.step(), Step::kPaths);
   EXPECT_EQ(flow.result().retrieved_last.size(), 6u);  // the map has fewer than ten nodes
   ASSERT_EQ(flow.result().goals.size(), 2u);
@@ -88,7 +88,7 @@ TEST(EpisodeFlow, AllNodesPlansFromEveryNodeScoreAndKeepsTheBest) {
   EpisodeFlow flow(episode(), options);
   flow.take_landmarks({"table", "sofa"});
   EXPECT_TRUE(flow.retrieval_ask().node_scores);
-  RetrievalAnswer answer{ranking(map), std::vector<double>(map.size(), 0.5), {}};
+  RetrievalAnswer answer{ranking(map), std::vector<double>(map.size(), 0.5), {}, {}};
   flow.take_retrieval(std::move(answer));
   EXPECT_EQ(flow.paths_ask().node_scores.size(), static_cast<size_t>(map.size()));
   EXPECT_TRUE(flow.paths_ask().goals.empty());
@@ -121,7 +121,7 @@ TEST(EpisodeFlow, WaypointsAreAskedForAndPlannedThrough) {
   EpisodeFlow flow(episode(), options);
   flow.take_landmarks({"table", "sofa"});
   EXPECT_EQ(flow.retrieval_ask().waypoints, 2);
-  flow.take_retrieval({ranking(map), std::vector<double>(map.size(), 0.5), {"e"}});
+  flow.take_retrieval({ranking(map), std::vector<double>(map.size(), 0.5), {"e"}, {}});
   EXPECT_EQ(flow.paths_ask().waypoints, (std::vector<ViewpointId>{"e"}));
   // Within 1 step of a: b and e; through e, f (a-e-f; a-e-a ends at the start).
   const HypothesisPlan plan = plan_paths(map, flow.paths_ask(), options);
@@ -141,7 +141,7 @@ MethodOptions rating_options(int repeats) {
 EpisodeFlow flow_to_rating(const NavGraph& map, const MethodOptions& options) {
   EpisodeFlow flow(episode(), options);
   flow.take_landmarks({"table"});
-  flow.take_retrieval({ranking(map), {}, {}});
+  flow.take_retrieval({ranking(map), {}, {}, {}});
   flow.take_paths(plan_paths(map, flow.paths_ask(), options));
   return flow;
 }

@@ -11,6 +11,7 @@
 #include "common/eval/result_json.hpp"
 #include "common/eval/summary.hpp"
 #include "common/model_client/parallel_for.hpp"
+#include "common/pipeline/episode_meter.hpp"
 #include "common/pipeline/run_episodes.hpp"
 #include "common/services/codec.hpp"
 #include "tests/support/line_world.hpp"
@@ -240,27 +241,27 @@ TEST(ModelUsage, UsageTravelsInTheEpisodeResultMessage) {
 
 TEST(ModelUsage, EveryCounterHasItsOwnProtoFieldAndJsonKey) {
   const auto* calls = v1::EpisodeResult::ModelCalls::descriptor();
-  EXPECT_EQ(static_cast<size_t>(calls->field_count()), std::size(model::kCallCounterFields))
+  EXPECT_EQ(static_cast<size_t>(calls->field_count()), std::size(model::kCallCountFields))
       << "a ModelCalls field no counter fills, or a counter the wire drops";
   EpisodeResult r;
   r.episode.id = "7_1";
   r.episode.scan = "s";
   r.episode.reference = {"a"};
   int64_t distinct = 1;
-  for (const auto& f : model::kCallCounterFields) r.usage.stages["rating"].*f.value = distinct++;
+  for (const auto& f : model::kCallCountFields) r.usage.stages["rating"].*f.value = distinct++;
   const EpisodeResult back = services::from_proto(services::to_proto(r, 1));
-  for (const auto& f : model::kCallCounterFields)
+  for (const auto& f : model::kCallCountFields)
     EXPECT_EQ(back.usage.stages.at("rating").*f.value, r.usage.stages.at("rating").*f.value) << f.name;
   const auto json = model::to_json(r.usage.stages.at("rating"));
-  EXPECT_EQ(json.size(), std::size(model::kCallCounterFields));
+  EXPECT_EQ(json.size(), std::size(model::kCallCountFields));
   EXPECT_EQ(json["calls"], 1);
   EXPECT_DOUBLE_EQ(json["cost_usd"].get<double>(), 11e-9);
   CallCounters counters("rating");
-  for (const auto& f : model::kCallCounterFields) counters.add(f.counter, 5);
+  for (const auto counter : model::kCounterOfField) counters.add(counter, 5);
   model::CallCountersSnapshot sum = counters.snapshot();
   sum += r.usage.stages.at("rating");
   distinct = 1;
-  for (const auto& f : model::kCallCounterFields) EXPECT_EQ(sum.*f.value, 5 + distinct++) << f.name;
+  for (const auto& f : model::kCallCountFields) EXPECT_EQ(sum.*f.value, 5 + distinct++) << f.name;
   EXPECT_FALSE(sum.empty());
   EXPECT_TRUE(model::CallCountersSnapshot{}.empty());
 }

@@ -1,4 +1,4 @@
-#include "common/pipeline/episode_usage.hpp"
+#include "common/domain/episode_usage.hpp"
 
 namespace travel {
 

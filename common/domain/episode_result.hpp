@@ -6,10 +6,10 @@
 #include <vector>
 
 #include "common/domain/episode.hpp"
+#include "common/domain/episode_usage.hpp"
+#include "common/domain/hypothesis.hpp"
+#include "common/domain/path_metrics.hpp"
 #include "common/domain/types.hpp"
-#include "common/method/hypotheses.hpp"
-#include "common/metrics/path_metrics.hpp"
-#include "common/pipeline/episode_usage.hpp"
 
 namespace travel {
 

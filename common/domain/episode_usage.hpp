@@ -1,20 +1,11 @@
 #pragma once
 // What one episode's model calls cost, by stage, and what its grounding asked for.
-//
-// How it is recorded: whoever runs an episode opens an EpisodeMeter on its thread for the
-// episode's length. The meter is the thread's UsageSink (call_counters.hpp): every count the
-// model client, the reply cache and the model backends make on that thread, and on the
-// threads parallel_for starts from it, lands there as well as in the backend's run-wide
-// counters, under the stage of the backend that made it. Episodes running on other threads
-// have their own meters, so nothing is shared, and neither the backend interfaces nor the
-// stage functions carry an accounting argument.
+// (How it is recorded: common/pipeline/episode_meter.hpp.)
 #include <cstdint>
 #include <map>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
-#include "common/model_client/call_counters.hpp"
+#include "common/domain/call_counts.hpp"
 
 namespace travel {
 
@@ -34,20 +25,6 @@ struct EpisodeUsage {
   bool landmark_fallback() const { return stage("landmarks").fallbacks > 0; }
 
   EpisodeUsage& operator+=(const EpisodeUsage& other);
-};
-
-// Counts what the model calls made on this thread cost while alive (see above).
-class EpisodeMeter {
- public:
-  EpisodeMeter() : scope_(&sink_) {}
-  EpisodeMeter(const EpisodeMeter&) = delete;
-  EpisodeMeter& operator=(const EpisodeMeter&) = delete;
-
-  EpisodeUsage usage() const { return {sink_.snapshot()}; }
-
- private:
-  model::UsageSink sink_;
-  model::UsageScope scope_;
 };
 
 }  // namespace travel

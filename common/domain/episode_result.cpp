@@ -1,4 +1,4 @@
-#include "common/pipeline/episode_result.hpp"
+#include "common/domain/episode_result.hpp"
 
 #include <set>
 
