@@ -13,3 +13,6 @@ target_link_libraries(travel-bench-broker-roundtrip PRIVATE travel_common CLI11:
 
 add_executable(travel-bench-model-calls model_calls.cpp)
 target_link_libraries(travel-bench-model-calls PRIVATE travel_common CLI11::CLI11)
+
+add_executable(travel-bench-reverie-object-probe reverie_object_probe.cpp)
+target_link_libraries(travel-bench-reverie-object-probe PRIVATE travel_common CLI11::CLI11)
