@@ -8,6 +8,7 @@
 # 2. + method.length_prior_from: reverie
 # 3. + every ranking weight fitted on REVERIE train (travel fit-ranking --task reverie)
 # 4. + the same fit with direction and the turn terms fixed (= configs/reverie.yaml's weights)
+# 5. configs/reverie.yaml: 4 + method.weights.goal_object 2 (each node's object evidence)
 # then the oracle (--oracle-object-names) of 4. Prints one line per run and split; the fits'
 # logs (held-out scans first) are OUT/fit-*.log.
 set -euo pipefail

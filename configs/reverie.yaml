@@ -1,5 +1,5 @@
 # REVERIE's configuration (`travel run --task reverie --config configs/reverie.yaml`): the embedded
-# setup of configs/hand-weighted.yaml with two changes, each measured on REVERIE train
+# setup of configs/hand-weighted.yaml with three changes, each measured on REVERIE train
 # (BENCHMARKS.md "REVERIE"): the length prior counted on REVERIE train, whose short instructions
 # say nothing of the route's length as R2R's do, and the combined ranking's weights fitted on
 # REVERIE train by
@@ -8,6 +8,10 @@
 # where the right hypotheses are those from whose end the target is seen (each scored by its SPL).
 # REVERIE's instructions name a goal, not turns: fitted too, the turn terms gained nothing on
 # held-out train scans; kept at the hand weights' values, the fit gains there.
+# Then method.weights.goal_object (not fitted; chosen on REVERIE train over 1-4): each node's
+# object evidence, the target's similarity to the captions the boxes of its best candidate lie
+# in, from every viewpoint that sees that object (common/backends/object_pointer.hpp), is added
+# to its score: train SR 40.4 -> 52.5, RGS 13.4 -> 19.1 with the pointer's change.
 # Nothing here was chosen on val seen. A REVERIE run reads captions only (the objects' names are
 # the benchmark's answer key) unless --oracle-object-names says otherwise.
 # Relative paths resolve against the current directory; ~ is the home directory.
@@ -44,6 +48,8 @@ method:
     climbs_extra: 0.072    # subtracted per climb of the path not said
     last_seen: 1.453       # the last landmark's best grounding on the path
     goal_room: 1.0         # all_nodes: goal score + this x the goal's room evidence (not fitted)
+    goal_object: 2.0       # all_nodes: goal score + this x the goal's object evidence, its best
+                           # candidate's (chosen on REVERIE train over 1, 2, 3, 4; not fitted)
 
 backends:
   landmarks:

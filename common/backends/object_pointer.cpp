@@ -65,11 +65,20 @@ std::vector<PointedObject> ObjectPointer::point(const Scene& scene, const std::s
         it->second = std::max(it->second, matcher_->similarity(query, matcher_->embed(term)));
     return it->second;
   };
+  // Each node's candidates with their boxes' evidence there, and each object's over all `nodes`.
+  struct Candidate {
+    const ObjectSighting* object;
+    double area, weighted;
+  };
+  struct Evidence {
+    double area = 0, weighted = 0;
+  };
+  std::vector<std::pair<const ViewpointId*, std::vector<Candidate>>> seen;
+  std::unordered_map<int, Evidence> evidence;
   for (const auto& id : nodes) {
     const NodeObservation* node = scene.observations().find(id);
     if (!node) continue;
-    double best = -1;
-    int chosen = 0;
+    std::vector<Candidate> candidates;
     for (const auto& object : node->objects) {
       if (object.views.empty()) continue;  // within 3 m but hidden: nothing to point at
       double area = 0, weighted = 0;
@@ -81,14 +90,39 @@ std::vector<PointedObject> ObjectPointer::point(const Scene& scene, const std::s
         const int row = std::clamp(view / 12, 0, 2);
         if (captions && node->has_captions) weighted += share * caption_similarity(caption_at(*node, sector_of(view, box), row));
       }
-      double score = (area > 0 ? weighted / area : 0) + kSizeWeight * std::min(1.0, area);
-      if (names) score += 2 * matcher_->similarity(query, matcher_->embed(object.name));
-      if (score > best || (score == best && object.id < chosen)) {
-        best = score;
-        chosen = object.id;
-      }
+      candidates.push_back({&object, area, weighted});
+      Evidence& e = evidence[object.id];
+      e.area += area;
+      e.weighted += weighted;
     }
-    if (best >= 0) out.push_back({id, chosen});
+    if (!candidates.empty()) seen.emplace_back(&id, std::move(candidates));
+  }
+  // Each object's evidence is shrunk towards the mean over every box (kPrior of a view's area of
+  // it), so that an object seen in a few small boxes does not outscore one seen large and often.
+  double area = 0, weighted = 0;
+  for (const auto& [id, candidates] : seen)
+    for (const auto& c : candidates) area += c.area, weighted += c.weighted;
+  const double prior = area > 0 ? kPrior * weighted / area : 0;
+  for (const auto& [id, candidates] : seen) {
+    double best = -1, evidence_here = -1;
+    int chosen = 0;
+    for (const auto& c : candidates) {
+      const Evidence& e = evidence.at(c.object->id);
+      const double size = kSizeWeight * std::min(1.0, c.area);
+      double score = (e.weighted + prior) / (e.area + kPrior) + size;
+      double mean = (e.area > 0 ? e.weighted / e.area : 0) + size;
+      if (names) {
+        const double name = 2 * matcher_->similarity(query, matcher_->embed(c.object->name));
+        score += name;
+        mean += name;
+      }
+      if (score > best || (score == best && c.object->id < chosen)) {
+        best = score;
+        chosen = c.object->id;
+      }
+      evidence_here = std::max(evidence_here, mean);
+    }
+    out.push_back({*id, chosen, evidence_here});
   }
   return out;
 }

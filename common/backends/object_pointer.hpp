@@ -3,16 +3,27 @@
 // for (its predObjId). Honest perception: the objects' names are the benchmark's answer key, so
 // it reads none. A candidate is an object seen from the viewpoint (non-empty views); its views
 // and 2-D boxes are geometry, which place it in the panorama's captions: each box's centre gives
-// its heading sector and its view's elevation row (down, level, up), whose caption is read. Its
-// score is the target's similarity to those captions (PhraseMatcher, weighted by each box's
-// area), plus kSizeWeight times its area (the share of a view it fills, summed over its boxes, at
-// most 1), which only breaks near-ties towards the larger box. Ties: the lower object id.
-// kSizeWeight was chosen on REVERIE train (BENCHMARKS.md "REVERIE"): RGS 11.3 at 0.5, 10.4 at 1,
-// 12.6 at 0 (the caption alone); then, with the chore-verb target, 13.3 at 0, 13.4 at 0.02,
-// 12.3 at -0.02. Taking the largest caption similarity of its boxes instead of their mean gave 10.5.
+// its heading sector and its view's elevation row (down, level, up), whose caption is read.
+// Object ids are per scan, so one object is seen from many viewpoints, each time in another
+// caption: its evidence is gathered from every node asked about (retrieval asks about the whole
+// planning map), the target's similarity to the caption of each of its boxes (PhraseMatcher),
+// weighted by the box's area, W over area A, and the same wherever the object is seen from.
+// The choice: (W + kPrior x m) / (A + kPrior), shrunk towards m, the mean over every box, so an
+// object seen in a few small boxes does not outscore one seen large and often; plus kSizeWeight
+// times its area at the node (the share of a view it fills, summed over its boxes there, at most
+// 1), which only breaks near-ties towards the larger box. Ties: the lower object id. The node's
+// object evidence (PointedObject::score, which retrieval adds to the node's score times
+// method.weights.goal_object) is its best candidate's W / A plus the same size term.
+// All chosen on REVERIE train (BENCHMARKS.md "REVERIE"), RGS: at configs/reverie.yaml's stops
+// before goal_object, the node's own boxes alone 13.4, every node's 14.0; with goal_object 2,
+// W / A for the choice too 18.0, shrunk (kPrior 0.15) 19.1; the node evidence shrunk as well
+// lost 0.5 SR. kSizeWeight (own boxes): RGS 11.3 at 0.5, 10.4 at 1, 12.6 at 0; then, with the
+// chore-verb target, 13.3 at 0, 13.4 at 0.02, 12.3 at -0.02. The largest caption similarity of
+// its boxes instead of their mean gave 10.5.
 //
 // The oracle (PhraseMatcher options use_objects, a run's --oracle-object-names) also reads each
-// candidate's name: its similarity to the target is added, counted twice.
+// candidate's name: its similarity to the target is added, counted twice (to the node's evidence
+// too).
 #include <array>
 #include <memory>
 #include <string>
@@ -27,15 +38,18 @@ namespace travel {
 struct PointedObject {
   ViewpointId node;
   int object = 0;
+  double score = 0;  // the node's object evidence (method.weights.goal_object): its best candidate's W / A + size
 };
 
 class ObjectPointer {
  public:
   static constexpr double kSizeWeight = 0.02;
+  static constexpr double kPrior = 0.15;  // the mean evidence's weight, in views' areas
 
   explicit ObjectPointer(std::shared_ptr<const PhraseMatcher> matcher);
 
-  // One entry per node of `nodes` that sees an object, in their order.
+  // One entry per node of `nodes` that sees an object, in their order; each object's evidence is
+  // gathered over all of `nodes`.
   std::vector<PointedObject> point(const Scene& scene, const std::string& target,
                                    const std::vector<ViewpointId>& nodes) const;
 

@@ -146,13 +146,14 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
   reader.read_choice(method, "length_prior_from", "method", parse_task, c.method.length_prior_from);
   if (method) {
     const YAML::Node weights = method["weights"];
-    std::set<std::string> names = {"goal_room"};
+    std::set<std::string> names = {"goal_room", "goal_object"};
     for (std::string_view name : kRankingTermNames) names.emplace(name);
     reader.check_keys(weights, "method.weights", names);
     auto& w = c.method.weights;
     for (size_t t = 0; t < kRankingTermCount; ++t)
       reader.read(weights, std::string(kRankingTermNames[t]), "method.weights", w.terms[t]);
     reader.read(weights, "goal_room", "method.weights", w.goal_room);
+    reader.read(weights, "goal_object", "method.weights", w.goal_object);
   }
   if (c.method.max_hops < 1) reader.fail("method.max_hops", "must be at least 1");
   if (c.method.keep_hypotheses < 1) reader.fail("method.keep_hypotheses", "must be at least 1");

@@ -63,6 +63,9 @@ struct RankingWeights {
   // all_nodes: added to each goal's score, times the evidence that the goal is in the room the
   // instruction ends in (room_cues.hpp).
   double goal_room = 1.0;
+  // all_nodes, REVERIE: added to each node's score, times its object evidence (the evidence of
+  // its best candidate, from every viewpoint that sees it; common/backends/object_pointer.hpp).
+  double goal_object = 0.0;
 
   double& operator[](RankingTerm t) { return terms[t]; }
   double operator[](RankingTerm t) const { return terms[t]; }

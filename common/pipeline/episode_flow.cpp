@@ -31,6 +31,14 @@ RetrievalAnswer retrieve_goals(const Scene& scene, const Retriever& retriever, c
     if (!rooms) throw Error("a goal room was asked for without room evidence");
     rooms->add_to(scene, ask.goal_room, ask.goal_room_weight, answer.node_scores);
   }
+  if (ask.goal_object_weight != 0) {
+    if (!pointer) throw Error("object evidence for the goals was asked for without a pointer");
+    // answer.pointed and node_scores are both in map order; pointed skips nodes that see nothing.
+    const auto& ids = scene.planning_map().ids();
+    size_t p = 0;
+    for (size_t i = 0; i < ids.size() && p < answer.pointed.size(); ++i)
+      if (answer.pointed[p].node == ids[i]) answer.node_scores[i] += ask.goal_object_weight * answer.pointed[p++].score;
+  }
   answer.goals.resize(std::min(answer.goals.size(), static_cast<size_t>(std::max(0, ask.k))));
   // Each middle landmark's best nodes, asked as the landmark list up to it (the retriever ranks
   // for its last landmark).
@@ -106,6 +114,7 @@ RetrievalAsk EpisodeFlow::retrieval_ask() const {
   }
   if (ask.node_scores) ask.waypoints = options_->waypoints;
   ask.target = result_.target;
+  if (ask.node_scores && !ask.target.empty()) ask.goal_object_weight = options_->weights.goal_object;
   return ask;
 }
 

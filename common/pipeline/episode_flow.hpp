@@ -31,6 +31,9 @@ struct RetrievalAsk {
   // REVERIE: the object the instruction asks for ("" none): goals are retrieved for it, and the
   // pointer names the object it would choose at each planning-map node.
   std::string target;
+  // With node scores and a target: each node's object evidence (PointedObject::score: its best
+  // candidate's, 0 where it sees none), times this weight, is added to its score.
+  double goal_object_weight = 0;
 };
 struct RetrievalAnswer {
   std::vector<ScoredNode> goals;  // best first, at most k

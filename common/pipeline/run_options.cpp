@@ -97,6 +97,8 @@ OptionEntries run_options(const Config& config) {
   for (size_t t = 0; t < kRankingTermCount; ++t)
     out["method.weights." + std::string(kRankingTermNames[t])] = number_text(m.weights.terms[t]);
   out["method.weights.goal_room"] = number_text(m.weights.goal_room);
+  // Only when set, so that the digest of every earlier run stays what it was.
+  if (m.weights.goal_object != 0) out["method.weights.goal_object"] = number_text(m.weights.goal_object);
   const EmbeddedTextOptions text = embedded_text_options(config);
   add_backend(config.landmarks, "landmarks", text, out);
   add_backend(config.retrieval, "retrieval", text, out);

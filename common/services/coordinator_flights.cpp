@@ -53,6 +53,7 @@ void Coordinator::Impl::request_next(uint64_t id) {
       request.set_goal_room_weight(ask.goal_room_weight);
       request.set_waypoints(ask.waypoints);
       request.set_target(ask.target);
+      request.set_goal_object_weight(ask.goal_object_weight);
       return send_step(Step::kRetrieval, id, kRetrievalService, request.SerializeAsString());
     }
     case EpisodeFlow::Step::kPaths: {

@@ -68,6 +68,11 @@ net::RequestHandler retrieval_handler(const World& world, const Retriever& retri
           throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT, "RetrievalRequest: goal_room needs node_scores");
         if (!std::isfinite(request.goal_room_weight()))
           throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT, "RetrievalRequest.goal_room_weight is not a number");
+        if (!std::isfinite(request.goal_object_weight()))
+          throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT, "RetrievalRequest.goal_object_weight is not a number");
+        if (request.goal_object_weight() != 0 && (!request.node_scores() || request.target().empty()))
+          throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT,
+                                  "RetrievalRequest: goal_object_weight needs node_scores and a target");
         if (request.waypoints() != 0 && !request.node_scores())
           throw net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT, "RetrievalRequest: waypoints needs node_scores");
         if (request.waypoints() < 0)
@@ -83,7 +88,7 @@ net::RequestHandler retrieval_handler(const World& world, const Retriever& retri
         const RetrievalAnswer answer =
             retrieve_goals(*scene, retriever, &rooms, pointer, to_vector(request.landmarks()),
                            {request.k(), request.node_scores(), request.goal_room(), request.goal_room_weight(),
-                            request.waypoints(), request.target()});
+                            request.waypoints(), request.target(), request.goal_object_weight()});
         to_proto(answer.goals, reply.mutable_goals());
         for (double s : answer.node_scores) reply.add_node_scores(s);
         for (const auto& w : answer.waypoints) reply.add_waypoints(w);

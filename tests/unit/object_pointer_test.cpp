@@ -68,6 +68,31 @@ TEST_F(Pointing, ALargerBoxWinsAmongEquals) {
   EXPECT_EQ(pointed("stove"), 8);
 }
 
+TEST_F(Pointing, AnObjectsEvidenceIsGatheredFromEveryNodeThatSeesIt) {
+  // From q, the same objects 5 and 6 are seen large and the other way round: 5 in the bed's
+  // caption, 6 in the stove's. Over both nodes, 6 is the stove, also at p.
+  auto& q = const_cast<NodeObservation&>(*scene_->observations().find("q"));
+  q.captions[0].middle = "a kitchen with a stove";
+  q.captions[1].middle = "a bedroom with a bed";
+  q.objects.push_back({5, "bed", {14}, {{200, 120, 240, 240}}});    // sector 1: the bed's caption
+  q.objects.push_back({6, "stove", {12}, {{200, 120, 240, 240}}});  // sector 0: the stove's
+  EmbeddedTextOptions options;
+  options.word_vectors = dir_.path() / "vectors.bin";
+  options.use_objects = false;
+  const ObjectPointer pointer(std::make_shared<const PhraseMatcher>(options));
+  const auto alone = pointer.point(*scene_, "stove", {"p"});  // p's own captions
+  ASSERT_EQ(alone.size(), 1u);
+  EXPECT_EQ(alone[0].object, 5);
+  const auto both = pointer.point(*scene_, "stove", {"p", "q"});
+  ASSERT_EQ(both.size(), 2u);
+  EXPECT_EQ(both[0].node, "p");
+  EXPECT_EQ(both[0].object, 6);
+  EXPECT_EQ(both[1].object, 6);
+  // The same evidence wherever it is seen from; the size tie-break is the node's own box.
+  EXPECT_NEAR(both[1].score - both[0].score, ObjectPointer::kSizeWeight * (240.0 * 240 - 80.0 * 80) / (640 * 480), 1e-12);
+  EXPECT_EQ(pointer.point(*scene_, "bed", {"p", "q"})[0].object, 5);
+}
+
 TEST(ObjectTarget, TheFirstObjectAfterThePlaceIsTheTarget) {
   EXPECT_EQ(target_object("Go to the entryway and clean the coffee table", {"entryway", "coffee table"}), "coffee table");
   EXPECT_EQ(target_object("Go to the laundry room on level 1 and remove the trinket from the shelf",

@@ -107,6 +107,48 @@ TEST_F(AllNodesHandlers, AGoalRoomThatCannotApplyIsRefused) {
   }
 }
 
+TEST_F(AllNodesHandlers, TheGoalObjectAddsEachNodesObjectEvidence) {
+  const auto ask = [this](const std::string& target, double weight, bool node_scores = true) {
+    v1::RetrievalRequest request;
+    request.set_scan("demo_house");
+    request.add_landmarks("bathroom");
+    request.set_k(3);
+    request.set_node_scores(node_scores);
+    request.set_target(target);
+    request.set_goal_object_weight(weight);
+    v1::RetrievalReply reply;
+    EXPECT_TRUE(reply.ParseFromString(retrieval_handler(*world_, *backends_.retriever, *backends_.rooms, backends_.pointer.get())(request.SerializeAsString())));
+    return reply;
+  };
+  const auto scene = world_->scene("demo_house");
+  const auto& map = scene->planning_map();
+  const v1::RetrievalReply plain = ask("sink", 0), weighted = ask("sink", 2.5);
+  ASSERT_EQ(weighted.node_scores_size(), map.size());
+  const auto pointed = backends_.pointer->point(*scene, "sink", map.ids());
+  ASSERT_FALSE(pointed.empty());
+  size_t raised = 0;
+  for (const auto& p : pointed) {
+    const int i = static_cast<int>(map.index_of(p.node));
+    EXPECT_DOUBLE_EQ(weighted.node_scores(i), plain.node_scores(i) + 2.5 * p.score) << p.node;
+    raised += p.score > 0;
+  }
+  EXPECT_GT(raised, 0u);
+  ASSERT_EQ(weighted.pointed_size(), static_cast<int>(pointed.size()));
+  for (int i = 0; i < weighted.pointed_size(); ++i) EXPECT_EQ(weighted.pointed(i).object(), pointed[static_cast<size_t>(i)].object);
+  for (const auto& [target, weight, node_scores, expected] :
+       {std::tuple{std::string(), 1.0, true, "needs node_scores and a target"},
+        std::tuple{std::string("sink"), 1.0, false, "needs node_scores and a target"},
+        std::tuple{std::string("sink"), std::numeric_limits<double>::quiet_NaN(), true, "goal_object_weight"}}) {
+    try {
+      (void)ask(target, weight, node_scores);
+      ADD_FAILURE() << target << " was retrieved";
+    } catch (const net::ServiceError& e) {
+      EXPECT_EQ(e.code(), v1::STATUS_CODE_INVALID_ARGUMENT);
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST_F(AllNodesHandlers, NodeScoresToATopKWorkerAreRefused) {
   v1::PathsRequest request = paths_request();
   *request.mutable_node_scores() = retrieve(true, 3).node_scores();

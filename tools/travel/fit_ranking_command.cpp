@@ -62,6 +62,7 @@ void write_config(const Config& config, Task task, const RankingWeights& w, size
   YAML::Node weights = root["method"]["weights"];
   for (size_t t = 0; t < kRankingTermCount; ++t) weights[std::string(kRankingTermNames[t])] = w.terms[t];
   weights["goal_room"] = w.goal_room;
+  if (w.goal_object != 0) weights["goal_object"] = w.goal_object;
   std::ofstream out(file);
   if (!out) throw Error("cannot write " + file.string());
   out << "# " << config.source.filename().string() << " with method.weights fitted by travel fit-ranking on "
