@@ -13,7 +13,8 @@ pointer computes it). Reads the objects' ids, views and boxes, never their names
 objId only to score. Prints (1) the pointer's accuracy among the objects seen at the reference's
 goal and at the run's stop, per-viewpoint evidence against aggregates over the scan; (2) the
 target's rank among all of the scan's objects; (3) whether the best viewpoint by each object
-evidence sees the target, against the retriever's; (4) variants of the aggregate at the stop.
+evidence sees the target, against the retriever's; (4) variants of the aggregate at the stop;
+(5) the committed pointer ("final", = "run") against sharing each caption among its boxes.
 """
 import collections
 import json
@@ -239,3 +240,60 @@ for scan, eps in sorted(by_scan.items()):
 n=st.pop("n")
 print(n)
 for k,v in sorted(st.items(), key=lambda kv:-kv[1]): print(f"{k:16s} {100*v/n:.2f}")
+
+
+print("\n(5) the committed pointer against captions shared among their boxes, at the run's stops")
+episodes = [json.loads(l) for l in open(run + "/episodes.jsonl")]
+by_scan = collections.defaultdict(list)
+for e in episodes: by_scan[e["scan"]].append(e)
+st = collections.Counter()
+K=0.15
+for scan, eps in sorted(by_scan.items()):
+    rows = [l.rstrip("\n").split("\t") for l in open(f"{probe}/{scan}.boxes.tsv")]
+    obj = np.array([int(r[0]) for r in rows]); vps=[r[1] for r in rows]; share=np.array([float(r[5]) for r in rows])
+    sec = np.array([int(r[3]) for r in rows]); row_ = np.array([int(r[4]) for r in rows])
+    targets = [l.rstrip("\n") for l in open(f"{probe}/{scan}.targets.txt")]
+    sims = np.fromfile(f"{probe}/{scan}.sims.bin", dtype=np.float32).reshape(len(targets), len(rows)).astype(np.float64)
+    ti = {t:i for i,t in enumerate(targets)}
+    vp_ids = sorted(set(vps)); vpi={v:i for i,v in enumerate(vp_ids)}; vpa=np.array([vpi[v] for v in vps])
+    obj_ids = sorted(set(obj.tolist())); oi={o:i for i,o in enumerate(obj_ids)}; oba=np.array([oi[o] for o in obj])
+    nO, nV = len(obj_ids), len(vp_ids)
+    key = vpa*nO+oba
+    pa = np.bincount(key, weights=share, minlength=nV*nO).reshape(nV,nO)
+    cap = vpa*24 + sec*3 + row_
+    cap_total = np.bincount(cap, weights=share, minlength=nV*24)
+    cap_count = np.bincount(cap, minlength=nV*24)
+    resp = share / np.maximum(cap_total[cap], 1e-12)
+    cache={}
+    for e in eps:
+        t=e["target"]
+        if not t or e["target_object"] not in oi or not e["chosen"]: continue
+        stop = e["chosen"][-1]
+        if stop not in vpi: continue
+        v = vpi[stop]; tgt = oi[e["target_object"]]
+        cand = np.nonzero(pa[v] > 0)[0]
+        if tgt not in cand: continue
+        if t not in cache:
+            s = np.maximum(sims[ti[t]],0)
+            var = {}
+            def shr(w, x, k=K):
+                W = np.bincount(oba, weights=w*x, minlength=nO); A = np.bincount(oba, weights=w, minlength=nO)
+                m = (w*x).sum()/max(w.sum(),1e-12)
+                return (W + k*m)/(A + k)
+            var["final"] = shr(share, s)
+            for p in (0.5, 1.0):
+                var[f"resp^{p}"] = shr(share*resp**p, s)
+                var[f"resp^{p} k.05"] = shr(share*resp**p, s, 0.05)
+            var["1/count"] = shr(share/np.maximum(cap_count[cap],1), s)
+            var["s*resp^.5 (w=share)"] = shr(share, s*np.sqrt(resp))
+            cache[t]=var
+        var = cache[t]
+        st["n"] += 1
+        for name, sc in var.items():
+            vals = sc[cand] + 0.02*np.minimum(1, pa[v, cand])
+            best = vals.max(); pick = cand[np.nonzero(vals==best)[0][0]]
+            st[name] += pick == tgt
+        st["run"] += e["pointed_object"] == e["target_object"]
+n=st.pop("n")
+print(n)
+for k,v in sorted(st.items(), key=lambda kv:-kv[1]): print(f"{k:22s} {100*v/n:.2f}")
