@@ -49,8 +49,8 @@ CASES = [
 ]
 R4R_CASES = {"r4r-valseen"}
 # The REVERIE cases' extra arguments of `travel run`, and the perception the README names.
-REVERIE_CASES = {"reverie-valseen": (["--task", "reverie"], "captions only"),
-                 "reverie-oracle-valseen": (["--task", "reverie", "--oracle-object-names"], "object names + captions")}
+REVERIE_CASES = {"reverie-valseen": (["--task", "reverie"], "captions + boxes, no names"),
+                 "reverie-oracle-valseen": (["--task", "reverie", "--oracle-object-names"], "object names + captions + boxes")}
 REVERIE_METRICS = ["rgs", "rgspl"]
 # Published REVERIE results quoted beside ours (val unseen, which is not here): not measured.
 REVERIE_ANCHORS = ["| DUET, supervised (val unseen) | pixels | 47.0 | – | 33.7 | 32.2 | – |",

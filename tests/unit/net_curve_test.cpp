@@ -207,7 +207,11 @@ class CurveBroker : public ::testing::Test {
   }
 
   Worker& start_worker(const CurveSecurity& security, std::string reply) {
-    WorkerOptions options{broker_->endpoint(), "echo", kFastHeartbeat, 20ms};
+    WorkerOptions options;
+    options.broker_endpoint = broker_->endpoint();
+    options.service = "echo";
+    options.heartbeat = kFastHeartbeat;
+    options.reconnect_delay = 20ms;
     options.security = security;
     workers_.push_back(std::make_unique<Worker>(context_, options, [reply](std::string_view) { return reply; }));
     Worker& worker = *workers_.back();
