@@ -19,6 +19,7 @@ evidence sees the target, against the retriever's; (4) variants of the aggregate
 import collections
 import json
 import sys
+import types
 
 import numpy as np
 
@@ -32,21 +33,35 @@ for e in episodes:
 SIZE = 0.02
 
 
+def load_scan(scan):
+    """The probe's boxes of one scan: each box's object, viewpoint, caption sector and row and area
+    share, the targets asked about and their similarity to each box's caption; objects and
+    viewpoints as indices (oba, vpa) into their sorted ids."""
+    rows = [l.rstrip("\n").split("\t") for l in open(f"{probe}/{scan}.boxes.tsv")]
+    b = types.SimpleNamespace()
+    b.obj = np.array([int(r[0]) for r in rows])
+    b.vps = [r[1] for r in rows]
+    b.sec = np.array([int(r[3]) for r in rows])
+    b.row = np.array([int(r[4]) for r in rows])
+    b.share = np.array([float(r[5]) for r in rows])
+    targets = [l.rstrip("\n") for l in open(f"{probe}/{scan}.targets.txt")]
+    b.sims = np.fromfile(f"{probe}/{scan}.sims.bin", dtype=np.float32).reshape(len(targets), len(rows)).astype(np.float64)
+    b.ti = {t: i for i, t in enumerate(targets)}
+    b.vp_ids = sorted(set(b.vps))
+    b.vpi = {v: i for i, v in enumerate(b.vp_ids)}
+    b.vpa = np.array([b.vpi[v] for v in b.vps])
+    b.obj_ids = sorted(set(b.obj.tolist()))
+    b.oi = {o: i for i, o in enumerate(b.obj_ids)}
+    b.oba = np.array([b.oi[o] for o in b.obj])
+    b.nO, b.nV = len(b.obj_ids), len(b.vp_ids)
+    return b
+
+
 stats = collections.Counter()
 for scan, eps in sorted(by_scan.items()):
-    rows = [l.rstrip("\n").split("\t") for l in open(f"{probe}/{scan}.boxes.tsv")]
-    obj = np.array([int(r[0]) for r in rows])
-    vps = [r[1] for r in rows]
-    share = np.array([float(r[5]) for r in rows])
-    targets = [l.rstrip("\n") for l in open(f"{probe}/{scan}.targets.txt")]
-    sims = np.fromfile(f"{probe}/{scan}.sims.bin", dtype=np.float32).reshape(len(targets), len(rows)).astype(np.float64)
-    tindex = {t: i for i, t in enumerate(targets)}
-    vp_ids = sorted(set(vps))
-    vpi = {v: i for i, v in enumerate(vp_ids)}
-    vpa = np.array([vpi[v] for v in vps])
-    obj_ids = sorted(set(obj.tolist()))
-    oi = {o: i for i, o in enumerate(obj_ids)}
-    oba = np.array([oi[o] for o in obj])
+    b = load_scan(scan)
+    obj, vps, share, sims, vp_ids, vpi, vpa, obj_ids, oi, oba = (b.obj, b.vps, b.share, b.sims, b.vp_ids, b.vpi, b.vpa, b.obj_ids, b.oi, b.oba)
+    tindex = b.ti
     # (object, viewpoint) pairs
     pair_key = oba * len(vp_ids) + vpa
     pairs, pinv = np.unique(pair_key, return_inverse=True)
@@ -142,14 +157,9 @@ by_scan = collections.defaultdict(list)
 for e in episodes: by_scan[e["scan"]].append(e)
 st = collections.Counter()
 for scan, eps in sorted(by_scan.items()):
-    rows = [l.rstrip("\n").split("\t") for l in open(f"{probe}/{scan}.boxes.tsv")]
-    obj = np.array([int(r[0]) for r in rows]); vps=[r[1] for r in rows]; share=np.array([float(r[5]) for r in rows])
-    targets = [l.rstrip("\n") for l in open(f"{probe}/{scan}.targets.txt")]
-    sims = np.fromfile(f"{probe}/{scan}.sims.bin", dtype=np.float32).reshape(len(targets), len(rows)).astype(np.float64)
-    ti = {t:i for i,t in enumerate(targets)}
-    vp_ids = sorted(set(vps)); vpi={v:i for i,v in enumerate(vp_ids)}; vpa=np.array([vpi[v] for v in vps])
-    obj_ids = sorted(set(obj.tolist())); oi={o:i for i,o in enumerate(obj_ids)}; oba=np.array([oi[o] for o in obj])
-    nO, nV = len(obj_ids), len(vp_ids)
+    b = load_scan(scan)
+    obj, vps, share, sims, vp_ids, vpi, vpa, obj_ids, oi, oba = (b.obj, b.vps, b.share, b.sims, b.vp_ids, b.vpi, b.vpa, b.obj_ids, b.oi, b.oba)
+    ti, nO, nV = b.ti, b.nO, b.nV
     vis = np.zeros((nV, nO), bool); vis[vpa, oba] = True
     o_area = np.bincount(oba, weights=share, minlength=nO)
     for e in eps:
@@ -185,15 +195,9 @@ by_scan = collections.defaultdict(list)
 for e in episodes: by_scan[e["scan"]].append(e)
 st = collections.Counter()
 for scan, eps in sorted(by_scan.items()):
-    rows = [l.rstrip("\n").split("\t") for l in open(f"{probe}/{scan}.boxes.tsv")]
-    obj = np.array([int(r[0]) for r in rows]); vps=[r[1] for r in rows]; share=np.array([float(r[5]) for r in rows])
-    row_ = np.array([int(r[4]) for r in rows])
-    targets = [l.rstrip("\n") for l in open(f"{probe}/{scan}.targets.txt")]
-    sims = np.fromfile(f"{probe}/{scan}.sims.bin", dtype=np.float32).reshape(len(targets), len(rows)).astype(np.float64)
-    ti = {t:i for i,t in enumerate(targets)}
-    vp_ids = sorted(set(vps)); vpi={v:i for i,v in enumerate(vp_ids)}; vpa=np.array([vpi[v] for v in vps])
-    obj_ids = sorted(set(obj.tolist())); oi={o:i for i,o in enumerate(obj_ids)}; oba=np.array([oi[o] for o in obj])
-    nO, nV = len(obj_ids), len(vp_ids)
+    b = load_scan(scan)
+    obj, vps, share, sims, vp_ids, vpi, vpa, obj_ids, oi, oba = (b.obj, b.vps, b.share, b.sims, b.vp_ids, b.vpi, b.vpa, b.obj_ids, b.oi, b.oba)
+    row_, ti, nO, nV = b.row, b.ti, b.nO, b.nV
     key = vpa*nO+oba
     pa = np.bincount(key, weights=share, minlength=nV*nO).reshape(nV,nO)
     nviews = np.bincount(oba, minlength=nO)
@@ -249,15 +253,9 @@ for e in episodes: by_scan[e["scan"]].append(e)
 st = collections.Counter()
 K=0.15
 for scan, eps in sorted(by_scan.items()):
-    rows = [l.rstrip("\n").split("\t") for l in open(f"{probe}/{scan}.boxes.tsv")]
-    obj = np.array([int(r[0]) for r in rows]); vps=[r[1] for r in rows]; share=np.array([float(r[5]) for r in rows])
-    sec = np.array([int(r[3]) for r in rows]); row_ = np.array([int(r[4]) for r in rows])
-    targets = [l.rstrip("\n") for l in open(f"{probe}/{scan}.targets.txt")]
-    sims = np.fromfile(f"{probe}/{scan}.sims.bin", dtype=np.float32).reshape(len(targets), len(rows)).astype(np.float64)
-    ti = {t:i for i,t in enumerate(targets)}
-    vp_ids = sorted(set(vps)); vpi={v:i for i,v in enumerate(vp_ids)}; vpa=np.array([vpi[v] for v in vps])
-    obj_ids = sorted(set(obj.tolist())); oi={o:i for i,o in enumerate(obj_ids)}; oba=np.array([oi[o] for o in obj])
-    nO, nV = len(obj_ids), len(vp_ids)
+    b = load_scan(scan)
+    obj, vps, share, sims, vp_ids, vpi, vpa, obj_ids, oi, oba = (b.obj, b.vps, b.share, b.sims, b.vp_ids, b.vpi, b.vpa, b.obj_ids, b.oi, b.oba)
+    sec, row_, ti, nO, nV = b.sec, b.row, b.ti, b.nO, b.nV
     key = vpa*nO+oba
     pa = np.bincount(key, weights=share, minlength=nV*nO).reshape(nV,nO)
     cap = vpa*24 + sec*3 + row_
