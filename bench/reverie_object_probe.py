@@ -189,109 +189,91 @@ n=st["n"]
 for k,v in st.items(): print(f"{k:20s} {100*v/n:.1f}")
 
 
-print("\n(4) the aggregate's variants at the run's stops")
-episodes = [json.loads(l) for l in open(run + "/episodes.jsonl")]
-by_scan = collections.defaultdict(list)
-for e in episodes: by_scan[e["scan"]].append(e)
-st = collections.Counter()
-for scan, eps in sorted(by_scan.items()):
-    b = load_scan(scan)
-    obj, vps, share, sims, vp_ids, vpi, vpa, obj_ids, oi, oba = (b.obj, b.vps, b.share, b.sims, b.vp_ids, b.vpi, b.vpa, b.obj_ids, b.oi, b.oba)
-    row_, ti, nO, nV = b.row, b.ti, b.nO, b.nV
-    key = vpa*nO+oba
-    pa = np.bincount(key, weights=share, minlength=nV*nO).reshape(nV,nO)
-    nviews = np.bincount(oba, minlength=nO)
-    cache={}
-    for e in eps:
-        t=e["target"]
-        if not t or e["target_object"] not in oi or not e["chosen"]: continue
-        stop = e["chosen"][-1]
-        if stop not in vpi: continue
-        v = vpi[stop]; tgt = oi[e["target_object"]]
-        cand = np.nonzero(pa[v] > 0)[0]
-        if tgt not in cand: continue
-        if t not in cache:
-            s = np.maximum(sims[ti[t]],0)
-            var = {}
-            def area_mean(x, w=share):
-                return np.bincount(oba, weights=w*x, minlength=nO)/np.maximum(np.bincount(oba, weights=w, minlength=nO),1e-12)
-            var["area"] = area_mean(s)
-            for p in (2,4,8): var[f"s^{p}"] = area_mean(s**p)
-            var["sqrt-area w"] = area_mean(s, np.sqrt(share))
-            var["unweighted"] = area_mean(s, np.ones_like(share))
-            var["area^2 w"] = area_mean(s, share**2)
-            var["s>=.6"] = area_mean((s>=0.6).astype(float))
-            var["s>=.8"] = area_mean((s>=0.8).astype(float))
-            var["s==1"] = area_mean((s>=0.999).astype(float))
-            var["mid row x2"] = area_mean(s, share*np.where(row_==1,2,1))
-            var["area + .02 s1"] = var["area"] + 0.05*area_mean((s>=0.999).astype(float))
-            # rank-normalised by caption: subtract the mean sim over the scan's boxes of the target
-            var["minus scan mean"] = var["area"]  # same argmax
-            # bayes-ish: pseudo count towards scan mean
-            m = (share*s).sum()/share.sum()
-            A = np.bincount(oba, weights=share, minlength=nO); W = np.bincount(oba, weights=share*s, minlength=nO)
-            for k in (0.1, 0.15, 0.2, 0.3): var[f"shrink {k}"] = (W + k*m)/(A + k)
-            for k in (0.1, 0.2, 0.5): var[f"shrink0 {k}"] = W/(A + k)
-            for k in (0.1, 0.2, 0.5): var[f"shrink.5 {k}"] = (W+0.5*k)/(A + k)
-            var["sum W"] = W
-            cache[t]=var
-        var = cache[t]
-        st["n"] += 1
-        for name, sc in var.items():
-            vals = sc[cand] + 0.02*np.minimum(1, pa[v, cand])
-            best = vals.max(); pick = cand[np.nonzero(vals==best)[0][0]]
-            st[name] += pick == tgt
-n=st.pop("n")
-print(n)
-for k,v in sorted(st.items(), key=lambda kv:-kv[1]): print(f"{k:16s} {100*v/n:.2f}")
+def variants_at_stops(variants_of, width, count_run=False):
+    """Of the episodes whose stop sees the target, how often each variant picks it among the
+    objects seen there: variants_of(b, s) gives each variant's score per object of the scan (s:
+    the target's similarity to each box's caption), to which the stop's size tie-break is added."""
+    st = collections.Counter()
+    for scan, eps in sorted(by_scan.items()):
+        b = load_scan(scan)
+        pa = np.bincount(b.vpa * b.nO + b.oba, weights=b.share, minlength=b.nV * b.nO).reshape(b.nV, b.nO)
+        cache = {}
+        for e in eps:
+            t = e["target"]
+            if not t or e["target_object"] not in b.oi or not e["chosen"]:
+                continue
+            stop = e["chosen"][-1]
+            if stop not in b.vpi:
+                continue
+            v, tgt = b.vpi[stop], b.oi[e["target_object"]]
+            cand = np.nonzero(pa[v] > 0)[0]
+            if tgt not in cand:
+                continue
+            if t not in cache:
+                cache[t] = variants_of(b, np.maximum(b.sims[b.ti[t]], 0))
+            st["n"] += 1
+            for name, sc in cache[t].items():
+                st[name] += cand[np.argmax(sc[cand] + SIZE * np.minimum(1, pa[v, cand]))] == tgt
+            if count_run:
+                st["run"] += e["pointed_object"] == e["target_object"]
+    n = st.pop("n")
+    print(n)
+    for k, v in sorted(st.items(), key=lambda kv: -kv[1]):
+        print(f"{k:{width}s} {100 * v / n:.2f}")
 
+
+def aggregate_variants(b, s):
+    share, oba, nO = b.share, b.oba, b.nO
+    def area_mean(x, w=share):
+        return np.bincount(oba, weights=w*x, minlength=nO)/np.maximum(np.bincount(oba, weights=w, minlength=nO),1e-12)
+    var = {}
+    var["area"] = area_mean(s)
+    for p in (2,4,8): var[f"s^{p}"] = area_mean(s**p)
+    var["sqrt-area w"] = area_mean(s, np.sqrt(share))
+    var["unweighted"] = area_mean(s, np.ones_like(share))
+    var["area^2 w"] = area_mean(s, share**2)
+    var["s>=.6"] = area_mean((s>=0.6).astype(float))
+    var["s>=.8"] = area_mean((s>=0.8).astype(float))
+    var["s==1"] = area_mean((s>=0.999).astype(float))
+    var["mid row x2"] = area_mean(s, share*np.where(b.row==1,2,1))
+    var["area + .02 s1"] = var["area"] + 0.05*area_mean((s>=0.999).astype(float))
+    # rank-normalised by caption: subtract the mean sim over the scan's boxes of the target
+    var["minus scan mean"] = var["area"]  # same argmax
+    # bayes-ish: pseudo count towards scan mean
+    m = (share*s).sum()/share.sum()
+    A = np.bincount(oba, weights=share, minlength=nO); W = np.bincount(oba, weights=share*s, minlength=nO)
+    for k in (0.1, 0.15, 0.2, 0.3): var[f"shrink {k}"] = (W + k*m)/(A + k)
+    for k in (0.1, 0.2, 0.5): var[f"shrink0 {k}"] = W/(A + k)
+    for k in (0.1, 0.2, 0.5): var[f"shrink.5 {k}"] = (W+0.5*k)/(A + k)
+    var["sum W"] = W
+    return var
+
+
+K = 0.15
+
+
+def shared_caption_variants(b, s):
+    share, oba, nO = b.share, b.oba, b.nO
+    cap = b.vpa*24 + b.sec*3 + b.row
+    cap_total = np.bincount(cap, weights=share, minlength=b.nV*24)
+    cap_count = np.bincount(cap, minlength=b.nV*24)
+    resp = share / np.maximum(cap_total[cap], 1e-12)
+    def shr(w, x, k=K):
+        W = np.bincount(oba, weights=w*x, minlength=nO); A = np.bincount(oba, weights=w, minlength=nO)
+        m = (w*x).sum()/max(w.sum(),1e-12)
+        return (W + k*m)/(A + k)
+    var = {}
+    var["final"] = shr(share, s)
+    for p in (0.5, 1.0):
+        var[f"resp^{p}"] = shr(share*resp**p, s)
+        var[f"resp^{p} k.05"] = shr(share*resp**p, s, 0.05)
+    var["1/count"] = shr(share/np.maximum(cap_count[cap],1), s)
+    var["s*resp^.5 (w=share)"] = shr(share, s*np.sqrt(resp))
+    return var
+
+
+print("\n(4) the aggregate's variants at the run's stops")
+variants_at_stops(aggregate_variants, 16)
 
 print("\n(5) the committed pointer against captions shared among their boxes, at the run's stops")
-episodes = [json.loads(l) for l in open(run + "/episodes.jsonl")]
-by_scan = collections.defaultdict(list)
-for e in episodes: by_scan[e["scan"]].append(e)
-st = collections.Counter()
-K=0.15
-for scan, eps in sorted(by_scan.items()):
-    b = load_scan(scan)
-    obj, vps, share, sims, vp_ids, vpi, vpa, obj_ids, oi, oba = (b.obj, b.vps, b.share, b.sims, b.vp_ids, b.vpi, b.vpa, b.obj_ids, b.oi, b.oba)
-    sec, row_, ti, nO, nV = b.sec, b.row, b.ti, b.nO, b.nV
-    key = vpa*nO+oba
-    pa = np.bincount(key, weights=share, minlength=nV*nO).reshape(nV,nO)
-    cap = vpa*24 + sec*3 + row_
-    cap_total = np.bincount(cap, weights=share, minlength=nV*24)
-    cap_count = np.bincount(cap, minlength=nV*24)
-    resp = share / np.maximum(cap_total[cap], 1e-12)
-    cache={}
-    for e in eps:
-        t=e["target"]
-        if not t or e["target_object"] not in oi or not e["chosen"]: continue
-        stop = e["chosen"][-1]
-        if stop not in vpi: continue
-        v = vpi[stop]; tgt = oi[e["target_object"]]
-        cand = np.nonzero(pa[v] > 0)[0]
-        if tgt not in cand: continue
-        if t not in cache:
-            s = np.maximum(sims[ti[t]],0)
-            var = {}
-            def shr(w, x, k=K):
-                W = np.bincount(oba, weights=w*x, minlength=nO); A = np.bincount(oba, weights=w, minlength=nO)
-                m = (w*x).sum()/max(w.sum(),1e-12)
-                return (W + k*m)/(A + k)
-            var["final"] = shr(share, s)
-            for p in (0.5, 1.0):
-                var[f"resp^{p}"] = shr(share*resp**p, s)
-                var[f"resp^{p} k.05"] = shr(share*resp**p, s, 0.05)
-            var["1/count"] = shr(share/np.maximum(cap_count[cap],1), s)
-            var["s*resp^.5 (w=share)"] = shr(share, s*np.sqrt(resp))
-            cache[t]=var
-        var = cache[t]
-        st["n"] += 1
-        for name, sc in var.items():
-            vals = sc[cand] + 0.02*np.minimum(1, pa[v, cand])
-            best = vals.max(); pick = cand[np.nonzero(vals==best)[0][0]]
-            st[name] += pick == tgt
-        st["run"] += e["pointed_object"] == e["target_object"]
-n=st.pop("n")
-print(n)
-for k,v in sorted(st.items(), key=lambda kv:-kv[1]): print(f"{k:22s} {100*v/n:.2f}")
+variants_at_stops(shared_caption_variants, 22, count_run=True)
