@@ -2,10 +2,6 @@
 
 #include <spdlog/spdlog.h>
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-
 #include <atomic>
 #include <fstream>
 #include <iostream>
@@ -16,6 +12,7 @@
 #include "common/core/option_text.hpp"
 #include "common/net/termination_signal.hpp"
 #include "common/run/navigator.hpp"
+#include "listen_address.hpp"
 
 // After Eigen (through navigator.hpp): a system header httplib pulls in defines `res`.
 #include <httplib.h>
@@ -23,32 +20,6 @@
 namespace travel::cli {
 
 namespace {
-
-// Debian's compiled cpp-httplib listens with a backlog of 5: a burst of clients overflows it,
-// and some connections are reset. Linux lets listen() be called again on the listening socket
-// (found among this process's descriptors by its port) to raise it.
-void raise_listen_backlog(int port) {
-  for (const auto& entry : std::filesystem::directory_iterator("/proc/self/fd")) {
-    int fd = -1;
-    try {
-      fd = std::stoi(entry.path().filename().string());
-    } catch (const std::exception&) {
-      continue;
-    }
-    int listening = 0;
-    socklen_t size = sizeof listening;
-    sockaddr_storage address{};
-    socklen_t address_size = sizeof address;
-    if (::getsockopt(fd, SOL_SOCKET, SO_ACCEPTCONN, &listening, &size) != 0 || !listening) continue;
-    if (::getsockname(fd, reinterpret_cast<sockaddr*>(&address), &address_size) != 0) continue;
-    const int bound = address.ss_family == AF_INET ? ntohs(reinterpret_cast<sockaddr_in*>(&address)->sin_port)
-                    : address.ss_family == AF_INET6 ? ntohs(reinterpret_cast<sockaddr_in6*>(&address)->sin6_port)
-                                                    : -1;
-    if (bound == port) ::listen(fd, SOMAXCONN);
-  }
-}
-
-bool is_loopback(const std::string& host) { return host == "127.0.0.1" || host == "localhost" || host == "::1"; }
 
 void reply(httplib::Response& response, int status, const nlohmann::json& body) {
   response.status = status;
@@ -135,15 +106,7 @@ void add_serve_options(CLI::App& command, ServeArguments& args) {
 }
 
 int serve_command(const ServeArguments& args) {
-  const auto colon = args.http.rfind(':');
-  if (colon == std::string::npos || colon == 0) throw Error("--http " + args.http + " is not HOST:PORT");
-  std::string host = args.http.substr(0, colon);
-  if (host.size() > 2 && host.front() == '[' && host.back() == ']') host = host.substr(1, host.size() - 2);  // [::1]
-  const std::string port_text = args.http.substr(colon + 1);
-  if (port_text.empty() || port_text.size() > 5 || port_text.find_first_not_of("0123456789") != std::string::npos ||
-      std::stoi(port_text) > 65535)
-    throw Error("--http " + args.http + ": the port must be a number 0-65535");
-  const int port = std::stoi(port_text);
+  const auto [host, port] = parse_listen_address(args.http);
   if (!is_loopback(host) && !(args.allow_remote && args.token_file))
     throw Error("--http " + args.http + " is not loopback: pass --allow-remote and --token-file to serve other hosts");
   if (!args.in_process && !args.coordinator) throw Error("travel serve needs --in-process or --coordinator ENDPOINT");
