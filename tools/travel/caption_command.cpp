@@ -1,5 +1,10 @@
-#include "caption_command.hpp"
-
+// `travel caption`: perception once per map node. The configured VLM (backends.captioning)
+// describes every viewpoint of the planning map of the selected scans, and the answers are
+// written as an observations overlay, OUT/observations/captions/<scan>.json, in the format of
+// the data root's captions, with OUT/usage.json beside it (calls, tokens, retries, failures,
+// cost). `travel run --observations OUT` then runs on them without asking any model per
+// episode. Every answer goes through the reply cache, so a repeated or interrupted
+// captioning asks nothing twice.
 #include <spdlog/spdlog.h>
 
 #include <cstdio>
@@ -7,8 +12,13 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "command_config.hpp"
+#include "commands.hpp"
+#include "common/backends/call_estimate.hpp"
+#include "common/backends/model_backends.hpp"
 #include "common/config/config.hpp"
 #include "common/core/error.hpp"
 #include "common/core/option_text.hpp"
@@ -16,12 +26,20 @@
 #include "common/env/r2r_episodes.hpp"
 #include "common/env/world.hpp"
 #include "common/model_client/parallel_for.hpp"
-#include "common/backends/call_estimate.hpp"
-#include "common/backends/model_backends.hpp"
 
 namespace travel::cli {
 
 namespace {
+
+struct CaptionArguments {
+  std::filesystem::path config;
+  std::optional<std::filesystem::path> data;
+  std::optional<std::string> split;
+  std::vector<std::string> scans;
+  std::optional<std::string> map;
+  std::filesystem::path out;
+  bool estimate = false;  // print the upper bound of calls and cost, ask nothing
+};
 
 struct Target {
   std::string scan;
@@ -53,21 +71,7 @@ void write_atomically(const std::filesystem::path& file, const std::string& text
   std::filesystem::rename(partial, file);
 }
 
-}  // namespace
-
-void add_caption_options(CLI::App& command, CaptionArguments& args) {
-  command.add_option("--config", args.config, "the config whose backends.captioning (kind: vlm) describes the views")
-      ->required();
-  command.add_option("--data", args.data, option_text::kData);
-  command.add_option("--split", args.split, "caption the scans of this split's episodes (default: the config's split)");
-  command.add_option("--scans", args.scans, "caption these scans instead (comma-separated)")->delimiter(',');
-  command.add_option("--map", args.map, "caption the nodes of this planning map (connectivity | train_trajectories)");
-  command.add_option("--out", args.out,
-                     "the overlay's folder: OUT/observations/captions/<scan>.json, OUT/usage.json (required unless --estimate)");
-  command.add_flag("--estimate", args.estimate,
-                   "print an upper bound of the calls, tokens and price of this captioning, and ask nothing");
-}
-
+// 0 when every viewpoint was captioned; 1 when some were not (each named; the rest written).
 int caption_command(const CaptionArguments& args) {
   if (args.out.empty() && !args.estimate) throw Error("travel caption: --out DIR is required (where the overlay goes)");
   Config config = command_config(args.config, {args.data, {}, args.map});
@@ -145,6 +149,23 @@ int caption_command(const CaptionArguments& args) {
                   "only for them (the other answers come from the reply cache)",
                   failures.size(), targets.size(), (args.out / "usage.json").string());
   return failures.empty() ? 0 : 1;
+}
+
+}  // namespace
+
+CommandAction add_caption_command(CLI::App& command) {
+  const auto args = std::make_shared<CaptionArguments>();
+  command.add_option("--config", args->config, "the config whose backends.captioning (kind: vlm) describes the views")
+      ->required();
+  command.add_option("--data", args->data, option_text::kData);
+  command.add_option("--split", args->split, "caption the scans of this split's episodes (default: the config's split)");
+  command.add_option("--scans", args->scans, "caption these scans instead (comma-separated)")->delimiter(',');
+  command.add_option("--map", args->map, "caption the nodes of this planning map (connectivity | train_trajectories)");
+  command.add_option("--out", args->out,
+                     "the overlay's folder: OUT/observations/captions/<scan>.json, OUT/usage.json (required unless --estimate)");
+  command.add_flag("--estimate", args->estimate,
+                   "print an upper bound of the calls, tokens and price of this captioning, and ask nothing");
+  return [args] { return caption_command(*args); };
 }
 
 }  // namespace travel::cli

@@ -1,12 +1,16 @@
-#include "data_command.hpp"
-
+// `travel data`: tools that build and check a data root. `import-reverie` regroups REVERIE's
+// object annotations into observations/objects/<scan>.json (common/env/reverie_import.hpp);
+// `check` says which parts a run would find (common/env/data_check.hpp); `make-r4r` joins a
+// split's R2R paths into R4R's by the published rule (common/env/r4r_compose.hpp).
 #include <spdlog/spdlog.h>
 
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <string>
 
+#include "commands.hpp"
 #include "common/core/error.hpp"
 #include "common/core/json_file.hpp"
 #include "common/core/option_text.hpp"
@@ -19,10 +23,12 @@
 
 namespace travel::cli {
 
-void add_import_reverie_options(CLI::App& command, ImportReverieArguments& args) {
-  command.add_option("--bbox-dir", args.bbox_dir, "REVERIE's BBox folder (<scan>_<viewpoint>.json files)")->required();
-  command.add_option("--out", args.out, "where <scan>.json go, e.g. DATA/observations/objects")->required();
-}
+namespace {
+
+struct ImportReverieArguments {
+  std::filesystem::path bbox_dir;
+  std::filesystem::path out;
+};
 
 int import_reverie_command(const ImportReverieArguments& args) {
   const auto per_scan = import_reverie_bboxes(args.bbox_dir);
@@ -38,16 +44,14 @@ int import_reverie_command(const ImportReverieArguments& args) {
   return 0;
 }
 
-void add_data_check_options(CLI::App& command, DataCheckArguments& args) {
-  command.add_option("--data", args.data, "the data root to check")->required();
-  command.add_option("--observations", args.observations, option_text::kObservations);
-  command.add_option("--split", args.split, "the R2R split a run would read (r2r/R2R_<split>.json)")
-      ->capture_default_str();
-  command.add_option("--task", args.task, "r2r | reverie: REVERIE's split is reverie/REVERIE_<split>.json")
-      ->check(CLI::IsMember({"r2r", "reverie"}))
-      ->capture_default_str();
-}
+struct DataCheckArguments {
+  std::filesystem::path data;
+  std::filesystem::path observations;  // an overlay (travel caption --out); empty: none
+  std::string split = "val_seen";
+  std::string task = "r2r";  // r2r | reverie
+};
 
+// One line per part to stdout; 0 when every part is found, 1 otherwise.
 int data_check_command(const DataCheckArguments& args) {
   if (!std::filesystem::is_directory(args.data))
     throw Error("data root " + args.data.string() + " is not a directory");
@@ -62,16 +66,14 @@ int data_check_command(const DataCheckArguments& args) {
   return complete ? 0 : 1;
 }
 
-void add_make_r4r_options(CLI::App& command, MakeR4rArguments& args) {
-  command.add_option("--data", args.data, "data root with r2r/R2R_<split>.json and mp3d/connectivity/")->required();
-  command.add_option("--split", args.split, "the R2R split to join (r2r/R2R_<split>.json)")->capture_default_str();
-  command.add_option("--out", args.out, "the R4R file to write (R2R format; e.g. DATA2/r2r/R2R_r4r_val_seen.json)")
-      ->required();
-  command.add_option("--distance", args.distance, "join A and B where A's end is at most this many metres from B's start")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-}
+struct MakeR4rArguments {
+  std::filesystem::path data;
+  std::string split = "val_seen";
+  std::filesystem::path out;
+  double distance = 3.0;  // metres between A's end and B's start
+};
 
+// Writes the R4R file (an R2R-format array) and prints its counts to stdout.
 int make_r4r_command(const MakeR4rArguments& args) {
   const DataRoot root(args.data);
   const auto file = root.split(args.split);
@@ -96,6 +98,39 @@ int make_r4r_command(const MakeR4rArguments& args) {
               set.instructions, file.string().c_str(), args.distance, set.filtered_by_distance);
   std::printf("mean path %.2f m, %.2f viewpoints -> %s\n", metres / n, steps / n, args.out.string().c_str());
   return 0;
+}
+
+}  // namespace
+
+CommandAction add_import_reverie_command(CLI::App& command) {
+  const auto args = std::make_shared<ImportReverieArguments>();
+  command.add_option("--bbox-dir", args->bbox_dir, "REVERIE's BBox folder (<scan>_<viewpoint>.json files)")->required();
+  command.add_option("--out", args->out, "where <scan>.json go, e.g. DATA/observations/objects")->required();
+  return [args] { return import_reverie_command(*args); };
+}
+
+CommandAction add_data_check_command(CLI::App& command) {
+  const auto args = std::make_shared<DataCheckArguments>();
+  command.add_option("--data", args->data, "the data root to check")->required();
+  command.add_option("--observations", args->observations, option_text::kObservations);
+  command.add_option("--split", args->split, "the R2R split a run would read (r2r/R2R_<split>.json)")
+      ->capture_default_str();
+  command.add_option("--task", args->task, "r2r | reverie: REVERIE's split is reverie/REVERIE_<split>.json")
+      ->check(CLI::IsMember({"r2r", "reverie"}))
+      ->capture_default_str();
+  return [args] { return data_check_command(*args); };
+}
+
+CommandAction add_make_r4r_command(CLI::App& command) {
+  const auto args = std::make_shared<MakeR4rArguments>();
+  command.add_option("--data", args->data, "data root with r2r/R2R_<split>.json and mp3d/connectivity/")->required();
+  command.add_option("--split", args->split, "the R2R split to join (r2r/R2R_<split>.json)")->capture_default_str();
+  command.add_option("--out", args->out, "the R4R file to write (R2R format; e.g. DATA2/r2r/R2R_r4r_val_seen.json)")
+      ->required();
+  command.add_option("--distance", args->distance, "join A and B where A's end is at most this many metres from B's start")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  return [args] { return make_r4r_command(*args); };
 }
 
 }  // namespace travel::cli

@@ -1,9 +1,13 @@
-#include "eval_command.hpp"
-
+// `travel eval`: scores any agent's trajectories (the R2R results format, or this project's
+// episodes.jsonl) on a split with the same metrics, summary.json, summary.md (and, with
+// --report, the HTML report) as a run.
 #include <spdlog/spdlog.h>
 
 #include <set>
+#include <string>
+#include <vector>
 
+#include "commands.hpp"
 #include "common/core/cache_file.hpp"
 #include "common/core/error.hpp"
 #include "common/env/r2r_episodes.hpp"
@@ -12,29 +16,26 @@
 #include "common/eval/run_tally.hpp"
 #include "common/eval/summary.hpp"
 #include "common/eval/trajectory_scoring.hpp"
+#include "report_command.hpp"
 
 namespace travel::cli {
 
-void add_eval_options(CLI::App& command, EvalArguments& args) {
-  command.add_option("--predictions", args.predictions,
-                     "results file: the R2R format ([{\"instr_id\", \"trajectory\": [[viewpoint, heading, elevation], ...]}]) "
-                     "or a run's episodes.jsonl")
-      ->required();
-  command.add_option("--data", args.data, "data root (mp3d/connectivity/, r2r/R2R_<split>.json)")->capture_default_str();
-  command.add_option("--split", args.split, "reads r2r/R2R_<split>.json (--task reverie: reverie/REVERIE_<split>.json)")
-      ->capture_default_str();
-  command.add_option("--task", args.task,
-                     "r2r | reverie: REVERIE scores success by the target's visibility from the stop, and each "
-                     "entry's predObjId (remote grounding)")
-      ->check(CLI::IsMember({"r2r", "reverie"}))
-      ->capture_default_str();
-  command.add_option("--scans", args.scans, "only these scans (comma separated)")->delimiter(',');
-  command.add_option("--out", args.out, "where episodes.jsonl, summary.json, summary.md and predictions.json go")->required();
-  command.add_option("--report", args.report, "also write the HTML report here");
-  add_plot_options(command, args.report_selection);
-  command.add_flag("--ignore-unknown", args.ignore_unknown, "score the file even when it names instr_ids the split lacks");
-}
+namespace {
 
+struct EvalArguments {
+  std::filesystem::path predictions;
+  std::filesystem::path data = "../shared/data";
+  std::string split = "val_seen";
+  std::string task = "r2r";  // r2r | reverie
+  std::vector<std::string> scans;
+  std::filesystem::path out;
+  std::optional<std::filesystem::path> report;
+  ReportSelection report_selection;
+  bool ignore_unknown = false;
+};
+
+// 0: every episode had a trajectory; 1: some were missing (scored as never moved); 2: an
+// instr_id that is no episode of the split (without --ignore-unknown), or a file that cannot be read.
 int eval_command(const EvalArguments& args) {
   const DataRoot root(args.data);
   const std::set<std::string> scans(args.scans.begin(), args.scans.end());
@@ -70,6 +71,30 @@ int eval_command(const EvalArguments& args) {
     if (!r.ok()) spdlog::warn("episode {}: {}", r.episode.id, r.error);
   if (args.report) write_report_for_run(args.out, *args.report, args.data, args.report_selection);
   return scored.missing.empty() ? 0 : 1;
+}
+
+}  // namespace
+
+CommandAction add_eval_command(CLI::App& command) {
+  const auto args = std::make_shared<EvalArguments>();
+  command.add_option("--predictions", args->predictions,
+                     "results file: the R2R format ([{\"instr_id\", \"trajectory\": [[viewpoint, heading, elevation], ...]}]) "
+                     "or a run's episodes.jsonl")
+      ->required();
+  command.add_option("--data", args->data, "data root (mp3d/connectivity/, r2r/R2R_<split>.json)")->capture_default_str();
+  command.add_option("--split", args->split, "reads r2r/R2R_<split>.json (--task reverie: reverie/REVERIE_<split>.json)")
+      ->capture_default_str();
+  command.add_option("--task", args->task,
+                     "r2r | reverie: REVERIE scores success by the target's visibility from the stop, and each "
+                     "entry's predObjId (remote grounding)")
+      ->check(CLI::IsMember({"r2r", "reverie"}))
+      ->capture_default_str();
+  command.add_option("--scans", args->scans, "only these scans (comma separated)")->delimiter(',');
+  command.add_option("--out", args->out, "where episodes.jsonl, summary.json, summary.md and predictions.json go")->required();
+  command.add_option("--report", args->report, "also write the HTML report here");
+  add_plot_options(command, args->report_selection);
+  command.add_flag("--ignore-unknown", args->ignore_unknown, "score the file even when it names instr_ids the split lacks");
+  return [args] { return eval_command(*args); };
 }
 
 }  // namespace travel::cli

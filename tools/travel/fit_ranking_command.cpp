@@ -1,42 +1,41 @@
-#include "fit_ranking_command.hpp"
-
+// travel fit-ranking: fits the combined ranking's weights on a training split (ranking_fit.hpp)
+// and writes the config with them. --task reverie fits on REVERIE's split: the right hypotheses
+// are those from whose end the target is seen (the shorter the better), and perception reads
+// captions only, as a REVERIE run's does.
 #include <spdlog/spdlog.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <fstream>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "command_config.hpp"
-#include "common/pipeline/loaded_pipeline.hpp"
+#include "commands.hpp"
 #include "common/core/error.hpp"
 #include "common/core/option_text.hpp"
 #include "common/core/progress.hpp"
 #include "common/env/r2r_episodes.hpp"
 #include "common/env/task.hpp"
+#include "common/pipeline/loaded_pipeline.hpp"
 #include "common/pipeline/ranking_examples.hpp"
 #include "common/pipeline/run_episodes.hpp"
 
 namespace travel::cli {
 
-void add_fit_ranking_options(CLI::App& command, FitRankingArguments& args) {
-  command.add_option("--config", args.config, option_text::kConfig);
-  command.add_option("--data", args.data, option_text::kData);
-  command.add_option("--observations", args.observations, option_text::kObservations);
-  command.add_option("--split", args.split, "the training split to fit on (never an evaluation split)")
-      ->capture_default_str();
-  command.add_option("--task", args.task,
-                     "r2r | reverie: REVERIE's split (reverie/REVERIE_<split>.json), each hypothesis scored by "
-                     "REVERIE's SPL, captions only")
-      ->check(CLI::IsMember({"r2r", "reverie"}))
-      ->capture_default_str();
-  command.add_option("--scans", args.scans, option_text::kScans)->delimiter(',');
-  command.add_option("--fixed", args.fixed, "terms whose weights stay as the config has them (e.g. turns,climbs)")
-      ->delimiter(',');
-  command.add_option("--out", args.out, "write the config with the fitted weights here")->required();
-}
-
 namespace {
+
+struct FitRankingArguments {
+  std::filesystem::path config;
+  std::optional<std::filesystem::path> data;
+  std::optional<std::filesystem::path> observations;
+  std::string split = "train";
+  std::string task = "r2r";  // reverie: fit on REVERIE's split, each hypothesis scored by its SPL
+  std::vector<std::string> scans;
+  std::vector<std::string> fixed;  // terms kept at the config's weight
+  std::filesystem::path out;
+};
 
 struct Choice {
   double ndtw = 0, accuracy = 0;
@@ -79,8 +78,6 @@ RankingFitOptions fit_options(const std::vector<std::string>& fixed) {
   }
   return options;
 }
-
-}  // namespace
 
 int fit_ranking_command(const FitRankingArguments& args) {
   const RankingFitOptions options = fit_options(args.fixed);
@@ -142,6 +139,27 @@ int fit_ranking_command(const FitRankingArguments& args) {
   write_config(config, task, fitted, examples.size(), args.out);
   spdlog::info("-> {}", args.out.string());
   return 0;
+}
+
+}  // namespace
+
+CommandAction add_fit_ranking_command(CLI::App& command) {
+  const auto args = std::make_shared<FitRankingArguments>();
+  command.add_option("--config", args->config, option_text::kConfig);
+  command.add_option("--data", args->data, option_text::kData);
+  command.add_option("--observations", args->observations, option_text::kObservations);
+  command.add_option("--split", args->split, "the training split to fit on (never an evaluation split)")
+      ->capture_default_str();
+  command.add_option("--task", args->task,
+                     "r2r | reverie: REVERIE's split (reverie/REVERIE_<split>.json), each hypothesis scored by "
+                     "REVERIE's SPL, captions only")
+      ->check(CLI::IsMember({"r2r", "reverie"}))
+      ->capture_default_str();
+  command.add_option("--scans", args->scans, option_text::kScans)->delimiter(',');
+  command.add_option("--fixed", args->fixed, "terms whose weights stay as the config has them (e.g. turns,climbs)")
+      ->delimiter(',');
+  command.add_option("--out", args->out, "write the config with the fitted weights here")->required();
+  return [args] { return fit_ranking_command(*args); };
 }
 
 }  // namespace travel::cli

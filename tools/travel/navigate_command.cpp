@@ -1,14 +1,20 @@
-#include "navigate_command.hpp"
-
+// `travel navigate`: a path for a new instruction in a mapped building, no reference needed.
+// Prints the landmarks, the top goals and the chosen path (viewpoint ids with positions and
+// floors), or with --json one record in the episodes.jsonl form; --png draws the bird's-eye
+// view. In-process by default; --coordinator asks running services (their evaluator must write
+// where this host reads: it writes the one-episode run into a temporary directory here).
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
 #include <iostream>
+#include <string>
 
 #include "command_config.hpp"
+#include "commands.hpp"
 #include "common/config/config.hpp"
 #include "common/core/error.hpp"
 #include "common/core/option_text.hpp"
+#include "common/net/security_flags.hpp"
 #include "common/report/bev_plot.hpp"
 #include "common/report/episode_record.hpp"
 #include "common/report/floor_levels.hpp"
@@ -17,6 +23,22 @@
 namespace travel::cli {
 
 namespace {
+
+struct NavigateArguments {
+  std::filesystem::path config;
+  std::optional<std::filesystem::path> data;
+  std::optional<std::filesystem::path> observations;
+  std::optional<std::string> map;
+  std::string scan;
+  std::string start;
+  double heading = 0.0;
+  std::string id = "navigate";  // the record's id; with the seed, what breaks ties between paths
+  std::string instruction;
+  std::optional<std::filesystem::path> png;
+  bool json = false;
+  std::optional<std::string> coordinator;
+  net::SecurityFlags security;
+};
 
 void print_record(const nlohmann::json& record, const NavGraph& graph) {
   const auto levels = report::find_floor_levels(graph);
@@ -37,25 +59,7 @@ void print_record(const nlohmann::json& record, const NavGraph& graph) {
   for (const auto& vp : record["chosen"]) std::cout << "  " << where(vp) << "  " << vp.get<std::string>() << "\n";
 }
 
-}  // namespace
-
-void add_navigate_options(CLI::App& command, NavigateArguments& args) {
-  command.add_option("--config", args.config, option_text::kConfig);
-  command.add_option("--data", args.data, option_text::kData);
-  command.add_option("--observations", args.observations, option_text::kObservations);
-  command.add_option("--map", args.map, option_text::kMap);
-  command.add_option("--scan", args.scan, "the scan (building) to navigate in")->required();
-  command.add_option("--start", args.start, "the viewpoint to start from")->required();
-  command.add_option("--heading", args.heading, "the start heading, radians (the simulator's frame)")->capture_default_str();
-  command.add_option("--id", args.id, "the episode id in the record (with method.seed, it breaks ties between paths)")
-      ->capture_default_str();
-  command.add_option("--png", args.png, "also draw the bird's-eye view of the path here");
-  command.add_flag("--json", args.json, "print one record in the episodes.jsonl form instead");
-  command.add_option("--coordinator", args.coordinator, "ask running services at this endpoint instead of computing here");
-  net::add_security_flags(command, args.security, {.connects = true});
-  command.add_option("instruction", args.instruction, "the navigation instruction")->required();
-}
-
+// 0 with a path; 1 when the episode failed (its error printed); 2 on bad input.
 int navigate_command(const NavigateArguments& args) {
   const Config config = command_config(args.config, {args.data, args.observations, args.map});
   const auto navigator =
@@ -85,6 +89,27 @@ int navigate_command(const NavigateArguments& args) {
     spdlog::info("wrote {}", args.png->string());
   }
   return 0;
+}
+
+}  // namespace
+
+CommandAction add_navigate_command(CLI::App& command) {
+  const auto args = std::make_shared<NavigateArguments>();
+  command.add_option("--config", args->config, option_text::kConfig);
+  command.add_option("--data", args->data, option_text::kData);
+  command.add_option("--observations", args->observations, option_text::kObservations);
+  command.add_option("--map", args->map, option_text::kMap);
+  command.add_option("--scan", args->scan, "the scan (building) to navigate in")->required();
+  command.add_option("--start", args->start, "the viewpoint to start from")->required();
+  command.add_option("--heading", args->heading, "the start heading, radians (the simulator's frame)")->capture_default_str();
+  command.add_option("--id", args->id, "the episode id in the record (with method.seed, it breaks ties between paths)")
+      ->capture_default_str();
+  command.add_option("--png", args->png, "also draw the bird's-eye view of the path here");
+  command.add_flag("--json", args->json, "print one record in the episodes.jsonl form instead");
+  command.add_option("--coordinator", args->coordinator, "ask running services at this endpoint instead of computing here");
+  net::add_security_flags(command, args->security, {.connects = true});
+  command.add_option("instruction", args->instruction, "the navigation instruction")->required();
+  return [args] { return navigate_command(*args); };
 }
 
 }  // namespace travel::cli

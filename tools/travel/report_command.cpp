@@ -1,7 +1,9 @@
+// `travel report`: the HTML report and bird's-eye-view plots of an existing run.
 #include "report_command.hpp"
 
 #include <spdlog/spdlog.h>
 
+#include "commands.hpp"
 #include "common/core/error.hpp"
 #include "common/report/run_report.hpp"
 
@@ -13,14 +15,6 @@ void add_plot_options(CLI::App& command, ReportSelection& selection) {
       ->check(CLI::IsMember({"all", "failures", "ids", "none"}))
       ->capture_default_str();
   command.add_option("--ids", selection.ids, "episode ids to plot with --plots ids (comma separated)")->delimiter(',');
-}
-
-void add_report_options(CLI::App& command, ReportArguments& args) {
-  command.add_option("--run", args.run, "a run's output directory (travel run --out): episodes.jsonl, summary.json")
-      ->required();
-  command.add_option("--out", args.out, "where index.html and plots/ go (default: <run>/report)");
-  command.add_option("--data", args.data, "data root with mp3d/connectivity/ (default: the run's, from its summary.json)");
-  add_plot_options(command, args.selection);
 }
 
 void write_report_for_run(const std::filesystem::path& run_dir, const std::filesystem::path& report_dir,
@@ -40,9 +34,28 @@ void write_report_for_run(const std::filesystem::path& run_dir, const std::files
                std::filesystem::absolute(written.index).string());
 }
 
-int report_command(const ReportArguments& args) {
-  write_report_for_run(args.run, args.out.value_or(args.run / "report"), args.data, args.selection);
-  return 0;
+namespace {
+
+struct ReportArguments {
+  std::filesystem::path run;                  // a run's --out
+  std::optional<std::filesystem::path> out;   // default: <run>/report
+  std::optional<std::filesystem::path> data;  // default: the run's summary.json data_root
+  ReportSelection selection;
+};
+
+}  // namespace
+
+CommandAction add_report_command(CLI::App& command) {
+  const auto args = std::make_shared<ReportArguments>();
+  command.add_option("--run", args->run, "a run's output directory (travel run --out): episodes.jsonl, summary.json")
+      ->required();
+  command.add_option("--out", args->out, "where index.html and plots/ go (default: <run>/report)");
+  command.add_option("--data", args->data, "data root with mp3d/connectivity/ (default: the run's, from its summary.json)");
+  add_plot_options(command, args->selection);
+  return [args] {
+    write_report_for_run(args->run, args->out.value_or(args->run / "report"), args->data, args->selection);
+    return 0;
+  };
 }
 
 }  // namespace travel::cli

@@ -1,38 +1,39 @@
-#include "retrieve_command.hpp"
-
+// `travel retrieve`: the top-k nodes of a scan's planning map for one landmark, with their
+// scores, printed and optionally drawn on the bird's-eye view (the paper's Figure 3 in spirit);
+// with --relevant-near, their precision; with --episodes, the mean Precision@k of the last
+// landmarks of a run (the paper's Table 1; common/eval/retrieval_precision.hpp).
 #include <spdlog/spdlog.h>
 
 #include <iostream>
+#include <string>
 
 #include "command_config.hpp"
+#include "commands.hpp"
+#include "common/backends/backend_factory.hpp"
 #include "common/config/config.hpp"
 #include "common/core/error.hpp"
+#include "common/core/option_text.hpp"
 #include "common/env/world.hpp"
 #include "common/eval/retrieval_precision.hpp"
 #include "common/report/floor_levels.hpp"
 #include "common/report/retrieval_plot.hpp"
-#include "common/backends/backend_factory.hpp"
-#include "common/core/option_text.hpp"
 
 namespace travel::cli {
 
-void add_retrieve_options(CLI::App& command, RetrieveArguments& args) {
-  command.add_option("--config", args.config, option_text::kConfig);
-  command.add_option("--data", args.data, option_text::kData);
-  command.add_option("--observations", args.observations, option_text::kObservations);
-  command.add_option("--map", args.map, option_text::kMap);
-  command.add_option("--scan", args.scan, "the scan whose map is searched, e.g. 8WUmhLawc2A (required without --episodes)");
-  command.add_option("--landmark", args.landmark,
-                     "a landmark phrase, e.g. \"kitchen\" or \"the kitchen bar\" (required without --episodes)");
-  command.add_option("--top-k", args.top_k, "nodes to list")->check(CLI::PositiveNumber)->capture_default_str();
-  command.add_option("--png", args.png, "also draw them on the bird's-eye view into this PNG");
-  command.add_option("--relevant-near", args.relevant_near,
-                     "a goal viewpoint: also print the share of the top k within 3 m of it, and of those where an "
-                     "object named by the landmark's last word is annotated");
-  command.add_option("--episodes", args.episodes,
-                     "a run's episodes.jsonl: mean precision at --top-k of each (scan, last landmark) pair, the "
-                     "paper's Table 1 (relevant: within 3 m of the pair's goals; by object name)");
-}
+namespace {
+
+struct RetrieveArguments {
+  std::filesystem::path config;
+  std::optional<std::filesystem::path> data;
+  std::optional<std::filesystem::path> observations;
+  std::optional<std::string> map;
+  std::string scan;
+  std::string landmark;
+  int top_k = 5;
+  std::optional<std::filesystem::path> png;
+  std::optional<std::string> relevant_near;     // a goal viewpoint: print precision at top-k
+  std::optional<std::filesystem::path> episodes;  // a run's episodes.jsonl: the paper's Table 1
+};
 
 int retrieve_command(const RetrieveArguments& args) {
   Config config = command_config(args.config, {args.data, args.observations, args.map});
@@ -84,6 +85,28 @@ int retrieve_command(const RetrieveArguments& args) {
     spdlog::info("wrote {}", args.png->string());
   }
   return 0;
+}
+
+}  // namespace
+
+CommandAction add_retrieve_command(CLI::App& command) {
+  const auto args = std::make_shared<RetrieveArguments>();
+  command.add_option("--config", args->config, option_text::kConfig);
+  command.add_option("--data", args->data, option_text::kData);
+  command.add_option("--observations", args->observations, option_text::kObservations);
+  command.add_option("--map", args->map, option_text::kMap);
+  command.add_option("--scan", args->scan, "the scan whose map is searched, e.g. 8WUmhLawc2A (required without --episodes)");
+  command.add_option("--landmark", args->landmark,
+                     "a landmark phrase, e.g. \"kitchen\" or \"the kitchen bar\" (required without --episodes)");
+  command.add_option("--top-k", args->top_k, "nodes to list")->check(CLI::PositiveNumber)->capture_default_str();
+  command.add_option("--png", args->png, "also draw them on the bird's-eye view into this PNG");
+  command.add_option("--relevant-near", args->relevant_near,
+                     "a goal viewpoint: also print the share of the top k within 3 m of it, and of those where an "
+                     "object named by the landmark's last word is annotated");
+  command.add_option("--episodes", args->episodes,
+                     "a run's episodes.jsonl: mean precision at --top-k of each (scan, last landmark) pair, the "
+                     "paper's Table 1 (relevant: within 3 m of the pair's goals; by object name)");
+  return [args] { return retrieve_command(*args); };
 }
 
 }  // namespace travel::cli

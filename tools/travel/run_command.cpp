@@ -1,5 +1,5 @@
-#include "run_command.hpp"
-
+// `travel run` and `travel demo`: TRAVEL on a split's episodes, in-process or through the
+// services (--mode services); episodes.jsonl, summary.json, summary.md and, asked, the HTML report.
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
@@ -7,8 +7,11 @@
 #include <chrono>
 #include <cstdio>
 #include <set>
+#include <string>
+#include <vector>
 
 #include "command_config.hpp"
+#include "commands.hpp"
 #include "common/backends/call_estimate.hpp"
 #include "common/config/config.hpp"
 #include "common/core/error.hpp"
@@ -24,37 +27,31 @@
 #include "common/run/launched_services.hpp"
 #include "common/run/run_driver.hpp"
 #include "common/services/curve_config.hpp"
+#include "report_command.hpp"
 
 namespace travel::cli {
 
-void add_run_options(CLI::App& command, RunArguments& args) {
-  command.add_option("--config", args.config, option_text::kConfig);
-  command.add_option("--data", args.data, option_text::kData);
-  command.add_option("--observations", args.observations, option_text::kObservations);
-  command.add_option("--split", args.split, option_text::kSplit);
-  command.add_option("--task", args.task, option_text::kTask)
-      ->check(CLI::IsMember({"r2r", "reverie"}))
-      ->capture_default_str();
-  command.add_flag("--oracle-object-names", args.oracle_object_names,
-                   "REVERIE: the embedded retrieval and grounding read the annotated objects' names, the benchmark's "
-                   "answer key (an oracle, said in summary.json); by default a REVERIE run reads captions only");
-  command.add_option("--scans", args.scans, option_text::kScans)->delimiter(',');
-  command.add_option("--map", args.map, option_text::kMap);
-  command.add_option("--threads", args.threads, "in-process worker threads (0 = one per core; default: the config's threads)");
-  command.add_option("--seed", args.seed, "seed of the tie-break generator (default: the config's method.seed)");
-  command.add_option("--out", args.out, option_text::kOut)->capture_default_str();
-  command.add_option("--mode", args.mode, "in-process: one process | services: every stage a process (travel-launch)")
-      ->check(CLI::IsMember({"in-process", "services"}))
-      ->capture_default_str();
-  command.add_option("--report", args.report,
-                     args.report_by_default ? "write the HTML report (index.html) and plots/ here (default: <out>/report)"
-                                            : "also write the HTML report (index.html) and plots/ here");
-  command.add_flag("--estimate", args.estimate,
-                   "print an upper bound of the model calls, tokens and price of this run, and ask nothing");
-  add_plot_options(command, args.report_selection);
-}
-
 namespace {
+
+// What `travel run` and `travel demo` take on the command line; each set field overrides the config.
+struct RunArguments {
+  std::filesystem::path config;
+  std::optional<std::filesystem::path> data;
+  std::optional<std::filesystem::path> observations;  // an observations overlay over the data root
+  std::optional<std::string> split;
+  std::string task = "r2r";  // r2r | reverie: the split's file and its scoring
+  bool oracle_object_names = false;  // REVERIE: let the embedded backends read the objects' names
+  std::vector<std::string> scans;
+  std::optional<std::string> map;
+  std::optional<int> threads;
+  std::optional<uint64_t> seed;
+  std::filesystem::path out;  // RunDefaults::out unless --out
+  std::string mode = "in-process";
+  bool estimate = false;  // print the upper bound of model calls and cost, run nothing
+  std::optional<std::filesystem::path> report;  // write the HTML report and plots here
+  bool report_by_default = false;                // travel demo: into <out>/report unless --report says
+  ReportSelection report_selection;
+};
 
 // Episodes run at once in-process: the config's threads, else one per core, or, where a stage
 // asks a model server, the services' window: those episodes wait on the model, not on a core.
@@ -165,8 +162,6 @@ int print_estimate(const Config& config, const DataRoot& root, const std::vector
   return 0;
 }
 
-}  // namespace
-
 int run_command(const RunArguments& args) {
   const Config config = effective_config(args);
   const DataRoot root = run_data_root(config);
@@ -195,6 +190,40 @@ int run_command(const RunArguments& args) {
   timing["startup_seconds"] = startup_seconds;  // world, backends
   timing["run_seconds"] = seconds - startup_seconds;
   return conclude(args, config, driven, files, episodes.size(), seconds, std::move(timing), "in-process");
+}
+
+}  // namespace
+
+CommandAction add_run_command(CLI::App& command, const RunDefaults& defaults) {
+  const auto args = std::make_shared<RunArguments>();
+  args->data = defaults.data;
+  args->out = defaults.out;
+  args->report_by_default = defaults.report;
+  command.add_option("--config", args->config, option_text::kConfig);
+  command.add_option("--data", args->data, option_text::kData);
+  command.add_option("--observations", args->observations, option_text::kObservations);
+  command.add_option("--split", args->split, option_text::kSplit);
+  command.add_option("--task", args->task, option_text::kTask)
+      ->check(CLI::IsMember({"r2r", "reverie"}))
+      ->capture_default_str();
+  command.add_flag("--oracle-object-names", args->oracle_object_names,
+                   "REVERIE: the embedded retrieval and grounding read the annotated objects' names, the benchmark's "
+                   "answer key (an oracle, said in summary.json); by default a REVERIE run reads captions only");
+  command.add_option("--scans", args->scans, option_text::kScans)->delimiter(',');
+  command.add_option("--map", args->map, option_text::kMap);
+  command.add_option("--threads", args->threads, "in-process worker threads (0 = one per core; default: the config's threads)");
+  command.add_option("--seed", args->seed, "seed of the tie-break generator (default: the config's method.seed)");
+  command.add_option("--out", args->out, option_text::kOut)->capture_default_str();
+  command.add_option("--mode", args->mode, "in-process: one process | services: every stage a process (travel-launch)")
+      ->check(CLI::IsMember({"in-process", "services"}))
+      ->capture_default_str();
+  command.add_option("--report", args->report,
+                     args->report_by_default ? "write the HTML report (index.html) and plots/ here (default: <out>/report)"
+                                            : "also write the HTML report (index.html) and plots/ here");
+  command.add_flag("--estimate", args->estimate,
+                   "print an upper bound of the model calls, tokens and price of this run, and ask nothing");
+  add_plot_options(command, args->report_selection);
+  return [args] { return run_command(*args); };
 }
 
 }  // namespace travel::cli

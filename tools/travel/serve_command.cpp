@@ -1,5 +1,15 @@
-#include "serve_command.hpp"
-
+// `travel serve --http HOST:PORT`: navigation as an HTTP/JSON service (cpp-httplib), in front
+// of running services (--coordinator) or in-process (--in-process).
+//   POST /v1/navigate  {"scan", "start", "instruction", "heading"?, "id"?} -> the episode's
+//                      record (episodes.jsonl form); 400 {"error", "field"} for bad input,
+//                      500 {"error", "record"} when the episode failed
+//   GET  /v1/scans     {"scans": [{"scan", "viewpoints"}]}
+//   GET  /healthz      {"status": "ok"}
+// Loopback only unless --allow-remote, which needs --token-file: then every request must carry
+// "Authorization: Bearer <the file's first line>" (401 otherwise). Prints "listening URL" when
+// it accepts requests; SIGTERM or SIGINT stops it. A body over --max-body-bytes is a 413 before
+// it is read; a client that sends nothing for --read-timeout-s is disconnected. No answer names
+// a path of the server's data root.
 #include <spdlog/spdlog.h>
 
 #include <atomic>
@@ -9,7 +19,9 @@
 #include <vector>
 
 #include "command_config.hpp"
+#include "commands.hpp"
 #include "common/core/option_text.hpp"
+#include "common/net/security_flags.hpp"
 #include "common/net/termination_signal.hpp"
 #include "common/run/navigator.hpp"
 #include "listen_address.hpp"
@@ -20,6 +32,22 @@
 namespace travel::cli {
 
 namespace {
+
+struct ServeArguments {
+  std::string http = "127.0.0.1:8080";
+  std::filesystem::path config;
+  std::optional<std::filesystem::path> data;
+  std::optional<std::filesystem::path> observations;
+  std::optional<std::string> map;
+  bool in_process = false;
+  std::optional<std::string> coordinator;
+  bool allow_remote = false;
+  std::optional<std::filesystem::path> token_file;
+  int threads = 16;
+  size_t max_body_bytes = 64 * 1024;
+  int read_timeout_s = 5;
+  net::SecurityFlags security;
+};
 
 void reply(httplib::Response& response, int status, const nlohmann::json& body) {
   response.status = status;
@@ -79,30 +107,6 @@ std::string read_token(const std::filesystem::path& file) {
   while (!token.empty() && (token.back() == '\r' || token.back() == ' ')) token.pop_back();
   if (token.size() < 16) throw Error("--token-file " + file.string() + ": the token must be at least 16 characters");
   return token;
-}
-
-}  // namespace
-
-void add_serve_options(CLI::App& command, ServeArguments& args) {
-  command.add_option("--http", args.http, "HOST:PORT to listen on (port 0: any free one)")->capture_default_str();
-  command.add_option("--config", args.config, option_text::kConfig);
-  command.add_option("--data", args.data, option_text::kData);
-  command.add_option("--observations", args.observations, option_text::kObservations);
-  command.add_option("--map", args.map, option_text::kMap);
-  auto* local = command.add_flag("--in-process", args.in_process, "compute each path in this process");
-  auto* remote = command.add_option("--coordinator", args.coordinator, "ask running services at this endpoint");
-  local->excludes(remote);
-  command.add_flag("--allow-remote", args.allow_remote, "listen on an address other than loopback (needs --token-file)");
-  command.add_option("--token-file", args.token_file, "a file whose first line is the bearer token every request must carry");
-  command.add_option("--threads", args.threads, "requests answered at once")->capture_default_str();
-  command.add_option("--max-body-bytes", args.max_body_bytes, "a longer request body is refused (413) unread")
-      ->capture_default_str()
-      ->check(CLI::Range(size_t{1}, size_t{1} << 30));
-  command.add_option("--read-timeout-s", args.read_timeout_s,
-                     "a client that sends nothing for this long is disconnected")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 3600));
-  net::add_security_flags(command, args.security, {.connects = true});
 }
 
 int serve_command(const ServeArguments& args) {
@@ -212,6 +216,31 @@ int serve_command(const ServeArguments& args) {
                host, bound);
   server.listen_after_bind();
   return 0;
+}
+
+}  // namespace
+
+CommandAction add_serve_command(CLI::App& command) {
+  const auto args = std::make_shared<ServeArguments>();
+  command.add_option("--http", args->http, "HOST:PORT to listen on (port 0: any free one)")->capture_default_str();
+  command.add_option("--config", args->config, option_text::kConfig);
+  command.add_option("--data", args->data, option_text::kData);
+  command.add_option("--observations", args->observations, option_text::kObservations);
+  command.add_option("--map", args->map, option_text::kMap);
+  auto* local = command.add_flag("--in-process", args->in_process, "compute each path in this process");
+  auto* remote = command.add_option("--coordinator", args->coordinator, "ask running services at this endpoint");
+  local->excludes(remote);
+  command.add_flag("--allow-remote", args->allow_remote, "listen on an address other than loopback (needs --token-file)");
+  command.add_option("--token-file", args->token_file, "a file whose first line is the bearer token every request must carry");
+  command.add_option("--threads", args->threads, "requests answered at once")->capture_default_str();
+  command.add_option("--max-body-bytes", args->max_body_bytes, "a longer request body is refused (413) unread")
+      ->capture_default_str()
+      ->check(CLI::Range(size_t{1}, size_t{1} << 30));
+  command.add_option("--read-timeout-s", args->read_timeout_s, "a client that sends nothing for this long is disconnected")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 3600));
+  net::add_security_flags(command, args->security, {.connects = true});
+  return [args] { return serve_command(*args); };
 }
 
 }  // namespace travel::cli
