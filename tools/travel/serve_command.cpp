@@ -1,10 +1,16 @@
-#include "serve_command.hpp"
-
+// `travel serve --http HOST:PORT`: navigation as an HTTP/JSON service (cpp-httplib), in front
+// of running services (--coordinator) or in-process (--in-process).
+//   POST /v1/navigate  {"scan", "start", "instruction", "heading"?, "id"?} -> the episode's
+//                      record (episodes.jsonl form); 400 {"error", "field"} for bad input,
+//                      500 {"error", "record"} when the episode failed
+//   GET  /v1/scans     {"scans": [{"scan", "viewpoints"}]}
+//   GET  /healthz      {"status": "ok"}
+// Loopback only unless --allow-remote, which needs --token-file: then every request must carry
+// "Authorization: Bearer <the file's first line>" (401 otherwise). Prints "listening URL" when
+// it accepts requests; SIGTERM or SIGINT stops it. A body over --max-body-bytes is a 413 before
+// it is read; a client that sends nothing for --read-timeout-s is disconnected. No answer names
+// a path of the server's data root.
 #include <spdlog/spdlog.h>
-
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
 
 #include <atomic>
 #include <fstream>
@@ -13,9 +19,12 @@
 #include <vector>
 
 #include "command_config.hpp"
+#include "commands.hpp"
 #include "common/core/option_text.hpp"
+#include "common/net/security_flags.hpp"
 #include "common/net/termination_signal.hpp"
 #include "common/run/navigator.hpp"
+#include "listen_address.hpp"
 
 // After Eigen (through navigator.hpp): a system header httplib pulls in defines `res`.
 #include <httplib.h>
@@ -24,31 +33,21 @@ namespace travel::cli {
 
 namespace {
 
-// Debian's compiled cpp-httplib listens with a backlog of 5: a burst of clients overflows it,
-// and some connections are reset. Linux lets listen() be called again on the listening socket
-// (found among this process's descriptors by its port) to raise it.
-void raise_listen_backlog(int port) {
-  for (const auto& entry : std::filesystem::directory_iterator("/proc/self/fd")) {
-    int fd = -1;
-    try {
-      fd = std::stoi(entry.path().filename().string());
-    } catch (const std::exception&) {
-      continue;
-    }
-    int listening = 0;
-    socklen_t size = sizeof listening;
-    sockaddr_storage address{};
-    socklen_t address_size = sizeof address;
-    if (::getsockopt(fd, SOL_SOCKET, SO_ACCEPTCONN, &listening, &size) != 0 || !listening) continue;
-    if (::getsockname(fd, reinterpret_cast<sockaddr*>(&address), &address_size) != 0) continue;
-    const int bound = address.ss_family == AF_INET ? ntohs(reinterpret_cast<sockaddr_in*>(&address)->sin_port)
-                    : address.ss_family == AF_INET6 ? ntohs(reinterpret_cast<sockaddr_in6*>(&address)->sin6_port)
-                                                    : -1;
-    if (bound == port) ::listen(fd, SOMAXCONN);
-  }
-}
-
-bool is_loopback(const std::string& host) { return host == "127.0.0.1" || host == "localhost" || host == "::1"; }
+struct ServeArguments {
+  std::string http = "127.0.0.1:8080";
+  std::filesystem::path config;
+  std::optional<std::filesystem::path> data;
+  std::optional<std::filesystem::path> observations;
+  std::optional<std::string> map;
+  bool in_process = false;
+  std::optional<std::string> coordinator;
+  bool allow_remote = false;
+  std::optional<std::filesystem::path> token_file;
+  int threads = 16;
+  size_t max_body_bytes = 64 * 1024;
+  int read_timeout_s = 5;
+  net::SecurityFlags security;
+};
 
 void reply(httplib::Response& response, int status, const nlohmann::json& body) {
   response.status = status;
@@ -110,40 +109,8 @@ std::string read_token(const std::filesystem::path& file) {
   return token;
 }
 
-}  // namespace
-
-void add_serve_options(CLI::App& command, ServeArguments& args) {
-  command.add_option("--http", args.http, "HOST:PORT to listen on (port 0: any free one)")->capture_default_str();
-  command.add_option("--config", args.config, option_text::kConfig);
-  command.add_option("--data", args.data, option_text::kData);
-  command.add_option("--observations", args.observations, option_text::kObservations);
-  command.add_option("--map", args.map, option_text::kMap);
-  auto* local = command.add_flag("--in-process", args.in_process, "compute each path in this process");
-  auto* remote = command.add_option("--coordinator", args.coordinator, "ask running services at this endpoint");
-  local->excludes(remote);
-  command.add_flag("--allow-remote", args.allow_remote, "listen on an address other than loopback (needs --token-file)");
-  command.add_option("--token-file", args.token_file, "a file whose first line is the bearer token every request must carry");
-  command.add_option("--threads", args.threads, "requests answered at once")->capture_default_str();
-  command.add_option("--max-body-bytes", args.max_body_bytes, "a longer request body is refused (413) unread")
-      ->capture_default_str()
-      ->check(CLI::Range(size_t{1}, size_t{1} << 30));
-  command.add_option("--read-timeout-s", args.read_timeout_s,
-                     "a client that sends nothing for this long is disconnected")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 3600));
-  net::add_security_flags(command, args.security, {.connects = true});
-}
-
 int serve_command(const ServeArguments& args) {
-  const auto colon = args.http.rfind(':');
-  if (colon == std::string::npos || colon == 0) throw Error("--http " + args.http + " is not HOST:PORT");
-  std::string host = args.http.substr(0, colon);
-  if (host.size() > 2 && host.front() == '[' && host.back() == ']') host = host.substr(1, host.size() - 2);  // [::1]
-  const std::string port_text = args.http.substr(colon + 1);
-  if (port_text.empty() || port_text.size() > 5 || port_text.find_first_not_of("0123456789") != std::string::npos ||
-      std::stoi(port_text) > 65535)
-    throw Error("--http " + args.http + ": the port must be a number 0-65535");
-  const int port = std::stoi(port_text);
+  const auto [host, port] = parse_listen_address(args.http);
   if (!is_loopback(host) && !(args.allow_remote && args.token_file))
     throw Error("--http " + args.http + " is not loopback: pass --allow-remote and --token-file to serve other hosts");
   if (!args.in_process && !args.coordinator) throw Error("travel serve needs --in-process or --coordinator ENDPOINT");
@@ -249,6 +216,31 @@ int serve_command(const ServeArguments& args) {
                host, bound);
   server.listen_after_bind();
   return 0;
+}
+
+}  // namespace
+
+CommandAction add_serve_command(CLI::App& command) {
+  const auto args = std::make_shared<ServeArguments>();
+  command.add_option("--http", args->http, "HOST:PORT to listen on (port 0: any free one)")->capture_default_str();
+  command.add_option("--config", args->config, option_text::kConfig);
+  command.add_option("--data", args->data, option_text::kData);
+  command.add_option("--observations", args->observations, option_text::kObservations);
+  command.add_option("--map", args->map, option_text::kMap);
+  auto* local = command.add_flag("--in-process", args->in_process, "compute each path in this process");
+  auto* remote = command.add_option("--coordinator", args->coordinator, "ask running services at this endpoint");
+  local->excludes(remote);
+  command.add_flag("--allow-remote", args->allow_remote, "listen on an address other than loopback (needs --token-file)");
+  command.add_option("--token-file", args->token_file, "a file whose first line is the bearer token every request must carry");
+  command.add_option("--threads", args->threads, "requests answered at once")->capture_default_str();
+  command.add_option("--max-body-bytes", args->max_body_bytes, "a longer request body is refused (413) unread")
+      ->capture_default_str()
+      ->check(CLI::Range(size_t{1}, size_t{1} << 30));
+  command.add_option("--read-timeout-s", args->read_timeout_s, "a client that sends nothing for this long is disconnected")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 3600));
+  net::add_security_flags(command, args->security, {.connects = true});
+  return [args] { return serve_command(*args); };
 }
 
 }  // namespace travel::cli
