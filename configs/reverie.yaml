@@ -12,6 +12,8 @@
 # object evidence, the target's similarity to the captions the boxes of its best candidate lie
 # in, from every viewpoint that sees that object (common/backends/object_pointer.hpp), is added
 # to its score: train SR 40.4 -> 52.5, RGS 13.4 -> 19.1 with the pointer's change.
+# Then the pointer's geometric prior (backends.retrieval.pointer_prior_from): on REVERIE train,
+# each half of its scans counted on the other half, RGS 19.0 -> 23.0 and SR 52.2 -> 54.0.
 # Nothing here was chosen on val seen. A REVERIE run reads captions only (the objects' names are
 # the benchmark's answer key) unless --oracle-object-names says otherwise.
 # Relative paths resolve against the current directory; ~ is the home directory.
@@ -57,6 +59,8 @@ backends:
   retrieval:
     kind: embedded
     support_weight: 1.0    # retrieval score = similarity + support_weight * support
+    pointer_prior_from: reverie # how the object the target word names looks in its boxes,
+    pointer_prior_weight: 0.05  # counted on REVERIE train (common/backends/pointer_prior.hpp)
   grounding:
     kind: embedded
     threshold: 0.6         # a source "supports" a landmark at this cosine similarity

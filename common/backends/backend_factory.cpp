@@ -1,5 +1,7 @@
 #include "common/backends/backend_factory.hpp"
 
+#include <cmath>
+
 #include "common/core/cache_file.hpp"
 #include "common/core/error.hpp"
 #include "common/backends/embedded_grounder.hpp"
@@ -68,7 +70,8 @@ EmbeddedTextOptions text_options(const Config& config, bool retrieval, bool grou
         throw Error(std::string("backends.") + (is_grounding ? "grounding" : "retrieval") + " has a key that is not a name");
       const std::string key = kv.first.as<std::string>();
       const bool known = is_grounding ? (key == "threshold" || key == "graded" || key == "graded_floor")
-                                      : (key == "support_weight" || key == "use_captions" || key == "use_objects");
+                                      : (key == "support_weight" || key == "use_captions" || key == "use_objects" ||
+                                         key == "pointer_prior_from" || key == "pointer_prior_weight");
       if (!known)
         throw Error(std::string("backends.") + (is_grounding ? "grounding" : "retrieval") + "." + key +
                     " is not an option of the embedded backend");
@@ -89,6 +92,19 @@ nlohmann::json BackendSet::model_calls_json() const {
   nlohmann::json out = nlohmann::json::object();
   for (const auto& [stage, counters] : model_calls) out[stage] = model::to_json(counters->snapshot());
   return out;
+}
+
+PointerOptions pointer_options(const Config& config) {
+  PointerOptions options;
+  if (config.retrieval.kind != "embedded") return options;
+  std::string from;
+  read_option(config.retrieval, "retrieval", "pointer_prior_from", from);
+  read_option(config.retrieval, "retrieval", "pointer_prior_weight", options.prior_weight);
+  if (!from.empty() && from != "reverie")
+    throw Error("backends.retrieval.pointer_prior_from '" + from + "': the prior is counted on REVERIE train (reverie)");
+  if (!std::isfinite(options.prior_weight)) throw Error("backends.retrieval.pointer_prior_weight is not a number");
+  options.prior = !from.empty();
+  return options;
 }
 
 EmbeddedTextOptions embedded_text_options(const Config& config) {
@@ -118,7 +134,13 @@ BackendSet make_backends(const Config& config, StageSelection which) {
   if (embedded_retrieval || embedded_grounding) {
     const auto matcher = std::make_shared<const PhraseMatcher>(text_options(config, embedded_retrieval, embedded_grounding));
     if (embedded_retrieval) set.retriever = std::make_unique<EmbeddedRetriever>(matcher);
-    if (embedded_retrieval) set.pointer = std::make_unique<ObjectPointer>(matcher);
+    if (embedded_retrieval) {
+      const PointerOptions pointing = pointer_options(config);
+      std::shared_ptr<const PointerPrior> prior;
+      if (pointing.prior)
+        prior = std::make_shared<const PointerPrior>(counted_pointer_prior(run_data_root(config), cache_subdir(config.cache_dir, "pointer-prior")));
+      set.pointer = std::make_unique<ObjectPointer>(matcher, std::move(prior), pointing.prior_weight);
+    }
     if (embedded_grounding) set.grounder = std::make_unique<EmbeddedGrounder>(matcher);
   }
   if (which.retrieval && config.retrieval.kind == "embedding")

@@ -39,6 +39,17 @@ struct StageSelection {
 // Throws travel::Error naming the backend kind or option at fault.
 BackendSet make_backends(const Config& config, StageSelection which = {});
 
+// The pointer's geometric prior (backends.retrieval.pointer_prior_from: reverie, the task whose
+// train split it is counted on; pointer_prior_weight, default kDefaultWeight, chosen on REVERIE
+// train): none unless an embedded retriever's section names one. Throws travel::Error naming
+// the option at fault.
+struct PointerOptions {
+  static constexpr double kDefaultWeight = 0.05;
+  bool prior = false;
+  double prior_weight = kDefaultWeight;
+};
+PointerOptions pointer_options(const Config& config);
+
 // The options the embedded retriever and grounder of `config` run with (the sections of the
 // stages whose kind is embedded, defaults elsewhere); throws travel::Error naming an unknown key.
 EmbeddedTextOptions embedded_text_options(const Config& config);

@@ -37,7 +37,9 @@ const std::string& caption_at(const NodeObservation& node, int sector, int row) 
 
 }  // namespace
 
-ObjectPointer::ObjectPointer(std::shared_ptr<const PhraseMatcher> matcher) : matcher_(std::move(matcher)) {
+ObjectPointer::ObjectPointer(std::shared_ptr<const PhraseMatcher> matcher, std::shared_ptr<const PointerPrior> prior,
+                             double prior_weight)
+    : matcher_(std::move(matcher)), prior_(std::move(prior)), prior_weight_(prior_weight) {
   if (!matcher_) throw Error("ObjectPointer: no phrase matcher given");
 }
 
@@ -72,6 +74,7 @@ std::vector<PointedObject> ObjectPointer::point(const Scene& scene, const std::s
   };
   struct Evidence {
     double area = 0, weighted = 0;
+    int viewpoints = 0;
   };
   std::vector<std::pair<const ViewpointId*, std::vector<Candidate>>> seen;
   std::unordered_map<int, Evidence> evidence;
@@ -94,6 +97,7 @@ std::vector<PointedObject> ObjectPointer::point(const Scene& scene, const std::s
       Evidence& e = evidence[object.id];
       e.area += area;
       e.weighted += weighted;
+      ++e.viewpoints;
     }
     if (!candidates.empty()) seen.emplace_back(&id, std::move(candidates));
   }
@@ -102,15 +106,21 @@ std::vector<PointedObject> ObjectPointer::point(const Scene& scene, const std::s
   double area = 0, weighted = 0;
   for (const auto& [id, candidates] : seen)
     for (const auto& c : candidates) area += c.area, weighted += c.weighted;
-  const double prior = area > 0 ? kPrior * weighted / area : 0;
+  const double mean_share = area > 0 ? kPrior * weighted / area : 0;
+  const std::string word = prior_ ? PointerPrior::word_of(target) : std::string();
   for (const auto& [id, candidates] : seen) {
     double best = -1, evidence_here = -1;
     int chosen = 0;
     for (const auto& c : candidates) {
       const Evidence& e = evidence.at(c.object->id);
       const double size = kSizeWeight * std::min(1.0, c.area);
-      double score = (e.weighted + prior) / (e.area + kPrior) + size;
+      double score = (e.weighted + mean_share) / (e.area + kPrior) + size;
       double mean = (e.area > 0 ? e.weighted / e.area : 0) + size;
+      if (prior_) {
+        const double geometry = prior_weight_ * prior_->log_ratio(word, PointerPrior::bins_of(*c.object, e.viewpoints));
+        score += geometry;
+        mean += geometry;
+      }
       if (names) {
         const double name = 2 * matcher_->similarity(query, matcher_->embed(c.object->name));
         score += name;

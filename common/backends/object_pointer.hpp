@@ -21,6 +21,12 @@
 // chore-verb target, 13.3 at 0, 13.4 at 0.02, 12.3 at -0.02. The largest caption similarity of
 // its boxes instead of their mean gave 10.5.
 //
+// With a geometric prior (backends.retrieval.pointer_prior_from; common/backends/pointer_prior.hpp),
+// a candidate's score, for the choice and for the node's evidence, adds prior_weight times the
+// prior's log ratio of the target's word and the candidate's boxes at the node. On REVERIE train,
+// each half of the scans counted on the other: RGS 19.0 -> 23.0, SR 52.2 -> 54.0 (0.05; 0.03
+// and 0.08 within 0.2; on the choice alone, RGS 22.6 and SR unchanged).
+//
 // The oracle (PhraseMatcher options use_objects, a run's --oracle-object-names) also reads each
 // candidate's name: its similarity to the target is added, counted twice (to the node's evidence
 // too).
@@ -30,6 +36,7 @@
 #include <vector>
 
 #include "common/domain/types.hpp"
+#include "common/backends/pointer_prior.hpp"
 #include "common/env/scene.hpp"
 #include "common/text/phrase_matcher.hpp"
 
@@ -46,7 +53,8 @@ class ObjectPointer {
   static constexpr double kSizeWeight = 0.02;
   static constexpr double kPrior = 0.15;  // the mean evidence's weight, in views' areas
 
-  explicit ObjectPointer(std::shared_ptr<const PhraseMatcher> matcher);
+  explicit ObjectPointer(std::shared_ptr<const PhraseMatcher> matcher, std::shared_ptr<const PointerPrior> prior = nullptr,
+                         double prior_weight = 0);
 
   // One entry per node of `nodes` that sees an object, in their order; each object's evidence is
   // gathered over all of `nodes`.
@@ -60,6 +68,8 @@ class ObjectPointer {
 
  private:
   std::shared_ptr<const PhraseMatcher> matcher_;
+  std::shared_ptr<const PointerPrior> prior_;
+  double prior_weight_;
 };
 
 }  // namespace travel

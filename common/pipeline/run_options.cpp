@@ -71,6 +71,14 @@ void add_backend(const BackendConfig& backend, const std::string& stage, const E
   }
 }
 
+// Only when set, so that the digest of a run without the prior stays what it was.
+void add_pointer(const Config& config, OptionEntries& out) {
+  const PointerOptions pointer = pointer_options(config);
+  if (!pointer.prior) return;
+  out["backends.retrieval.pointer_prior_from"] = "reverie";
+  out["backends.retrieval.pointer_prior_weight"] = number_text(pointer.prior_weight);
+}
+
 bool starts_with(const std::string& text, const std::string& prefix) { return text.rfind(prefix, 0) == 0; }
 
 }  // namespace
@@ -102,6 +110,7 @@ OptionEntries run_options(const Config& config) {
   const EmbeddedTextOptions text = embedded_text_options(config);
   add_backend(config.landmarks, "landmarks", text, out);
   add_backend(config.retrieval, "retrieval", text, out);
+  add_pointer(config, out);
   add_backend(config.grounding, "grounding", text, out);
   add_backend(config.rating, "rating", text, out);
   return out;

@@ -24,7 +24,7 @@ inline std::unique_ptr<Scene> tiny_text_scene(const std::string& kitchen_caption
                                               bool stop_word_caption = false) {
   NavGraph graph("tiny", {"a", "b", "c", "d"}, {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}}, {{0, 1}, {1, 2}, {2, 3}});
   ObservationStore observations;
-  observations.at("a").objects.push_back({1, "kitchen#cabinet", {12}});
+  observations.at("a").objects.push_back({1, "kitchen#cabinet", {12}, {}});
   auto& b = observations.at("b");
   b.has_captions = true;
   b.captions[0].middle = "a bedroom with a bed";
