@@ -8,9 +8,11 @@
 #include <iterator>
 #include <sstream>
 
+#include "common/backends/backend_factory.hpp"
 #include "common/backends/object_pointer.hpp"
 #include "common/core/error.hpp"
 #include "common/domain/landmark_extractor.hpp"
+#include "common/pipeline/run_options.hpp"
 #include "tests/support/error_of.hpp"
 #include "tests/support/temp_dir.hpp"
 #include "tests/support/tiny_text_scene.hpp"
@@ -138,6 +140,25 @@ TEST(PointerPrior, ItIsCountedOnceOnADataRootsReverieTrainAndKept) {
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   EXPECT_EQ(text, counted.serialize());
   EXPECT_EQ(counted_pointer_prior(DataRoot(root), cache).serialize(), counted.serialize());
+}
+
+TEST(PointerPrior, ItsOptionsAreReadAndCheckedAndShowInTheRunsOptions) {
+  const auto options_of = [](const std::string& retrieval) {
+    return pointer_options(parse_config("backends: {retrieval: {kind: embedded" + retrieval + "}}", "p.yaml"));
+  };
+  EXPECT_FALSE(options_of("").prior);
+  EXPECT_TRUE(options_of(", pointer_prior_from: reverie").prior);
+  EXPECT_EQ(options_of(", pointer_prior_from: reverie").prior_weight, PointerOptions::kDefaultWeight);
+  EXPECT_EQ(options_of(", pointer_prior_from: reverie, pointer_prior_weight: 0.1").prior_weight, 0.1);
+  EXPECT_NE(testing::error_of([&] { options_of(", pointer_prior_from: r2r"); })
+                .find("backends.retrieval.pointer_prior_from 'r2r'"),
+            std::string::npos);
+  EXPECT_NE(testing::error_of([&] { options_of(", pointer_prior_from: reverie, pointer_prior_weight: much"); })
+                .find("backends.retrieval.pointer_prior_weight has the wrong type"),
+            std::string::npos);
+  const auto entries = run_options(parse_config("backends: {retrieval: {kind: embedded, pointer_prior_from: reverie}}", "p.yaml"));
+  EXPECT_EQ(entries.at("backends.retrieval.pointer_prior_from"), "reverie");
+  EXPECT_EQ(run_options(parse_config("{}", "p.yaml")).count("backends.retrieval.pointer_prior_from"), 0u);
 }
 
 }  // namespace
