@@ -1,4 +1,5 @@
-// travel: the command-line front door (run, demo, submit, eval, report, retrieve, navigate, serve, caption, keygen).
+// travel: the command-line front door (run, demo, fit-ranking, submit, eval, data, report, retrieve,
+// navigate, serve, caption, keygen).
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
