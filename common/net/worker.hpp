@@ -57,7 +57,7 @@ struct WorkerOptions {
   // model answered, a retry waited out); the broker gives what a worker holds to another worker
   // when the count stands still for its stall timeout. Unset: the worker is judged by its
   // heartbeats alone.
-  std::function<std::uint64_t()> progress;
+  std::function<std::uint64_t()> progress{};
 };
 
 struct WorkerCounters {
