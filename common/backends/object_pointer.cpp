@@ -5,6 +5,7 @@
 #include <numbers>
 #include <unordered_map>
 
+#include "common/backends/object_boxes.hpp"
 #include "common/core/error.hpp"
 #include "common/text/lemmatizer.hpp"
 #include "common/text/tokenizer.hpp"
@@ -12,8 +13,6 @@
 namespace travel {
 
 namespace {
-
-constexpr double kWidth = 640, kHeight = 480;
 
 // The caption's terms as the matcher's sources have them: content lemmas, one by one and in
 // adjacent pairs.
@@ -44,9 +43,9 @@ ObjectPointer::ObjectPointer(std::shared_ptr<const PhraseMatcher> matcher, std::
 }
 
 int ObjectPointer::sector_of(int view, const std::array<int, 4>& box) {
-  const double focal = (kHeight / 2) / std::tan(std::numbers::pi / 6);  // 60 degrees vertical field
+  const double focal = (kViewHeight / 2) / std::tan(std::numbers::pi / 6);  // 60 degrees vertical field
   const double centre = box[0] + box[2] / 2.0;
-  const double offset = std::atan2(centre - kWidth / 2, focal) * 180 / std::numbers::pi;
+  const double offset = std::atan2(centre - kViewWidth / 2, focal) * 180 / std::numbers::pi;
   double heading = 30.0 * (view % 12) + offset;
   heading = std::fmod(std::fmod(heading, 360.0) + 360.0, 360.0);
   return std::min(7, static_cast<int>(heading / 45.0));
@@ -87,8 +86,8 @@ std::vector<PointedObject> ObjectPointer::point(const Scene& scene, const std::s
       double area = 0, weighted = 0;
       for (size_t i = 0; i < object.views.size(); ++i) {
         const int view = object.views[i];
-        const std::array<int, 4> box = i < object.boxes.size() ? object.boxes[i] : std::array<int, 4>{0, 0, 640, 480};
-        const double share = std::max(0.0, box[2] * static_cast<double>(box[3])) / (kWidth * kHeight);
+        const std::array<int, 4> box = box_in_view(object, i);
+        const double share = view_share(box);
         area += share;
         const int row = std::clamp(view / 12, 0, 2);
         if (captions && node->has_captions) weighted += share * caption_similarity(caption_at(*node, sector_of(view, box), row));

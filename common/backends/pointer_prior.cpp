@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/backends/object_boxes.hpp"
 #include "common/core/cache_file.hpp"
 #include "common/core/error.hpp"
 #include "common/core/file_bytes.hpp"
@@ -24,7 +25,6 @@ namespace {
 
 // Bump when bins_of, word_of or the counting change.
 constexpr std::string_view kFormat = "pointer-prior 1";
-constexpr double kWidth = 640, kHeight = 480, kViewArea = kWidth * kHeight;
 // Each feature's number of bins, in the order bins_of gives them.
 constexpr std::array<int, PointerPrior::kFeatures> kBinCounts{3, 5, 6, 5, 5, 6, 2, 8, 6, 6, 6, 4};
 
@@ -43,21 +43,17 @@ PointerPrior::Bins PointerPrior::bins_of(const ObjectSighting& object, int viewp
   size_t largest = 0;
   double largest_share = -1, total = 0;
   int rows = 0;
-  const auto box_of = [&object](size_t i) {
-    return i < object.boxes.size() ? object.boxes[i] : std::array<int, 4>{0, 0, 640, 480};
-  };
   for (size_t i = 0; i < object.views.size(); ++i) {
-    const auto box = box_of(i);
-    const double share = std::max(0.0, box[2] * static_cast<double>(box[3])) / kViewArea;
+    const double share = view_share(box_in_view(object, i));
     total += share;
     rows |= 1 << std::clamp(object.views[i] / 12, 0, 2);
     if (share > largest_share) largest_share = share, largest = i;
   }
-  const auto [x, y, w, h] = box_of(largest);
+  const auto [x, y, w, h] = box_in_view(object, largest);
   const int row = std::clamp(object.views.empty() ? 1 : object.views[largest] / 12, 0, 2);
-  const double centre_y = (y + h / 2.0) / kHeight;
+  const double centre_y = (y + h / 2.0) / kViewHeight;
   const double elevation = (row - 1) * 30.0 + (0.5 - centre_y) * 60.0;  // degrees, up positive
-  const bool touches = x <= 1 || x + w >= kWidth - 1 || y <= 1 || y + h >= kHeight - 1;
+  const bool touches = x <= 1 || x + w >= kViewWidth - 1 || y <= 1 || y + h >= kViewHeight - 1;
   return {row,
           clamped((elevation + 75) / 30, 5),
           size_bin(largest_share),
@@ -67,8 +63,8 @@ PointerPrior::Bins PointerPrior::bins_of(const ObjectSighting& object, int viewp
           touches ? 1 : 0,
           rows,
           size_bin(total),
-          clamped(h / kHeight * 6, 6),
-          clamped(w / kWidth * 6, 6),
+          clamped(h / kViewHeight * 6, 6),
+          clamped(w / kViewWidth * 6, 6),
           clamped(centre_y * 4, 4)};
 }
 
