@@ -9,15 +9,17 @@
 # 3. + every ranking weight fitted on REVERIE train (travel fit-ranking --task reverie)
 # 4. + the same fit with direction and the turn terms fixed (= configs/reverie.yaml's weights)
 # 5. 4 + method.weights.goal_object 2 (each node's object evidence)
-# 6. configs/reverie.yaml: 5 + the pointer's geometric prior (backends.retrieval.pointer_prior_from)
-# then the oracle (--oracle-object-names) of 6. Prints one line per run and split; the fits'
+# 6. 5 + the pointer's geometric prior (backends.retrieval.pointer_prior_from)
+# 7. configs/reverie.yaml: 6 + the pointer's anchor (backends.retrieval.pointer_anchor_weight)
+# then the oracle (--oracle-object-names) of 7. Prints one line per run and split; the fits'
 # logs (held-out scans first) are OUT/fit-*.log.
 set -euo pipefail
 travel="${1:-build/bin/travel}"; data="${2:-../shared/data}"; out="${3:-out/reverie-ablation}"
 mkdir -p "$out"
 sed 's/^  lazy_round_nodes: 8 .*/&\n  length_prior_from: reverie/' configs/hand-weighted.yaml > "$out/prior.yaml"
 grep -q "length_prior_from: reverie" "$out/prior.yaml"
-grep -v "pointer_prior_" configs/reverie.yaml > "$out/goal-object.yaml"
+grep -v "pointer_prior_\|pointer_anchor_" configs/reverie.yaml > "$out/goal-object.yaml"
+grep -v "pointer_anchor_" configs/reverie.yaml > "$out/pointer-prior.yaml"
 "$travel" fit-ranking --task reverie --config "$out/prior.yaml" --data "$data" --split train \
   --out "$out/fit-all.yaml" > "$out/fit-all.log" 2>&1
 "$travel" fit-ranking --task reverie --config "$out/prior.yaml" --data "$data" --split train \
@@ -25,7 +27,8 @@ grep -v "pointer_prior_" configs/reverie.yaml > "$out/goal-object.yaml"
 report() { python3 bench/reverie_summary_line.py "$1" "$2"; }
 for split in train val_seen; do
   for run in hand:configs/hand-weighted.yaml prior:"$out/prior.yaml" fit-all:"$out/fit-all.yaml" \
-             fit-fixed:"$out/fit-fixed.yaml" goal-object:"$out/goal-object.yaml" reverie:configs/reverie.yaml; do
+             fit-fixed:"$out/fit-fixed.yaml" goal-object:"$out/goal-object.yaml" pointer-prior:"$out/pointer-prior.yaml" \
+             reverie:configs/reverie.yaml; do
     name="${run%%:*}"; config="${run#*:}"
     "$travel" run --task reverie --config "$config" --data "$data" --split "$split" --out "$out/$name-$split" \
       > "$out/$name-$split.log" 2>&1

@@ -14,6 +14,10 @@
 # to its score: train SR 40.4 -> 52.5, RGS 13.4 -> 19.1 with the pointer's change.
 # Then the pointer's geometric prior (backends.retrieval.pointer_prior_from): on REVERIE train,
 # each half of its scans counted on the other half, RGS 19.0 -> 23.0 and SR 52.2 -> 54.0.
+# Then the anchor (backends.retrieval.pointer_anchor_weight): the captions' evidence of the
+# landmark named right after the target ("the trinket on the shelf"); on REVERIE train, each fifth
+# of its scans with the priors counted on the other four, SR 54.9 -> 57.4, RGS 24.3 -> 25.4
+# (weight 1; 0.3, 0.6, 1.5, 2, 3 gave RGS 24.8, 25.1, 25.0, 24.5, 23.1).
 # Nothing here was chosen on val seen. A REVERIE run reads captions only (the objects' names are
 # the benchmark's answer key) unless --oracle-object-names says otherwise.
 # Relative paths resolve against the current directory; ~ is the home directory.
@@ -61,6 +65,7 @@ backends:
     support_weight: 1.0    # retrieval score = similarity + support_weight * support
     pointer_prior_from: reverie # how the object the target word names looks in its boxes,
     pointer_prior_weight: 0.05  # counted on REVERIE train (common/backends/pointer_prior.hpp)
+    pointer_anchor_weight: 1.0  # the captions' evidence of the landmark after the target
   grounding:
     kind: embedded
     threshold: 0.6         # a source "supports" a landmark at this cosine similarity

@@ -71,7 +71,8 @@ EmbeddedTextOptions text_options(const Config& config, bool retrieval, bool grou
       const std::string key = kv.first.as<std::string>();
       const bool known = is_grounding ? (key == "threshold" || key == "graded" || key == "graded_floor")
                                       : (key == "support_weight" || key == "use_captions" || key == "use_objects" ||
-                                         key == "pointer_prior_from" || key == "pointer_prior_weight");
+                                         key == "pointer_prior_from" || key == "pointer_prior_weight" ||
+                                         key == "pointer_anchor_weight");
       if (!known)
         throw Error(std::string("backends.") + (is_grounding ? "grounding" : "retrieval") + "." + key +
                     " is not an option of the embedded backend");
@@ -102,7 +103,11 @@ PointerOptions pointer_options(const Config& config) {
   read_option(config.retrieval, "retrieval", "pointer_prior_weight", options.prior_weight);
   if (!from.empty() && from != "reverie")
     throw Error("backends.retrieval.pointer_prior_from '" + from + "': the prior is counted on REVERIE train (reverie)");
+  read_option(config.retrieval, "retrieval", "pointer_anchor_weight", options.anchor_weight);
   if (!std::isfinite(options.prior_weight)) throw Error("backends.retrieval.pointer_prior_weight is not a number");
+  if (!std::isfinite(options.anchor_weight)) throw Error("backends.retrieval.pointer_anchor_weight is not a number");
+  if (from.empty() && config.retrieval.options["pointer_prior_weight"])
+    throw Error("backends.retrieval.pointer_prior_weight is set without pointer_prior_from: there is no prior to weigh");
   options.prior = !from.empty();
   return options;
 }
@@ -139,7 +144,7 @@ BackendSet make_backends(const Config& config, StageSelection which) {
       std::shared_ptr<const PointerPrior> prior;
       if (pointing.prior)
         prior = std::make_shared<const PointerPrior>(counted_pointer_prior(run_data_root(config), cache_subdir(config.cache_dir, "pointer-prior")));
-      set.pointer = std::make_unique<ObjectPointer>(matcher, std::move(prior), pointing.prior_weight);
+      set.pointer = std::make_unique<ObjectPointer>(matcher, std::move(prior), pointing.prior_weight, pointing.anchor_weight);
     }
     if (embedded_grounding) set.grounder = std::make_unique<EmbeddedGrounder>(matcher);
   }

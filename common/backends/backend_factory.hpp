@@ -47,6 +47,7 @@ struct PointerOptions {
   static constexpr double kDefaultWeight = 0.05;
   bool prior = false;
   double prior_weight = kDefaultWeight;
+  double anchor_weight = 0;  // pointer_anchor_weight: the anchor's evidence (ObjectPointer)
 };
 PointerOptions pointer_options(const Config& config);
 

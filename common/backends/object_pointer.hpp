@@ -27,6 +27,15 @@
 // each half of the scans counted on the other: RGS 19.0 -> 23.0, SR 52.2 -> 54.0 (0.05; 0.03
 // and 0.08 within 0.2; on the choice alone, RGS 22.6 and SR unchanged).
 //
+// With an anchor (the landmark the instruction names right after the target: "remove the trinket
+// from the shelf"; backends.retrieval.pointer_anchor_weight), a candidate's score, for the choice
+// and the node's evidence, adds anchor_weight times the anchor's evidence gathered as the
+// target's is (its similarity to the captions the candidate's boxes lie in, shrunk W / A): the
+// object the instruction places by the shelf is seen in captions that also show one. On REVERIE
+// train, each fifth of the scans with the priors counted on the other four: SR 54.9 -> 57.4, RGS
+// 24.3 -> 25.4 (weight 1; 0.6 and 1.5 within 0.4 RGS). The next landmark that is no place instead
+// of the next: the same within 0.2.
+//
 // The oracle (PhraseMatcher options use_objects, a run's --oracle-object-names) also reads each
 // candidate's name: its similarity to the target is added, counted twice (to the node's evidence
 // too).
@@ -54,12 +63,13 @@ class ObjectPointer {
   static constexpr double kPrior = 0.15;  // the mean evidence's weight, in views' areas
 
   explicit ObjectPointer(std::shared_ptr<const PhraseMatcher> matcher, std::shared_ptr<const PointerPrior> prior = nullptr,
-                         double prior_weight = 0);
+                         double prior_weight = 0, double anchor_weight = 0);
 
   // One entry per node of `nodes` that sees an object, in their order; each object's evidence is
-  // gathered over all of `nodes`.
+  // gathered over all of `nodes`. `anchor`: the landmark the instruction places the target by
+  // ("the picture above the lamp"), "" none.
   std::vector<PointedObject> point(const Scene& scene, const std::string& target,
-                                   const std::vector<ViewpointId>& nodes) const;
+                                   const std::vector<ViewpointId>& nodes, const std::string& anchor = "") const;
 
   // The caption row and heading sector a box lies in: view = 12 * row + heading step (30 degrees,
   // the simulator's absolute heading), the box's centre offset by its angle in the 640 x 480 view
@@ -70,6 +80,7 @@ class ObjectPointer {
   std::shared_ptr<const PhraseMatcher> matcher_;
   std::shared_ptr<const PointerPrior> prior_;
   double prior_weight_;
+  double anchor_weight_;
 };
 
 }  // namespace travel

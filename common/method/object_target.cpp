@@ -104,4 +104,9 @@ std::string target_object(std::string_view instruction, const std::vector<std::s
   return objects.empty() ? landmarks.back() : *objects.front().first;
 }
 
+std::string target_anchor(const std::vector<std::string>& landmarks, const std::string& target) {
+  const auto it = std::find(landmarks.begin(), landmarks.end(), target);
+  return it == landmarks.end() || it + 1 == landmarks.end() ? std::string() : *(it + 1);
+}
+
 }  // namespace travel

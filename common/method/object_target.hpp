@@ -26,6 +26,10 @@ namespace travel {
 
 std::string target_object(std::string_view instruction, const std::vector<std::string>& landmarks);
 
+// The landmark the instruction names right after the target, which places it ("remove the
+// trinket from the shelf" -> "shelf"); "" when the target is the last or not a landmark.
+std::string target_anchor(const std::vector<std::string>& landmarks, const std::string& target);
+
 // Whether a landmark names a place rather than an object ("laundry room", "second floor", "hallway").
 bool names_a_place(std::string_view landmark);
 

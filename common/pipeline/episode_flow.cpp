@@ -19,7 +19,8 @@ RetrievalAnswer retrieve_goals(const Scene& scene, const Retriever& retriever, c
   std::vector<std::string> query = landmarks;
   if (!ask.target.empty()) {
     query.push_back(ask.target);
-    if (pointer) answer.pointed = pointer->point(scene, ask.target, scene.planning_map().ids());
+    if (pointer)
+      answer.pointed = pointer->point(scene, ask.target, scene.planning_map().ids(), target_anchor(landmarks, ask.target));
   }
   if (!ask.node_scores) {
     answer.goals = retriever.retrieve(scene, query, ask.k);

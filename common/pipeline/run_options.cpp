@@ -74,6 +74,7 @@ void add_backend(const BackendConfig& backend, const std::string& stage, const E
 // Only when set, so that the digest of a run without the prior stays what it was.
 void add_pointer(const Config& config, OptionEntries& out) {
   const PointerOptions pointer = pointer_options(config);
+  if (pointer.anchor_weight != 0) out["backends.retrieval.pointer_anchor_weight"] = number_text(pointer.anchor_weight);
   if (!pointer.prior) return;
   out["backends.retrieval.pointer_prior_from"] = "reverie";
   out["backends.retrieval.pointer_prior_weight"] = number_text(pointer.prior_weight);

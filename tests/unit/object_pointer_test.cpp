@@ -93,6 +93,30 @@ TEST_F(Pointing, AnObjectsEvidenceIsGatheredFromEveryNodeThatSeesIt) {
   EXPECT_EQ(pointer.point(*scene_, "bed", {"p", "q"})[0].object, 5);
 }
 
+TEST_F(Pointing, TheAnchorsCaptionsTellTwoEqualCandidatesApart) {
+  // Both captions name the stove; only sector 1's the shelf it is placed by.
+  auto& p = const_cast<NodeObservation&>(*scene_->observations().find("p"));
+  p.captions[0].middle = "a stove";
+  p.captions[1].middle = "a stove on a shelf";
+  EmbeddedTextOptions options;
+  options.word_vectors = dir_.path() / "vectors.bin";
+  options.use_objects = false;
+  const auto matcher = std::make_shared<const PhraseMatcher>(options);
+  EXPECT_EQ(ObjectPointer(matcher).point(*scene_, "stove", {"p"}, "shelf")[0].object, 5);  // no anchor weight: a tie
+  const ObjectPointer anchored(matcher, nullptr, 0, 1.0);
+  EXPECT_EQ(anchored.point(*scene_, "stove", {"p"})[0].object, 5);  // no anchor named
+  const auto pointed = anchored.point(*scene_, "stove", {"p"}, "shelf");
+  EXPECT_EQ(pointed[0].object, 6);
+  EXPECT_GT(pointed[0].score, ObjectPointer(matcher).point(*scene_, "stove", {"p"})[0].score);  // in the node's evidence too
+}
+
+TEST(ObjectTarget, TheAnchorIsTheLandmarkAfterTheTarget) {
+  EXPECT_EQ(target_anchor({"laundry room", "trinket", "shelf", "sink"}, "trinket"), "shelf");
+  EXPECT_EQ(target_anchor({"entryway", "coffee table"}, "coffee table"), "");
+  EXPECT_EQ(target_anchor({"entryway"}, "coffee table"), "");
+  EXPECT_EQ(target_anchor({}, ""), "");
+}
+
 TEST(ObjectTarget, TheFirstObjectAfterThePlaceIsTheTarget) {
   EXPECT_EQ(target_object("Go to the entryway and clean the coffee table", {"entryway", "coffee table"}), "coffee table");
   EXPECT_EQ(target_object("Go to the laundry room on level 1 and remove the trinket from the shelf",

@@ -156,9 +156,21 @@ TEST(PointerPrior, ItsOptionsAreReadAndCheckedAndShowInTheRunsOptions) {
   EXPECT_NE(testing::error_of([&] { options_of(", pointer_prior_from: reverie, pointer_prior_weight: much"); })
                 .find("backends.retrieval.pointer_prior_weight has the wrong type"),
             std::string::npos);
-  const auto entries = run_options(parse_config("backends: {retrieval: {kind: embedded, pointer_prior_from: reverie}}", "p.yaml"));
+  EXPECT_NE(testing::error_of([&] { options_of(", pointer_prior_weight: 0.1"); })
+                .find("backends.retrieval.pointer_prior_weight is set without pointer_prior_from"),
+            std::string::npos);
+  EXPECT_EQ(options_of("").anchor_weight, 0);
+  EXPECT_EQ(options_of(", pointer_anchor_weight: 1").anchor_weight, 1);
+  EXPECT_NE(testing::error_of([&] { options_of(", pointer_anchor_weight: .nan"); })
+                .find("backends.retrieval.pointer_anchor_weight is not a number"),
+            std::string::npos);
+  const auto entries = run_options(parse_config(
+      "backends: {retrieval: {kind: embedded, pointer_prior_from: reverie, pointer_anchor_weight: 1}}", "p.yaml"));
   EXPECT_EQ(entries.at("backends.retrieval.pointer_prior_from"), "reverie");
-  EXPECT_EQ(run_options(parse_config("{}", "p.yaml")).count("backends.retrieval.pointer_prior_from"), 0u);
+  EXPECT_EQ(entries.at("backends.retrieval.pointer_anchor_weight"), "1");
+  const auto plain = run_options(parse_config("{}", "p.yaml"));
+  EXPECT_EQ(plain.count("backends.retrieval.pointer_prior_from"), 0u);
+  EXPECT_EQ(plain.count("backends.retrieval.pointer_anchor_weight"), 0u);
 }
 
 }  // namespace
