@@ -9,19 +9,9 @@
 #include "common/env/world.hpp"
 #include "common/pipeline/prepare_method.hpp"
 #include "common/backends/backend_factory.hpp"
-
-#ifndef TRAVEL_SOURCE_DIR
-#error "TRAVEL_SOURCE_DIR must name the source tree"
-#endif
+#include "tests/support/demo_world.hpp"
 
 namespace travel::testing {
-
-inline std::filesystem::path demo_root() { return std::filesystem::path(TRAVEL_SOURCE_DIR) / "data" / "demo"; }
-// Why a test of the demo world cannot run here ("" when it can), for GTEST_SKIP.
-inline std::string demo_world_missing() {
-  if (std::filesystem::exists(demo_root())) return "";
-  return "no demo world at " + demo_root().string() + " (python3 tools/demo_world/make_demo_world.py data/demo)";
-}
 
 struct DemoStages {
   DemoStages()

@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "common/core/file_bytes.hpp"
+#include "tests/support/demo_world.hpp"
 #include "tests/support/error_of.hpp"
 #include "tests/support/temp_dir.hpp"
 
@@ -15,8 +16,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const fs::path kDemoConnectivity =
-    fs::path(TRAVEL_SOURCE_DIR) / "data" / "demo" / "mp3d" / "connectivity" / "demo_house_connectivity.json";
+const fs::path kDemoConnectivity = testing::demo_root() / "mp3d" / "connectivity" / "demo_house_connectivity.json";
 
 void expect_same_graph(const NavGraph& a, const NavGraph& b) {
   ASSERT_EQ(a.ids(), b.ids());
@@ -27,6 +27,7 @@ void expect_same_graph(const NavGraph& a, const NavGraph& b) {
 }
 
 TEST(ConnectivityCache, EncodesAndDecodesExactly) {
+  if (const auto why = testing::demo_world_missing(); !why.empty()) GTEST_SKIP() << why;
   const ConnectivityGraph graph = parse_connectivity_json(read_file_bytes(kDemoConnectivity), "demo");
   ASSERT_GT(graph.edges.size(), 0u);
   const std::string bytes = encode_connectivity(graph);
@@ -49,6 +50,7 @@ TEST(ConnectivityCache, EncodesAndDecodesExactly) {
 }
 
 TEST(ConnectivityCache, TheStoredGraphIsWhatALaterLoadUsesUntilTheFileChanges) {
+  if (const auto why = testing::demo_world_missing(); !why.empty()) GTEST_SKIP() << why;
   testing::TempDir dir;
   const fs::path file = dir.path() / "demo_house_connectivity.json", cache = dir.path() / "graphs";
   fs::copy_file(kDemoConnectivity, file);

@@ -10,6 +10,7 @@
 
 #include "common/pipeline/run_options.hpp"
 #include "common/services/evaluator.hpp"
+#include "tests/support/demo_world.hpp"
 #include "tests/support/temp_dir.hpp"
 #include "travel/v1/run.pb.h"
 #include "common/pipeline/scoring.hpp"
@@ -48,8 +49,8 @@ size_t lines_of(const fs::path& file) {
 }
 
 TEST(EvaluatorBatch, EachMessageGetsItsOwnAnswerAndTheResultsAreJournaledBeforeTheReplies) {
-  const fs::path demo = fs::path(TRAVEL_SOURCE_DIR) / "data" / "demo";
-  if (!fs::exists(demo)) GTEST_SKIP() << "no demo world at " << demo << " (python3 tools/demo_world/make_demo_world.py data/demo)";
+  if (const auto why = testing::demo_world_missing(); !why.empty()) GTEST_SKIP() << why;
+  const fs::path demo = testing::demo_root();
   const World world(DataRoot(demo), MapKind::kConnectivity);
   MethodOptions method;
   testing::TempDir out;
@@ -92,8 +93,8 @@ TEST(EvaluatorBatch, EachMessageGetsItsOwnAnswerAndTheResultsAreJournaledBeforeT
 // opens the run again from its journal (finished_before > 0) and closes it again: it gets the
 // same answer, not an empty new run. An open without finished_before is a new run of that id.
 TEST(EvaluatorBatch, ARestartedCoordinatorsResumedOpenOfAClosedRunKeepsTheCloseAnswer) {
-  const fs::path demo = fs::path(TRAVEL_SOURCE_DIR) / "data" / "demo";
-  if (!fs::exists(demo)) GTEST_SKIP() << "no demo world at " << demo << " (python3 tools/demo_world/make_demo_world.py data/demo)";
+  if (const auto why = testing::demo_world_missing(); !why.empty()) GTEST_SKIP() << why;
+  const fs::path demo = testing::demo_root();
   const World world(DataRoot(demo), MapKind::kConnectivity);
   testing::TempDir out;
   services::Evaluator evaluator(world, MethodOptions{}, out.path() / "journals");
@@ -128,8 +129,8 @@ TEST(EvaluatorBatch, ARestartedCoordinatorsResumedOpenOfAClosedRunKeepsTheCloseA
 // The run's options come with its opening: the evaluator refuses a run whose map, repeats or
 // success threshold it does not share, and writes the run's options into summary.json.
 TEST(EvaluatorBatch, ARunWhoseEvaluatorOptionsDifferIsRefusedAndTheRunsOptionsAreWritten) {
-  const fs::path demo = fs::path(TRAVEL_SOURCE_DIR) / "data" / "demo";
-  if (!fs::exists(demo)) GTEST_SKIP() << "no demo world at " << demo << " (python3 tools/demo_world/make_demo_world.py data/demo)";
+  if (const auto why = testing::demo_world_missing(); !why.empty()) GTEST_SKIP() << why;
+  const fs::path demo = testing::demo_root();
   const World world(DataRoot(demo), MapKind::kConnectivity);
   testing::TempDir out;
   services::Evaluator evaluator(world, MethodOptions{}, out.path() / "journals");
@@ -167,8 +168,8 @@ TEST(EvaluatorBatch, ARunWhoseEvaluatorOptionsDifferIsRefusedAndTheRunsOptionsAr
 // asked for again by sequence (a client that sent a finished episode again), the same record; a
 // run without an out_dir leaves no file on the evaluator's host but its journal, until closed.
 TEST(EvaluatorBatch, EachResultIsAnsweredWithItsRecordAndARunWithoutOutDirWritesNoFiles) {
-  const fs::path demo = fs::path(TRAVEL_SOURCE_DIR) / "data" / "demo";
-  if (!fs::exists(demo)) GTEST_SKIP() << "no demo world at " << demo << " (python3 tools/demo_world/make_demo_world.py data/demo)";
+  if (const auto why = testing::demo_world_missing(); !why.empty()) GTEST_SKIP() << why;
+  const fs::path demo = testing::demo_root();
   const World world(DataRoot(demo), MapKind::kConnectivity);
   testing::TempDir dir;
   services::Evaluator evaluator(world, MethodOptions{}, dir.path() / "journals");

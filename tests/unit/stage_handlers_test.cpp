@@ -15,6 +15,7 @@
 #include "common/services/stage_handlers.hpp"
 #include "common/backends/backend_factory.hpp"
 #include "common/text/glove.hpp"
+#include "tests/support/demo_world.hpp"
 
 namespace travel::services {
 namespace {
@@ -24,8 +25,8 @@ namespace fs = std::filesystem;
 class AllNodesHandlers : public ::testing::Test {
  protected:
   void SetUp() override {
-    const fs::path demo = fs::path(TRAVEL_SOURCE_DIR) / "data" / "demo";
-    if (!fs::exists(demo)) GTEST_SKIP() << "no demo world at " << demo;
+    if (const auto why = testing::demo_world_missing(); !why.empty()) GTEST_SKIP() << why;
+    const fs::path demo = testing::demo_root();
     config_ = load_config(fs::path(TRAVEL_SOURCE_DIR) / "configs" / "local.yaml");
     if (!fs::exists(text::default_word_vectors_path()))
       GTEST_SKIP() << "no GloVe vectors at " << text::default_word_vectors_path() << " (run setup.sh)";

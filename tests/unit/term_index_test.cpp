@@ -15,6 +15,7 @@
 #include "common/env/world.hpp"
 #include "common/text/phrase_matcher.hpp"
 #include "common/text/term_index.hpp"
+#include "tests/support/demo_world.hpp"
 #include "tests/support/temp_dir.hpp"
 #include "tests/support/tiny_text_scene.hpp"
 
@@ -60,7 +61,7 @@ class TermIndexCache : public ::testing::Test {
     }
   }
 
-  static inline const fs::path kDemo = fs::path(TRAVEL_SOURCE_DIR) / "data" / "demo";
+  static inline const fs::path kDemo = testing::demo_root();
   // The demo world copied into `dir`, for a test to change its files.
   static DataRoot copy_of_demo_world(const testing::TempDir& dir) {
     fs::copy(kDemo, dir.path(), fs::copy_options::recursive);
@@ -145,7 +146,7 @@ TEST_F(TermIndexCache, MatchingFromTheCacheGivesTheSameBitsAndAStaleFileIsReplac
 // observations are never parsed (the captions file is gone by then, and reading it would
 // throw); other bytes make another key.
 TEST_F(TermIndexCache, AWorldSceneFoundInTheCacheNeverParsesItsObservations) {
-  if (!fs::exists(kDemo)) GTEST_SKIP() << "no demo world at " << kDemo;
+  if (const auto why = testing::demo_world_missing(); !why.empty()) GTEST_SKIP() << why;
   testing::TempDir world_dir;
   const DataRoot root = copy_of_demo_world(world_dir);
   const fs::path cache = dir_.path() / "terms";
@@ -175,7 +176,7 @@ TEST_F(TermIndexCache, AWorldSceneFoundInTheCacheNeverParsesItsObservations) {
 }
 
 TEST_F(TermIndexCache, AMalformedObservationFileIsNamedWhenTheObservationsAreFirstUsed) {
-  if (!fs::exists(kDemo)) GTEST_SKIP() << "no demo world at " << kDemo;
+  if (const auto why = testing::demo_world_missing(); !why.empty()) GTEST_SKIP() << why;
   testing::TempDir world_dir;
   const DataRoot root = copy_of_demo_world(world_dir);
   std::ofstream(root.objects("demo_house")) << "{\"x\": ";
