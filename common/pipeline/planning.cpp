@@ -1,6 +1,5 @@
 #include "common/pipeline/planning.hpp"
 
-#include <unordered_map>
 #include <unordered_set>
 
 #include "common/core/error.hpp"
@@ -15,26 +14,6 @@ std::vector<ViewpointId> distinct_nodes(const std::vector<Hypothesis>& hypothese
     for (const auto& vp : h.path)
       if (seen.insert(vp).second) nodes.push_back(vp);
   return nodes;
-}
-
-std::vector<GroundingMatrix> hypothesis_matrices(const std::vector<Hypothesis>& hypotheses,
-                                                 const std::vector<ViewpointId>& nodes,
-                                                 const GroundingMatrix& node_matrix) {
-  std::unordered_map<ViewpointId, size_t> column;
-  for (size_t j = 0; j < nodes.size(); ++j) column.emplace(nodes[j], j);
-  std::vector<GroundingMatrix> out;
-  out.reserve(hypotheses.size());
-  for (const auto& h : hypotheses) {
-    GroundingMatrix m(node_matrix.size(), std::vector<double>(h.path.size(), 0.0));
-    for (size_t i = 0; i < node_matrix.size(); ++i)
-      for (size_t j = 0; j < h.path.size(); ++j) {
-        auto it = column.find(h.path[j]);
-        if (it == column.end()) throw Error("grounding reply lacks node " + h.path[j]);
-        m[i][j] = node_matrix[i].at(it->second);
-      }
-    out.push_back(std::move(m));
-  }
-  return out;
 }
 
 std::vector<ViewpointId> take_retrieved_last(std::vector<ScoredNode>& ranking, const MethodOptions& options) {

@@ -1,6 +1,6 @@
 #pragma once
 // Steps 2 and 3 between the stages: the retriever's goals cut to what is planned, the
-// hypotheses planned to them, and the grounding of their distinct nodes cut back per path.
+// hypotheses planned to them, and their distinct nodes.
 #include <cstddef>
 #include <vector>
 
@@ -36,10 +36,5 @@ inline constexpr const char* kKeptShortNote = "every hypothesis is shorter than 
 // The distinct nodes of all hypotheses, in first-seen order: each is grounded once however
 // many hypotheses share it.
 std::vector<ViewpointId> distinct_nodes(const std::vector<Hypothesis>& hypotheses);
-
-// Cuts each hypothesis's matrix out of one matrix over `nodes` (landmarks x nodes).
-std::vector<GroundingMatrix> hypothesis_matrices(const std::vector<Hypothesis>& hypotheses,
-                                                 const std::vector<ViewpointId>& nodes,
-                                                 const GroundingMatrix& node_matrix);
 
 }  // namespace travel
