@@ -76,12 +76,6 @@ int NavGraph::require_index(const ViewpointId& id) const {
   return i;
 }
 
-int NavGraph::edge_count() const {
-  size_t total = 0;
-  for (const auto& n : adjacency_) total += n.size();
-  return static_cast<int>(total / 2);
-}
-
 double NavGraph::distance(const ViewpointId& a, const ViewpointId& b) const {
   return distance(require_index(a), require_index(b));
 }

@@ -47,7 +47,6 @@ class NavGraph {
   const Eigen::Vector3d& position(int i) const { return positions_[i]; }
   // Neighbours in ascending index order, so every traversal is deterministic.
   const std::vector<int>& neighbours(int i) const { return adjacency_[i]; }
-  int edge_count() const;
 
   // Geodesic distance in metres (shortest path over Euclidean edge lengths); +inf if unreachable.
   // Each start's distances to every node are computed at its first call (only the metrics need

@@ -193,15 +193,4 @@ std::string Lemmatizer::noun_lemma(std::string_view word) {
   return it->second;
 }
 
-bool Lemmatizer::is_compound_noun(std::string_view first, std::string_view second) {
-  std::string key = std::string(first) + "_" + std::string(second);
-  std::lock_guard lock(wordnet_mutex());
-  auto it = compounds_.find(key);
-  if (it == compounds_.end()) {
-    auto buffer = c_string(key);
-    it = compounds_.emplace(key, (in_wn(buffer.data(), NOUN) & bit(NOUN)) != 0).first;
-  }
-  return it->second;
-}
-
 }  // namespace travel::text

@@ -42,8 +42,6 @@ class Lemmatizer {
   // "sofas" -> "sofa"; words without a noun sense are returned unchanged. Cheaper than
   // senses(): one WordNet morphology look-up, cached on its own.
   std::string noun_lemma(std::string_view word);
-  // Whether WordNet lists "first second" as one noun ("dining", "room" -> dining_room).
-  bool is_compound_noun(std::string_view first, std::string_view second);
 
   // Stores the answers found since the last save, with those other processes stored meanwhile;
   // also done every kSaveEvery new answers and at destruction.
@@ -60,7 +58,6 @@ class Lemmatizer {
   size_t unsaved_ = 0;
   std::unordered_map<std::string, WordSenses> senses_;
   std::unordered_map<std::string, std::string> noun_lemmas_;
-  std::unordered_map<std::string, bool> compounds_;
 };
 
 }  // namespace travel::text

@@ -32,7 +32,7 @@ TEST(Connectivity, ReadsIncludedViewpointsAndEdges) {
   const NavGraph g = NavGraph::from_connectivity(file, "s");
   EXPECT_EQ(g.size(), 2);
   EXPECT_FALSE(g.contains("c"));
-  EXPECT_EQ(g.edge_count(), 1);
+  EXPECT_EQ(g.neighbours(0), std::vector<int>{1});
   EXPECT_DOUBLE_EQ(g.distance("a", "b"), 5.0);
 }
 
@@ -97,14 +97,14 @@ TEST(Connectivity, FieldsNobodyReadsMayHoldAnythingAndARepeatedKeyCountsOnce) {
   ])",
                                                   "s_connectivity.json", "s");
   EXPECT_EQ(g.size(), 2);
-  EXPECT_EQ(g.edge_count(), 1);
+  EXPECT_EQ(g.neighbours(0), std::vector<int>{1});
   EXPECT_DOUBLE_EQ(g.distance("a", "b"), 5.0);
   const NavGraph no_edges = NavGraph::parse_connectivity(R"([
     {"image_id":"a","pose":[1,0,0,0, 0,1,0,0, 0,0,1,0, 0,0,0,1],"included":true,"unobstructed":[false,"true"]},
     {"image_id":"b","pose":[1,0,0,3, 0,1,0,4, 0,0,1,0, 0,0,0,1],"included":true,"unobstructed":[[true],false]}
   ])",
                                                          "s_connectivity.json", "s");
-  EXPECT_EQ(no_edges.edge_count(), 0);
+  EXPECT_TRUE(no_edges.neighbours(0).empty());
 }
 
 TEST(Episodes, OneEpisodePerInstructionFilteredByScan) {

@@ -13,7 +13,7 @@ namespace {
 
 TEST(NavGraph, LineGraphDistancesAndBothRouteTrees) {
   NavGraph g("s", {"a", "b", "c"}, {{0, 0, 0}, {3, 0, 0}, {3, 4, 0}}, {{0, 1}, {1, 2}});
-  EXPECT_EQ(g.edge_count(), 2);
+  EXPECT_EQ(g.neighbours(1), (std::vector<int>{0, 2}));
   EXPECT_DOUBLE_EQ(g.distance("a", "c"), 7.0);
   for (const auto& tree : {g.shortest_routes(0), g.bfs(0)}) {
     EXPECT_EQ(g.path_to(tree, 2), (Path{"a", "b", "c"}));

@@ -30,13 +30,6 @@ TEST(Lemmatizer, PartsOfSpeech) {
   EXPECT_FALSE(l.senses("xyzzyq").known());
 }
 
-TEST(Lemmatizer, CompoundNouns) {
-  auto& l = Lemmatizer::instance();
-  EXPECT_TRUE(l.is_compound_noun("dining", "room"));
-  EXPECT_TRUE(l.is_compound_noun("living", "room"));
-  EXPECT_FALSE(l.is_compound_noun("walk", "kitchen"));
-}
-
 TEST(Lemmatizer, ConcurrentLookUpsAgree) {
   auto& l = Lemmatizer::instance();
   const std::vector<std::string> words = {"sofas", "chairs", "doorways", "tables", "bedrooms", "couches"};
