@@ -9,10 +9,6 @@ namespace travel::net {
 // The message made valid UTF-8 (valid_utf8): a Status with other bytes would not parse.
 [[nodiscard]] travel::v1::Status make_status(travel::v1::StatusCode code, std::string message);
 
-[[nodiscard]] inline bool is_ok(const travel::v1::Status& status) {
-  return status.code() == travel::v1::STATUS_CODE_OK;
-}
-
 // "DEADLINE_EXCEEDED: no reply from service 'echo' after 3 attempts"
 [[nodiscard]] std::string describe(const travel::v1::Status& status);
 

@@ -66,7 +66,6 @@ RunJournal::RunJournal(std::filesystem::path file, const v1::RunOptions& options
     if (std::exchange(first, false)) return;  // the header
     const auto j = nlohmann::json::parse(line, nullptr, false);
     if (!j.is_object() || !j.contains("done") || !j["done"].is_number_unsigned() || !j.value("id", nlohmann::json()).is_string()) {
-      ++skipped_;
       spdlog::warn("journal {}: the record at byte {} is unreadable: skipped", file.string(), offset);
       return;
     }
@@ -75,11 +74,6 @@ RunJournal::RunJournal(std::filesystem::path file, const v1::RunOptions& options
   });
   finished_.reserve(last.size());
   for (auto& [sequence, episode] : last) finished_.push_back(std::move(episode));
-}
-
-void RunJournal::record(const FinishedEpisode& episode) {
-  write(episode);
-  sync();
 }
 
 void RunJournal::write(const FinishedEpisode& episode) {

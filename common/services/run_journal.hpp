@@ -43,11 +43,8 @@ class RunJournal {
   [[nodiscard]] const std::vector<FinishedEpisode>& finished() const { return finished_; }
   [[nodiscard]] bool resumed() const { return resumed_; }
   [[nodiscard]] const std::filesystem::path& file() const { return log_.file(); }
-  // Torn or unreadable lines skipped when it was opened.
-  [[nodiscard]] int skipped_lines() const { return skipped_; }
 
-  void record(const FinishedEpisode& episode);
-  // record() in two steps, so that the episodes finished together take one disk sync.
+  // An episode's line; sync() then makes it durable, one disk sync for the episodes finished together.
   void write(const FinishedEpisode& episode);
   void sync() { log_.sync(); }
   // The run is over (its report written): the journal goes.
@@ -58,7 +55,6 @@ class RunJournal {
 
   std::vector<FinishedEpisode> finished_;
   bool resumed_ = false;
-  int skipped_ = 0;
   AppendLog log_;
 };
 

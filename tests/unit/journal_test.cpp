@@ -85,9 +85,10 @@ TEST(RunJournal, ResumesTheSameRunAndReplacesAnother) {
   {
     services::RunJournal journal(file, options);
     EXPECT_FALSE(journal.resumed());
-    journal.record({0, "ep-0", ""});
-    journal.record({2, "ep-2", "landmarks service failed: boom"});
-    journal.record({0, "ep-0", ""});  // recorded twice (an episode run again): once
+    journal.write({0, "ep-0", ""});
+    journal.write({2, "ep-2", "landmarks service failed: boom"});
+    journal.write({0, "ep-0", ""});  // written twice (an episode run again): once
+    journal.sync();
   }
   std::ofstream(file, std::ios::app) << R"({"done":5,"id":"ep)";  // torn
   {
@@ -98,7 +99,8 @@ TEST(RunJournal, ResumesTheSameRunAndReplacesAnother) {
     EXPECT_EQ(journal.finished()[0].episode_id, "ep-0");
     EXPECT_EQ(journal.finished()[1].sequence, 2u);
     EXPECT_EQ(journal.finished()[1].error, "landmarks service failed: boom");
-    journal.record({1, "ep-1", ""});
+    journal.write({1, "ep-1", ""});
+    journal.sync();
   }
   {
     services::RunJournal journal(file, options);

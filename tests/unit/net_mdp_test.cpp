@@ -45,7 +45,6 @@ TEST(NetStatus, DescribeDropsTheEnumPrefix) {
   EXPECT_EQ(describe(make_status(travel::v1::STATUS_CODE_DEADLINE_EXCEEDED, "too slow")),
             "DEADLINE_EXCEEDED: too slow");
   EXPECT_EQ(describe(make_status(travel::v1::STATUS_CODE_OK, "")), "OK");
-  EXPECT_TRUE(is_ok(travel::v1::Status{}));
 }
 
 }  // namespace
