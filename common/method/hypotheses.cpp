@@ -63,16 +63,6 @@ std::vector<double> node_scores(const NavGraph& map, const std::vector<ScoredNod
   return scores;
 }
 
-void describe_geometry(const NavGraph& map, double heading, Hypothesis& h) {
-  std::vector<int> path;
-  path.reserve(h.path.size());
-  for (const auto& vp : h.path) path.push_back(map.require_index(vp));
-  PathGeometry g = path_geometry(map, heading, path);
-  h.first_turn_deg = g.first_turn_deg;
-  h.rise = g.rise;
-  h.actions = std::move(g.actions);
-}
-
 PathGeometry path_geometry(const NavGraph& map, double heading, const std::vector<int>& path) {
   PathGeometry g;
   if (path.empty()) return g;

@@ -53,15 +53,13 @@ HypothesisSet plan_hypotheses(const NavGraph& map, const ViewpointId& start, con
 // Every node's score in map order: its first entry in `goals`, 0 where it has none.
 std::vector<double> node_scores(const NavGraph& map, const std::vector<ScoredNode>& goals);
 
-// Fills first_turn_deg, rise and actions. `heading` is the simulator's: radians, 0
-// facing +y, clockwise.
-void describe_geometry(const NavGraph& map, double heading, Hypothesis& hypothesis);
+// What a hypothesis's first_turn_deg, rise and actions hold, of a path given by map indices,
+// start first. `heading` is the simulator's: radians, 0 facing +y, clockwise.
 struct PathGeometry {
   double first_turn_deg = 0.0;
   double rise = 0.0;
   std::string actions;
 };
-// The same of a path given by map indices, start first.
 PathGeometry path_geometry(const NavGraph& map, double heading, const std::vector<int>& path);
 
 }  // namespace travel

@@ -51,7 +51,7 @@ struct HypothesisPlan {
 // make. Throws travel::Error when there is not one score per node.
 HypothesisPlan plan_all_hypotheses(const NavGraph& map, const ViewpointId& start, const std::vector<double>& scores,
                                    int max_hops, Routes routes);
-// describe_geometry for every hypothesis of `table`, each distinct node looked up once.
+// Fills the geometry columns (path_geometry of each hypothesis), each distinct node looked up once.
 void describe_geometry(const NavGraph& map, double heading, HypothesisTable& table);
 
 // Why path_nodes and path_ends, as a table has them, are not paths over `nodes` node columns:

@@ -51,10 +51,6 @@ double navigation_error(const NavGraph& g, const Path& prediction, const Path& r
   return g.distance(prediction.back(), reference.back());
 }
 
-double sdtw(const NavGraph& g, const Path& prediction, const Path& reference, double threshold) {
-  return navigation_error(g, prediction, reference) < threshold ? ndtw(g, prediction, reference, threshold) : 0.0;
-}
-
 double path_length(const NavGraph& g, const Path& path) {
   double total = 0.0;
   for (size_t i = 1; i < path.size(); ++i) total += g.distance(path[i - 1], path[i]);

@@ -19,8 +19,6 @@ inline constexpr double kSuccessDistance = 3.0;  // metres, R2R's success radius
 double dtw(const NavGraph& g, const Path& prediction, const Path& reference);
 // exp(-DTW / (|reference| * threshold)).
 double ndtw(const NavGraph& g, const Path& prediction, const Path& reference, double threshold = kSuccessDistance);
-// success * nDTW.
-double sdtw(const NavGraph& g, const Path& prediction, const Path& reference, double threshold = kSuccessDistance);
 // Coverage weighted by length score (Jain et al. 2019).
 double cls(const NavGraph& g, const Path& prediction, const Path& reference, double threshold = kSuccessDistance);
 // Trajectory length: the sum of geodesic distances between consecutive nodes.
@@ -31,8 +29,8 @@ double navigation_error(const NavGraph& g, const Path& prediction, const Path& r
 bool oracle_success(const NavGraph& g, const Path& prediction, const Path& reference,
                     double threshold = kSuccessDistance);
 
-// Every metric above for one prediction; SPL = success * shortest / max(shortest, TL) where
-// shortest is the geodesic distance from the reference's start to its goal.
+// Every metric above for one prediction, and SDTW = success * nDTW; SPL = success * shortest /
+// max(shortest, TL) where shortest is the geodesic distance from the reference's start to its goal.
 PathMetrics evaluate_path(const NavGraph& g, const Path& prediction, const Path& reference,
                           double threshold = kSuccessDistance);
 

@@ -145,7 +145,7 @@ TEST(AllNodeHypotheses, NodeScoresInMapOrder) {
 
 // The table's geometry, against values worked out by hand: the first step's bearing (0 towards
 // +y, clockwise) less the start heading, and the goal's height above the start; and each
-// hypothesis's own describe_geometry agrees with it to the bit.
+// hypothesis's own path_geometry agrees with it to the bit.
 TEST(AllNodeHypotheses, TheTableHasEachHypothesisGeometry) {
   NavGraph g("s", {"a", "b", "c", "d"}, {{0, 0, 0}, {1, 0, 0}, {0, 1, 3}, {1, 2, -1}}, {{0, 1}, {0, 2}, {2, 3}});
   auto plan = plan_all_hypotheses(g, "a", std::vector<double>(4, 0.0), 3, Routes::kMetres);
@@ -160,27 +160,25 @@ TEST(AllNodeHypotheses, TheTableHasEachHypothesisGeometry) {
     const auto& [turn, rise] = by_hand.at(hypotheses[h].goal);
     EXPECT_NEAR(plan.table.first_turn_deg[h], turn, 1e-9) << hypotheses[h].goal;
     EXPECT_NEAR(plan.table.rise[h], rise, 1e-12) << hypotheses[h].goal;
-    Hypothesis one = hypotheses[h];
-    describe_geometry(g, 0.3, one);
-    EXPECT_EQ(plan.table.first_turn_deg[h], one.first_turn_deg) << one.goal;
-    EXPECT_EQ(plan.table.rise[h], one.rise) << one.goal;
+    std::vector<int> path;
+    for (const auto& vp : hypotheses[h].path) path.push_back(g.require_index(vp));
+    const PathGeometry one = path_geometry(g, 0.3, path);
+    EXPECT_EQ(plan.table.first_turn_deg[h], one.first_turn_deg) << hypotheses[h].goal;
+    EXPECT_EQ(plan.table.rise[h], one.rise) << hypotheses[h].goal;
   }
 }
 
 TEST(Geometry, FirstTurnAndRise) {
   // Start at the origin facing +y (heading 0); b is to the right (+x), c ahead and one floor up.
   NavGraph g("s", {"a", "b", "c"}, {{0, 0, 0}, {1, 0, 0}, {0, 1, 3}}, {{0, 1}, {0, 2}});
-  Hypothesis right{"b", 0, {"a", "b"}};
-  describe_geometry(g, 0.0, right);
+  const PathGeometry right = path_geometry(g, 0.0, {0, 1});
   EXPECT_NEAR(right.first_turn_deg, 90.0, 1e-9);
   EXPECT_NEAR(right.rise, 0.0, 1e-12);
-  Hypothesis ahead{"c", 0, {"a", "c"}};
-  describe_geometry(g, 0.0, ahead);
+  const PathGeometry ahead = path_geometry(g, 0.0, {0, 2});
   EXPECT_NEAR(ahead.first_turn_deg, 0.0, 1e-9);
   EXPECT_NEAR(ahead.rise, 3.0, 1e-12);
   // Facing +x (heading pi/2), c is on the left.
-  describe_geometry(g, 1.5707963267948966, ahead);
-  EXPECT_NEAR(ahead.first_turn_deg, -90.0, 1e-9);
+  EXPECT_NEAR(path_geometry(g, 1.5707963267948966, {0, 2}).first_turn_deg, -90.0, 1e-9);
 }
 
 }  // namespace

@@ -32,8 +32,8 @@ TEST(PathMetrics, ReferenceImplementationVectors) {
   const NavGraph g = grid();
   EXPECT_DOUBLE_EQ(dtw(g, kPrediction, kReference), 3.0);
   EXPECT_NEAR(ndtw(g, kPrediction, kReference), 0.77880078307140488, 1e-12);
-  EXPECT_NEAR(sdtw(g, kPrediction, kReference), 0.77880078307140488, 1e-12);
-  EXPECT_DOUBLE_EQ(sdtw(g, {"0,0", "1,0"}, kReference), 0.0);
+  EXPECT_NEAR(evaluate_path(g, kPrediction, kReference).sdtw, 0.77880078307140488, 1e-12);
+  EXPECT_DOUBLE_EQ(evaluate_path(g, {"0,0", "1,0"}, kReference).sdtw, 0.0);
 }
 
 TEST(PathMetrics, IdenticalPathsArePerfect) {
