@@ -10,9 +10,6 @@ EmbeddedGrounder::EmbeddedGrounder(std::shared_ptr<const PhraseMatcher> matcher)
   if (!matcher_) throw Error("EmbeddedGrounder: no phrase matcher given");
 }
 
-EmbeddedGrounder::EmbeddedGrounder(const EmbeddedTextOptions& options)
-    : EmbeddedGrounder(std::make_shared<const PhraseMatcher>(options)) {}
-
 GroundingMatrix EmbeddedGrounder::ground(const Scene& scene, const std::vector<std::string>& landmarks,
                                          const std::vector<ViewpointId>& nodes) const {
   GroundingMatrix a;

@@ -12,8 +12,6 @@ namespace travel {
 class EmbeddedGrounder : public Grounder {
  public:
   explicit EmbeddedGrounder(std::shared_ptr<const PhraseMatcher> matcher);
-  // Opens the word vectors named by the options.
-  explicit EmbeddedGrounder(const EmbeddedTextOptions& options);
 
   // landmarks.size() rows of nodes.size() entries in [0, 1] (exactly 0 or 1 unless graded).
   GroundingMatrix ground(const Scene& scene, const std::vector<std::string>& landmarks,

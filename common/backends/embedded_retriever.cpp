@@ -11,9 +11,6 @@ EmbeddedRetriever::EmbeddedRetriever(std::shared_ptr<const PhraseMatcher> matche
   if (!matcher_) throw Error("EmbeddedRetriever: no phrase matcher given");
 }
 
-EmbeddedRetriever::EmbeddedRetriever(const EmbeddedTextOptions& options)
-    : EmbeddedRetriever(std::make_shared<const PhraseMatcher>(options)) {}
-
 std::vector<ScoredNode> EmbeddedRetriever::retrieve(const Scene& scene, const std::vector<std::string>& landmarks,
                                                     int k) const {
   if (landmarks.empty() || k <= 0) return {};

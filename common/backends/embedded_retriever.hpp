@@ -12,8 +12,6 @@ namespace travel {
 class EmbeddedRetriever : public Retriever {
  public:
   explicit EmbeddedRetriever(std::shared_ptr<const PhraseMatcher> matcher);
-  // Opens the word vectors named by the options.
-  explicit EmbeddedRetriever(const EmbeddedTextOptions& options);
 
   // Best first, at most k (all nodes if k exceeds them; none for no landmarks or k <= 0); ties
   // by ascending planning-map index.

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <limits>
-#include <numeric>
 
 #include "common/core/error.hpp"
 #include "common/pipeline/ranking.hpp"
@@ -229,12 +228,6 @@ std::vector<GroundingMatrix> GroundingSchedule::result_matrices(const std::vecto
     fill(hypotheses[i], std::numeric_limits<double>::quiet_NaN(), out[i]);
   }
   return out;
-}
-
-std::vector<GroundingMatrix> GroundingSchedule::result_matrices() const {
-  std::vector<size_t> all(paths_.size());
-  std::iota(all.begin(), all.end(), 0);
-  return result_matrices(all);
 }
 
 }  // namespace travel

@@ -49,9 +49,8 @@ class GroundingSchedule {
   // hypotheses().nodes at [i * nodes + c], 1 where not grounded.
   std::vector<double> ranking_cells() const;
   // The matrices of `hypotheses` (indices) with cells not grounded as NaN: what the result
-  // carries; without an argument, of every hypothesis.
+  // carries.
   std::vector<GroundingMatrix> result_matrices(const std::vector<size_t>& hypotheses) const;
-  std::vector<GroundingMatrix> result_matrices() const;
 
  private:
   void fill(size_t hypothesis, double unknown, GroundingMatrix& out) const;

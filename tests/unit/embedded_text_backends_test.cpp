@@ -85,13 +85,15 @@ TEST_F(EmbeddedTextBackends, ConfigurableThresholdAndSources) {
   EmbeddedTextOptions strict;
   strict.word_vectors = vectors_path_;
   strict.threshold = 0.999;  // cos(bed, bedroom) = 0.994 no longer counts
-  EXPECT_EQ(EmbeddedGrounder(strict).ground(*scene_, {"bedroom"}, {"b"}), (GroundingMatrix{{1}}));
-  EXPECT_EQ(EmbeddedGrounder(strict).ground(*scene_, {"bed"}, {"b", "c"}), (GroundingMatrix{{1, 0}}));
-  
+  const EmbeddedGrounder strict_grounder(std::make_shared<const PhraseMatcher>(strict));
+  EXPECT_EQ(strict_grounder.ground(*scene_, {"bedroom"}, {"b"}), (GroundingMatrix{{1}}));
+  EXPECT_EQ(strict_grounder.ground(*scene_, {"bed"}, {"b", "c"}), (GroundingMatrix{{1, 0}}));
+
   EmbeddedTextOptions captions_only = strict;
   captions_only.threshold = 0.6;
   captions_only.use_objects = false;
-  EXPECT_EQ(EmbeddedGrounder(captions_only).ground(*scene_, {"kitchen"}, {"a", "c"}), (GroundingMatrix{{0, 1}}));
+  const EmbeddedGrounder captions_grounder(std::make_shared<const PhraseMatcher>(captions_only));
+  EXPECT_EQ(captions_grounder.ground(*scene_, {"kitchen"}, {"a", "c"}), (GroundingMatrix{{0, 1}}));
 }
 
 TEST_F(EmbeddedTextBackends, ConcurrentCallsAgree) {
@@ -112,7 +114,7 @@ TEST_F(EmbeddedTextBackends, MissingWordVectorsNameTheFile) {
   EmbeddedTextOptions options;
   options.word_vectors = "/nonexistent/vectors.bin";
   try {
-    EmbeddedRetriever retriever(options);
+    PhraseMatcher matcher(options);
     FAIL() << "expected travel::Error";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/vectors.bin"), std::string::npos);

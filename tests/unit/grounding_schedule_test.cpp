@@ -41,6 +41,13 @@ size_t ground_all_rounds(GroundingSchedule& schedule, const Answers& answers, si
   return rounds;
 }
 
+// The result matrices of every hypothesis.
+std::vector<GroundingMatrix> all_result_matrices(const GroundingSchedule& schedule) {
+  std::vector<size_t> all(schedule.hypotheses().size());
+  std::iota(all.begin(), all.end(), 0);
+  return schedule.result_matrices(all);
+}
+
 struct Outcome {
   std::vector<double> scores;
   std::vector<int> chosen;
@@ -53,7 +60,7 @@ Outcome rank(const std::vector<Hypothesis>& hypotheses, const Answers& answers, 
   GroundingSchedule schedule(hypotheses, landmarks, instruction, options);
   ground_all_rounds(schedule, answers, landmarks);
   const Alignment a = rank_hypotheses(path_features(hypotheses), schedule.ranking_matrices(), instruction, options, "ep_0");
-  return {a.scores, a.chosen, schedule.result_matrices(), schedule.grounded().size()};
+  return {a.scores, a.chosen, all_result_matrices(schedule), schedule.grounded().size()};
 }
 
 // Hypotheses as shortest paths of a random tree rooted at "s" (they share prefixes as the
@@ -204,7 +211,7 @@ TEST(GroundingSchedule, AHypothesisThatCouldTieIsGroundedOneThatCannotIsNot) {
   schedule.record({"b"}, {{0}, {0}});
   EXPECT_TRUE(schedule.next_round().empty());
   EXPECT_EQ(schedule.grounded(), (std::vector<ViewpointId>{"s", "a", "b"}));
-  const auto written = schedule.result_matrices();
+  const auto written = all_result_matrices(schedule);
   EXPECT_TRUE(std::isnan(written[2][0][2]));
   EXPECT_EQ(written[2][0][1], 0.0);
   EXPECT_EQ(schedule.ranking_matrices()[2][1][2], 1.0);
