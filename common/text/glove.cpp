@@ -111,16 +111,6 @@ std::string_view WordVectors::word(size_t r) const {
   return std::string_view(words_ + offsets_[r], offsets_[r + 1] - offsets_[r]);
 }
 
-double WordVectors::cosine(const float* a, const float* b) const {
-  double dot = 0.0, aa = 0.0, bb = 0.0;
-  for (int i = 0; i < dim_; ++i) {
-    dot += static_cast<double>(a[i]) * b[i];
-    aa += static_cast<double>(a[i]) * a[i];
-    bb += static_cast<double>(b[i]) * b[i];
-  }
-  return aa > 0.0 && bb > 0.0 ? dot / std::sqrt(aa * bb) : 0.0;
-}
-
 WordVectorsWriter::WordVectorsWriter(const std::filesystem::path& path, int dim)
     : path_(path), dim_(dim), scratch_(static_cast<size_t>(dim)) {
   if (dim <= 0) throw Error("word vectors " + path.string() + ": dimension must be positive");
@@ -166,22 +156,6 @@ void WordVectorsWriter::finish() {
   const bool closed = std::fclose(file_) == 0;
   file_ = nullptr;
   if (!ok || !closed) throw Error("failed writing word vectors " + path_.string() + " (disk full?)");
-}
-
-void write_word_vectors(const std::filesystem::path& path, const std::vector<std::string>& words,
-                        const std::vector<std::vector<float>>& vectors) {
-  if (words.size() != vectors.size())
-    throw Error("word vectors " + path.string() + ": " + std::to_string(words.size()) + " words but " +
-                std::to_string(vectors.size()) + " vectors");
-  const int dim = vectors.empty() ? 1 : static_cast<int>(vectors.front().size());
-  WordVectorsWriter writer(path, dim);
-  for (size_t i = 0; i < words.size(); ++i) {
-    if (static_cast<int>(vectors[i].size()) != dim)
-      throw Error("word vectors " + path.string() + ": vector of '" + words[i] + "' has " +
-                  std::to_string(vectors[i].size()) + " values, expected " + std::to_string(dim));
-    writer.add(words[i], vectors[i].data());
-  }
-  writer.finish();
 }
 
 }  // namespace travel::text

@@ -52,8 +52,6 @@ class WordVectors {
   // path, size, modification time and inode, as opened.
   const std::string& identity() const { return file_.identity(); }
   const float* row(size_t r) const { return rows_ + r * static_cast<size_t>(dim_); }
-  // Cosine of two vectors of length dim(); rows are unit length, so for them it is the dot product.
-  double cosine(const float* a, const float* b) const;
 
  private:
   WordVectors() = default;
@@ -67,12 +65,6 @@ class WordVectors {
   std::vector<uint32_t> slots_;  // power-of-two table, linear probing: row + 1, 0 = empty
   size_t slot_mask_ = 0;
 };
-
-// Writes a TRVLGLV1 file from whole rows in memory (tests, small vocabularies); rows are
-// normalised on the way out. Throws travel::Error if the file cannot be written or a row has
-// the wrong length.
-void write_word_vectors(const std::filesystem::path& path, const std::vector<std::string>& words,
-                        const std::vector<std::vector<float>>& vectors);
 
 // Writes a TRVLGLV1 file one row at a time with bounded memory (the converter): rows go
 // straight to disk, only the words are kept until finish().

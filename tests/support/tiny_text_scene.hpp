@@ -10,14 +10,14 @@
 #include <string>
 
 #include "common/env/scene.hpp"
-#include "common/text/glove.hpp"
+#include "tests/support/word_vectors_file.hpp"
 
 namespace travel::testing {
 
 inline void write_tiny_word_vectors(const std::filesystem::path& path) {
-  text::write_word_vectors(path, {"bedroom", "bed", "kitchen", "stove", "cabinet", "hallway", "long"},
-                           {{1, 0, 0}, {0.9f, 0.1f, 0}, {0, 1, 0}, {0.1f, 0.95f, 0}, {0, 0.5f, -0.8660254f}, {0, 0, 1},
-                            {0.1f, 0, 1}});
+  write_word_vectors(path, {"bedroom", "bed", "kitchen", "stove", "cabinet", "hallway", "long"},
+                     {{1, 0, 0}, {0.9f, 0.1f, 0}, {0, 1, 0}, {0.1f, 0.95f, 0}, {0, 0.5f, -0.8660254f}, {0, 0, 1},
+                      {0.1f, 0, 1}});
 }
 
 inline std::unique_ptr<Scene> tiny_text_scene(const std::string& kitchen_caption = "a kitchen with a stove",

@@ -7,9 +7,12 @@
 #include <fstream>
 
 #include "common/core/error.hpp"
+#include "tests/support/word_vectors_file.hpp"
 
 namespace travel::text {
 namespace {
+
+using testing::write_word_vectors;
 
 std::filesystem::path temp_file(const std::string& name) {
   return std::filesystem::temp_directory_path() / ("travel_glove_test_" + std::to_string(::getpid()) + "_" + name);
@@ -37,9 +40,10 @@ TEST(WordVectors, RoundTripNormalisesRowsAndFindsWords) {
   EXPECT_FLOAT_EQ(kitchen[1], 0.8f);
   EXPECT_EQ(vectors.find("Kitchen"), nullptr);
   EXPECT_EQ(vectors.find("sofa"), nullptr);
-  // cos((0.6, 0.8, 0), (1, 1, 0)/sqrt 2) = 1.4 / sqrt 2
-  EXPECT_NEAR(vectors.cosine(kitchen, vectors.find("stove")), 1.4 / std::sqrt(2.0), 1e-6);
-  EXPECT_NEAR(vectors.cosine(kitchen, vectors.find("bar")), 0.0, 1e-9);
+  const float* stove = vectors.find("stove");  // (1, 1, 0) / sqrt 2
+  EXPECT_FLOAT_EQ(stove[0], static_cast<float>(1 / std::sqrt(2.0)));
+  EXPECT_FLOAT_EQ(stove[1], stove[0]);
+  EXPECT_FLOAT_EQ(vectors.find("bar")[2], 1.0f);  // (0, 0, 2) / 2
   std::filesystem::remove(path);
 }
 
