@@ -105,10 +105,8 @@ ActionMatch match_actions(std::string_view instruction, std::string_view path) {
   ActionMatch m;
   const std::string said_turns = only(instruction, "LRA"), path_turns = only(path, "LRA");
   const std::string said_climbs = only(instruction, "UD"), path_climbs = only(path, "UD");
-  m.turns_said = static_cast<int>(said_turns.size());
   m.turns_matched = static_cast<int>(common_subsequence(said_turns, path_turns));
   m.turns_extra = static_cast<int>(path_turns.size()) - m.turns_matched;
-  m.climbs_said = static_cast<int>(said_climbs.size());
   m.climbs_matched = static_cast<int>(common_subsequence(said_climbs, path_climbs));
   m.climbs_extra = static_cast<int>(path_climbs.size()) - m.climbs_matched;
   m.last_turn_agrees = !said_turns.empty() && !path_turns.empty() && said_turns.back() == path_turns.back();

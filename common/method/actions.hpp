@@ -32,8 +32,8 @@ std::string path_actions(const std::vector<Eigen::Vector3d>& positions, double h
 
 // How the path's actions follow the instruction's, each kind (turns L/R/A, climbs U/D) on its own.
 struct ActionMatch {
-  int turns_said = 0, turns_matched = 0, turns_extra = 0;  // extra: the path's turns not matched
-  int climbs_said = 0, climbs_matched = 0, climbs_extra = 0;
+  int turns_matched = 0, turns_extra = 0;  // extra: the path's turns not matched
+  int climbs_matched = 0, climbs_extra = 0;
   bool last_turn_agrees = false;  // both have turns and the last ones are the same
 };
 ActionMatch match_actions(std::string_view instruction, std::string_view path);

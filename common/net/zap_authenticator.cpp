@@ -1,5 +1,6 @@
 #include "common/net/zap_authenticator.hpp"
 
+#include <atomic>
 #include <chrono>
 #include <set>
 #include <system_error>
@@ -33,8 +34,6 @@ class ZapAuthenticator::Impl {
     stop_.store(true);
     if (thread_.joinable()) thread_.join();
   }
-
-  std::atomic<std::uint64_t> accepted_{0}, refused_{0};
 
  private:
   void serve() {
@@ -76,7 +75,6 @@ class ZapAuthenticator::Impl {
       why = "mechanism " + mechanism + " not accepted";
       spdlog::warn("{}: refused peer {}: {} (only CURVE and, on loopback, NULL)", owner_, address, why);
     }
-    (ok ? accepted_ : refused_).fetch_add(1);
     std::vector<zmq::const_buffer> reply{zmq::str_buffer("1.0"), zmq::buffer(request_id),
                                          ok ? zmq::str_buffer("200") : zmq::str_buffer("400"),
                                          zmq::buffer(ok ? std::string("OK") : why), zmq::buffer(user_id),
@@ -111,7 +109,5 @@ class ZapAuthenticator::Impl {
 ZapAuthenticator::ZapAuthenticator(zmq::context_t& context, std::filesystem::path allow_list, std::string owner)
     : impl_(std::make_unique<Impl>(context, std::move(allow_list), std::move(owner))) {}
 ZapAuthenticator::~ZapAuthenticator() = default;
-std::uint64_t ZapAuthenticator::accepted() const { return impl_->accepted_.load(); }
-std::uint64_t ZapAuthenticator::refused() const { return impl_->refused_.load(); }
 
 }  // namespace travel::net

@@ -6,8 +6,6 @@
 // when its modification time changes, so keys are added or revoked without a restart (a file
 // that no longer parses keeps the previous list, with an error logged). NULL (plain) handshakes
 // are accepted: plain sockets are only allowed on loopback and ipc:// (see curve.hpp).
-#include <atomic>
-#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -24,9 +22,6 @@ class ZapAuthenticator {
   ~ZapAuthenticator();  // stops the thread; destroy it after the sockets it serves
   ZapAuthenticator(const ZapAuthenticator&) = delete;
   ZapAuthenticator& operator=(const ZapAuthenticator&) = delete;
-
-  [[nodiscard]] std::uint64_t accepted() const;
-  [[nodiscard]] std::uint64_t refused() const;
 
  private:
   class Impl;

@@ -31,11 +31,9 @@ TEST(Actions, APathsTurnsAgainstWhereItCameFrom) {
 
 TEST(Actions, MatchCountsEachKindInOrder) {
   const ActionMatch m = match_actions("RLU", "RRLD");
-  EXPECT_EQ(m.turns_said, 2);
   EXPECT_EQ(m.turns_matched, 2);
   EXPECT_EQ(m.turns_extra, 1);
   EXPECT_TRUE(m.last_turn_agrees);
-  EXPECT_EQ(m.climbs_said, 1);
   EXPECT_EQ(m.climbs_matched, 0);
   EXPECT_EQ(m.climbs_extra, 1);
   const ActionMatch reversed = match_actions("LR", "RL");
