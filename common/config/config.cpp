@@ -12,6 +12,14 @@ namespace travel {
 
 namespace {
 
+std::filesystem::path expand_home(const std::string& text) {
+  if (text.rfind("~/", 0) == 0) {
+    const char* home = std::getenv("HOME");
+    return std::filesystem::path(home ? home : "") / text.substr(2);
+  }
+  return text;
+}
+
 class Reader {
  public:
   Reader(const std::filesystem::path& source) : source_(source.empty() ? "<config>" : source.string()) {}
@@ -36,6 +44,15 @@ class Reader {
     }
   }
 
+  // A file or directory, "~/" expanded.
+  void read_path(const YAML::Node& node, const std::string& key, const std::string& path,
+                 std::filesystem::path& out) const {
+    if (!node || !node[key]) return;
+    std::string text;
+    read(node, key, path, text);
+    out = expand_home(text);
+  }
+
   // A named choice: `parse` turns its text into the value or throws travel::Error saying why.
   template <typename T, typename Parse>
   void read_choice(const YAML::Node& node, const std::string& key, const std::string& path, Parse parse,
@@ -57,14 +74,6 @@ class Reader {
  private:
   std::string source_;
 };
-
-std::filesystem::path expand_home(const std::string& text) {
-  if (text.rfind("~/", 0) == 0) {
-    const char* home = std::getenv("HOME");
-    return std::filesystem::path(home ? home : "") / text.substr(2);
-  }
-  return text;
-}
 
 BackendConfig read_backend(const Reader& reader, const YAML::Node& node, const std::string& path) {
   BackendConfig b;
@@ -105,26 +114,13 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
   }
   if (!root || root.IsNull()) return c;
   reader.check_keys(root, "", {"data_root", "observations", "split", "scans", "map", "glove", "cache_dir", "threads", "method", "backends", "services"});
-  std::string text;
-  if (root["data_root"]) {
-    reader.read(root, "data_root", "", text);
-    c.data_root = expand_home(text);
-  }
-  if (root["observations"]) {
-    reader.read(root, "observations", "", text);
-    c.observations = expand_home(text);
-  }
+  reader.read_path(root, "data_root", "", c.data_root);
+  reader.read_path(root, "observations", "", c.observations);
   reader.read(root, "split", "", c.split);
   reader.read(root, "scans", "", c.scans);
   reader.read(root, "map", "", c.map);
-  if (root["glove"]) {
-    reader.read(root, "glove", "", text);
-    c.glove = expand_home(text);
-  }
-  if (root["cache_dir"]) {
-    reader.read(root, "cache_dir", "", text);
-    c.cache_dir = expand_home(text);
-  }
+  reader.read_path(root, "glove", "", c.glove);
+  reader.read_path(root, "cache_dir", "", c.cache_dir);
   reader.read(root, "threads", "", c.threads);
 
   const YAML::Node method = root["method"];
@@ -204,14 +200,9 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
   if (services && services["security"]) {
     const YAML::Node security = services["security"];
     reader.check_keys(security, "services.security", {"secret_key", "server_public_key", "allow_list"});
-    auto read_path = [&](const char* key, std::filesystem::path& out) {
-      std::string value;
-      reader.read(security, key, "services.security", value);
-      if (!value.empty()) out = expand_home(value);
-    };
-    read_path("secret_key", s.security.secret_key);
-    read_path("server_public_key", s.security.server_public_key);
-    read_path("allow_list", s.security.allow_list);
+    reader.read_path(security, "secret_key", "services.security", s.security.secret_key);
+    reader.read_path(security, "server_public_key", "services.security", s.security.server_public_key);
+    reader.read_path(security, "allow_list", "services.security", s.security.allow_list);
   }
   return c;
 }
