@@ -101,13 +101,13 @@ PointerOptions pointer_options(const Config& config) {
   std::string from;
   read_option(config.retrieval, "retrieval", "pointer_prior_from", from);
   read_option(config.retrieval, "retrieval", "pointer_prior_weight", options.prior_weight);
+  read_option(config.retrieval, "retrieval", "pointer_anchor_weight", options.anchor_weight);
   if (!from.empty() && from != "reverie")
     throw Error("backends.retrieval.pointer_prior_from '" + from + "': the prior is counted on REVERIE train (reverie)");
-  read_option(config.retrieval, "retrieval", "pointer_anchor_weight", options.anchor_weight);
-  if (!std::isfinite(options.prior_weight)) throw Error("backends.retrieval.pointer_prior_weight is not a number");
-  if (!std::isfinite(options.anchor_weight)) throw Error("backends.retrieval.pointer_anchor_weight is not a number");
   if (from.empty() && config.retrieval.options["pointer_prior_weight"])
     throw Error("backends.retrieval.pointer_prior_weight is set without pointer_prior_from: there is no prior to weigh");
+  if (!std::isfinite(options.prior_weight)) throw Error("backends.retrieval.pointer_prior_weight is not a number");
+  if (!std::isfinite(options.anchor_weight)) throw Error("backends.retrieval.pointer_anchor_weight is not a number");
   options.prior = !from.empty();
   return options;
 }

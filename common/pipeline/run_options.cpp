@@ -71,7 +71,7 @@ void add_backend(const BackendConfig& backend, const std::string& stage, const E
   }
 }
 
-// Only when set, so that the digest of a run without the prior stays what it was.
+// Only when set, so that the digest of a run without the prior or the anchor stays what it was.
 void add_pointer(const Config& config, OptionEntries& out) {
   const PointerOptions pointer = pointer_options(config);
   if (pointer.anchor_weight != 0) out["backends.retrieval.pointer_anchor_weight"] = number_text(pointer.anchor_weight);
