@@ -5,8 +5,6 @@
 #include <set>
 #include <sstream>
 
-#include <nlohmann/json.hpp>
-
 #include "common/backends/object_boxes.hpp"
 #include "common/core/cache_file.hpp"
 #include "common/core/error.hpp"
@@ -97,17 +95,12 @@ double PointerPrior::log_ratio(const std::string& word, const Bins& bins) const 
 }
 
 PointerPrior PointerPrior::fit(const std::vector<Episode>& episodes, const LandmarkExtractor& extractor,
-                               const std::map<std::string, ObservationStore>& objects_by_scan,
-                               const std::map<std::string, std::vector<ViewpointId>>& viewpoints_by_scan) {
+                               const std::map<std::string, ObservationStore>& objects_by_scan) {
   std::map<std::string, std::map<int, int>> seeing;  // scan -> object -> viewpoints that see it
-  for (const auto& [scan, viewpoints] : viewpoints_by_scan) {
-    const auto store = objects_by_scan.find(scan);
-    if (store == objects_by_scan.end()) continue;
-    for (const auto& vp : viewpoints)
-      if (const NodeObservation* node = store->second.find(vp))
-        for (const auto& object : node->objects)
-          if (!object.views.empty()) ++seeing[scan][object.id];
-  }
+  for (const auto& [scan, store] : objects_by_scan)
+    for (const auto& [vp, node] : store.nodes())
+      for (const auto& object : node.objects)
+        if (!object.views.empty()) ++seeing[scan][object.id];
   PointerPrior prior;
   for (const auto& episode : episodes) {
     const auto store = objects_by_scan.find(episode.scan);
@@ -188,15 +181,10 @@ PointerPrior counted_pointer_prior(const DataRoot& root, const std::filesystem::
       cache_dir, key.hex() + ".prior", "pointer prior",
       [&] {
         std::map<std::string, ObservationStore> objects;
-        std::map<std::string, std::vector<ViewpointId>> viewpoints;
-        for (const auto& [scan, text] : objects_text) {
-          const std::string source = root.objects(scan).string();
-          objects[scan] = ObservationStore::parse(std::nullopt, "", text, source);
-          const nlohmann::json doc = nlohmann::json::parse(text);  // parsed once more: its viewpoints
-          for (auto it = doc.begin(); it != doc.end(); ++it) viewpoints[scan].push_back(it.key());
-        }
+        for (const auto& [scan, text] : objects_text)
+          objects[scan] = ObservationStore::parse(std::nullopt, "", text, root.objects(scan).string());
         const EmbeddedLandmarkExtractor extractor;
-        return PointerPrior::fit(episodes, extractor, objects, viewpoints);
+        return PointerPrior::fit(episodes, extractor, objects);
       },
       PointerPrior::parse, [](const PointerPrior& prior) { return prior.serialize(); });
 }

@@ -47,10 +47,9 @@ class PointerPrior {
 
   // Counted at the reference's goal of each episode whose target is seen there among other
   // objects: the target's bins for it, every other object's against it; the viewpoints seeing an
-  // object are counted over viewpoints_by_scan.
+  // object are counted over every viewpoint of its scan's store.
   static PointerPrior fit(const std::vector<Episode>& episodes, const LandmarkExtractor& extractor,
-                          const std::map<std::string, ObservationStore>& objects_by_scan,
-                          const std::map<std::string, std::vector<ViewpointId>>& viewpoints_by_scan);
+                          const std::map<std::string, ObservationStore>& objects_by_scan);
 
   std::string serialize() const;
   static std::optional<PointerPrior> parse(std::string_view text);

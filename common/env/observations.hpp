@@ -73,6 +73,8 @@ class ObservationStore {
   const NodeObservation* find(const ViewpointId& id) const;
   NodeObservation& at(const ViewpointId& id) { return nodes_[id]; }
   size_t size() const { return nodes_.size(); }
+  // Every observed viewpoint, in no particular order.
+  const std::unordered_map<ViewpointId, NodeObservation>& nodes() const { return nodes_; }
 
   // Parses the captions text of one viewpoint ("heading 0 - 45:\ndown: ...\nmiddle: ...").
   // Throws travel::Error (without file context) if it does not have that shape.

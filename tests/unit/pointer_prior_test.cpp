@@ -58,7 +58,7 @@ PointerPrior fitted() {
   episodes.push_back(episode("clean vase", 3));  // not seen at its goal: not counted
   std::map<std::string, ObservationStore> by_scan;
   by_scan.emplace("s", std::move(objects));
-  return PointerPrior::fit(episodes, WordsExtractor(), by_scan, {{"s", {"a", "g"}}});
+  return PointerPrior::fit(episodes, WordsExtractor(), by_scan);
 }
 
 TEST(PointerPrior, BinsTellAHighFlatBoxFromALowWideOne) {
