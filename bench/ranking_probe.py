@@ -203,8 +203,9 @@ def load(run, data, limit=None):
     return rows
 
 
-def fit(rows, cols, l2=1e-3, steps=400, lr=0.05):
-    """Softmax over each episode's hypotheses; the target is the soft best: exp(20 nDTW)."""
+def listwise(rows, cols):
+    """Every episode's hypotheses stacked: their features, where each episode starts, each row's
+    episode, and the target: the soft best, exp(20 nDTW) normalised over the episode."""
     X = np.concatenate([r[1][:, cols] for r in rows])
     sizes = np.array([len(r[2]) for r in rows])
     starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
@@ -212,6 +213,12 @@ def fit(rows, cols, l2=1e-3, steps=400, lr=0.05):
     nd = np.concatenate([r[2] for r in rows])
     t = np.exp(20 * (nd - np.maximum.reduceat(nd, starts)[ep]))
     t /= np.add.reduceat(t, starts)[ep]
+    return X, starts, ep, t
+
+
+def fit(rows, cols, l2=1e-3, steps=400, lr=0.05):
+    """Softmax over each episode's hypotheses against the soft best (listwise)."""
+    X, starts, ep, t = listwise(rows, cols)
     mu, sd = X.mean(0), X.std(0) + 1e-9
     Xn = (X - mu) / sd
     w = np.zeros(len(cols))

@@ -20,6 +20,7 @@ method:
   seed: 0
   success_ndtw: 0.87       # the paper's "accuracy": nDTW above this
   lazy_round_nodes: 8      # lazy grounding rounds of ~8 nodes: fewer rounds, a few more calls
+  rerank: {top: 0}        # no reranker (method.rerank is fitted for the fitted weights, not these)
   weights:                 # of the combined ranking, tuned on train
     goal: 1.0
     alignment: 2.0

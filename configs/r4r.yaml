@@ -24,6 +24,7 @@ method:
   seed: 0
   success_ndtw: 0.87       # the paper's "accuracy": nDTW above this
   lazy_round_nodes: 8      # lazy grounding rounds of ~8 nodes: fewer rounds, a few more calls
+  rerank: {top: 0}        # no reranker (method.rerank is not fitted on R4R)
   weights:                 # of the combined ranking, tuned on train
     goal: 1.0
     alignment: 4.0         # R4R train: 2.0 -> 4.0

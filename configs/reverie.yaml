@@ -37,6 +37,7 @@ method:
   seed: 0
   success_ndtw: 0.87
   lazy_round_nodes: 8
+  rerank: {top: 0}        # no reranker (method.rerank is not fitted on REVERIE)
   length_prior_from: reverie # P(hops | words) counted on REVERIE train, not R2R train
   weights:                 # fitted on REVERIE train (travel fit-ranking --task reverie), from
                            # configs/hand-weighted.yaml's; direction and the turns fixed at its

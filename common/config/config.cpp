@@ -126,7 +126,7 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
   const YAML::Node method = root["method"];
   reader.check_keys(method, "method", {"top_k", "repeats", "seed", "success_ndtw", "ranking", "hypotheses", "routes",
                                        "max_hops", "keep_hypotheses", "waypoints", "weights", "lazy_grounding",
-                                       "lazy_round_nodes", "length_prior_from"});
+                                       "lazy_round_nodes", "length_prior_from", "rerank"});
   reader.read(method, "top_k", "method", c.method.top_k);
   reader.read(method, "repeats", "method", c.method.repeats);
   reader.read(method, "seed", "method", c.method.seed);
@@ -150,6 +150,16 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
       reader.read(weights, std::string(kRankingTermNames[t]), "method.weights", w.terms[t]);
     reader.read(weights, "goal_room", "method.weights", w.goal_room);
     reader.read(weights, "goal_object", "method.weights", w.goal_object);
+    const YAML::Node rerank = method["rerank"];
+    reader.check_keys(rerank, "method.rerank", {"top", "mean", "scale", "hidden", "bias", "output", "linear"});
+    Reranker& r = c.method.rerank;
+    reader.read(rerank, "top", "method.rerank", r.top);
+    reader.read(rerank, "mean", "method.rerank", r.mean);
+    reader.read(rerank, "scale", "method.rerank", r.scale);
+    reader.read(rerank, "hidden", "method.rerank", r.hidden);
+    reader.read(rerank, "bias", "method.rerank", r.bias);
+    reader.read(rerank, "output", "method.rerank", r.output);
+    reader.read(rerank, "linear", "method.rerank", r.linear);
   }
   if (c.method.max_hops < 1) reader.fail("method.max_hops", "must be at least 1");
   if (c.method.keep_hypotheses < 1) reader.fail("method.keep_hypotheses", "must be at least 1");
@@ -159,6 +169,9 @@ Config parse_config(const std::string& yaml_text, const std::filesystem::path& s
   if (c.method.top_k < 1) reader.fail("method.top_k", "must be at least 1");
   if (c.method.lazy_round_nodes < 1) reader.fail("method.lazy_round_nodes", "must be at least 1");
   if (c.method.repeats < 1) reader.fail("method.repeats", "must be at least 1");
+  if (c.method.rerank.top < 0) reader.fail("method.rerank.top", "must be at least 0 (0: no reranking)");
+  if (const std::string wrong = c.method.rerank.shape_error(); c.method.rerank.active() && !wrong.empty())
+    reader.fail("method.rerank", wrong);
 
   const YAML::Node backends = root["backends"];
   reader.check_keys(backends, "backends", {"landmarks", "retrieval", "grounding", "rating", "captioning"});

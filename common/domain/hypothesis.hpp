@@ -13,9 +13,10 @@ struct Hypothesis {
   Path path;                // start ... goal
   // Geometry (describe_geometry): the first step's heading relative to the start heading, in
   // degrees, positive = clockwise = to the right (0 for a path of one node); the goal's height
-  // above the start in metres.
+  // above the start, and the path's length, in metres.
   double first_turn_deg = 0.0;
   double rise = 0.0;
+  double metres = 0.0;
   // Its turns and climbs as letters in order (common/method/actions.hpp).
   std::string actions{};
 };

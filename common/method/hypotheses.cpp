@@ -71,6 +71,7 @@ PathGeometry path_geometry(const NavGraph& map, double heading, const std::vecto
   for (int i : path) positions.push_back(map.position(i));
   const Eigen::Vector3d& start = positions.front();
   g.rise = positions.back().z() - start.z();
+  for (size_t k = 1; k < positions.size(); ++k) g.metres += (positions[k] - positions[k - 1]).norm();
   if (positions.size() < 2) return g;
   const Eigen::Vector3d step = positions[1] - start;
   double turn = std::atan2(step.x(), step.y()) - heading;
@@ -84,13 +85,13 @@ PathGeometry path_geometry(const NavGraph& map, double heading, const std::vecto
   return g;
 }
 
-PathFeatures path_features(double goal_score, size_t path_nodes, double first_turn_deg, double rise,
+PathFeatures path_features(double goal_score, size_t path_nodes, double first_turn_deg, double rise, double metres,
                            std::string actions) {
-  return {goal_score, static_cast<int>(path_nodes) - 1, first_turn_deg, rise, std::move(actions)};
+  return {goal_score, static_cast<int>(path_nodes) - 1, first_turn_deg, rise, metres, std::move(actions)};
 }
 
 PathFeatures path_features(const Hypothesis& h) {
-  return path_features(h.goal_score, h.path.size(), h.first_turn_deg, h.rise, h.actions);
+  return path_features(h.goal_score, h.path.size(), h.first_turn_deg, h.rise, h.metres, h.actions);
 }
 
 std::vector<PathFeatures> path_features(const std::vector<Hypothesis>& hypotheses) {

@@ -25,10 +25,11 @@ struct PathFeatures {
   int hops = 0;  // path nodes - 1
   double first_turn_deg = 0.0;
   double rise = 0.0;
+  double metres = 0.0;
   std::string actions;
 };
 // Of a path of `path_nodes` nodes, however its hypothesis is held.
-PathFeatures path_features(double goal_score, size_t path_nodes, double first_turn_deg, double rise,
+PathFeatures path_features(double goal_score, size_t path_nodes, double first_turn_deg, double rise, double metres,
                            std::string actions);
 PathFeatures path_features(const Hypothesis& hypothesis);
 std::vector<PathFeatures> path_features(const std::vector<Hypothesis>& hypotheses);
@@ -53,11 +54,12 @@ HypothesisSet plan_hypotheses(const NavGraph& map, const ViewpointId& start, con
 // Every node's score in map order: its first entry in `goals`, 0 where it has none.
 std::vector<double> node_scores(const NavGraph& map, const std::vector<ScoredNode>& goals);
 
-// What a hypothesis's first_turn_deg, rise and actions hold, of a path given by map indices,
-// start first. `heading` is the simulator's: radians, 0 facing +y, clockwise.
+// What a hypothesis's first_turn_deg, rise, metres and actions hold, of a path given by map
+// indices, start first. `heading` is the simulator's: radians, 0 facing +y, clockwise.
 struct PathGeometry {
   double first_turn_deg = 0.0;
   double rise = 0.0;
+  double metres = 0.0;
   std::string actions;
 };
 PathGeometry path_geometry(const NavGraph& map, double heading, const std::vector<int>& path);

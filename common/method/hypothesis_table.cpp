@@ -24,6 +24,7 @@ HypothesisTable HypothesisTable::of(const std::vector<Hypothesis>& hypotheses) {
     t.goal_scores.push_back(h.goal_score);
     t.first_turn_deg.push_back(h.first_turn_deg);
     t.rise.push_back(h.rise);
+    t.metres.push_back(h.metres);
     t.actions.push_back(h.actions);
   }
   return t;
@@ -37,6 +38,7 @@ Hypothesis HypothesisTable::hypothesis(size_t h) const {
   for (size_t i = path_begin(h); i < path_end(h); ++i) out.path.push_back(nodes[static_cast<size_t>(path_nodes[i])]);
   out.first_turn_deg = first_turn_deg[h];
   out.rise = rise[h];
+  out.metres = metres[h];
   out.actions = actions[h];
   return out;
 }
@@ -59,18 +61,18 @@ std::vector<PathFeatures> HypothesisTable::path_features() const {
   out.reserve(size());
   for (size_t h = 0; h < size(); ++h)
     out.push_back(travel::path_features(goal_scores[h], path_end(h) - path_begin(h), first_turn_deg[h], rise[h],
-                                        actions[h]));
+                                        metres[h], actions[h]));
   return out;
 }
 
 std::string HypothesisTable::problem() const {
   const size_t n = size();
   if (goals.size() != n || goal_scores.size() != n || first_turn_deg.size() != n || rise.size() != n ||
-      actions.size() != n)
+      metres.size() != n || actions.size() != n)
     return std::to_string(n) + " path_ends but " + std::to_string(goals.size()) + " goals, " +
            std::to_string(goal_scores.size()) + " goal_scores, " + std::to_string(first_turn_deg.size()) +
-           " first_turn_deg, " + std::to_string(rise.size()) + " rise and " +
-           std::to_string(actions.size()) + " actions";
+           " first_turn_deg, " + std::to_string(rise.size()) + " rise, " + std::to_string(metres.size()) +
+           " metres and " + std::to_string(actions.size()) + " actions";
   if (std::string problem = paths_problem(path_nodes, path_ends, nodes.size()); !problem.empty()) return problem;
   const auto in_range = [&](int32_t i) { return i >= 0 && static_cast<size_t>(i) < nodes.size(); };
   for (size_t h = 0; h < n; ++h)
@@ -116,6 +118,7 @@ HypothesisPlan plan_all_hypotheses(const NavGraph& map, const ViewpointId& start
   if (t.size() == 0) plan.problem = kNoReachableGoal;
   t.first_turn_deg.assign(t.size(), 0.0);
   t.rise.assign(t.size(), 0.0);
+  t.metres.assign(t.size(), 0.0);
   t.actions.assign(t.size(), std::string());
   return plan;
 }
@@ -131,6 +134,7 @@ void describe_geometry(const NavGraph& map, double heading, HypothesisTable& t) 
     PathGeometry g = path_geometry(map, heading, path);
     t.first_turn_deg[h] = g.first_turn_deg;
     t.rise[h] = g.rise;
+    t.metres[h] = g.metres;
     t.actions[h] = std::move(g.actions);
   }
 }

@@ -17,7 +17,7 @@ struct HypothesisTable {
   std::vector<int32_t> path_nodes;  // every path's nodes, one path after another, into `nodes`
   std::vector<int32_t> path_ends;   // hypothesis h's path is path_nodes[path_ends[h - 1], path_ends[h])
   std::vector<int32_t> goals;       // into `nodes`
-  std::vector<double> goal_scores, first_turn_deg, rise;
+  std::vector<double> goal_scores, first_turn_deg, rise, metres;
   std::vector<std::string> actions;
 
   static HypothesisTable of(const std::vector<Hypothesis>& hypotheses);

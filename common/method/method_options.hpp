@@ -6,6 +6,7 @@
 #include "common/domain/episode.hpp"
 #include "common/method/combined_ranking.hpp"
 #include "common/method/length_prior.hpp"
+#include "common/method/rerank.hpp"
 
 namespace travel {
 
@@ -37,6 +38,7 @@ struct MethodOptions {
   // hypotheses go through (common/method/waypoint_hypotheses.hpp); 0: none.
   int waypoints = 0;
   RankingWeights weights;    // combined ranking
+  Reranker rerank = fitted_reranker();  // combined ranking: the choice among its best few
   // combined ranking: P(hops | words) from the training split (load_length_prior).
   std::shared_ptr<const LengthPrior> length_prior;
   // Whose training split the length prior is counted on (config method.length_prior_from:
@@ -46,6 +48,11 @@ struct MethodOptions {
   // no longer matter. The choice, its tie breaks and the kept hypotheses stay the same.
   bool lazy_grounding = true;
   int lazy_round_nodes = 8;  // a lazy round grounds hypotheses best-first until this many nodes
+
+  // Whether `rerank` chooses: it reranks the combined ranking of all_nodes hypotheses.
+  bool reranking() const {
+    return rerank.active() && ranking == Ranking::kCombined && hypotheses == HypothesisMode::kAllNodes;
+  }
 };
 
 }  // namespace travel

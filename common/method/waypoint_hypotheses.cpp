@@ -73,6 +73,7 @@ void add_waypoint_hypotheses(const NavGraph& map, const ViewpointId& start, cons
       t.goal_scores.push_back(scores[static_cast<size_t>(g)]);
       t.first_turn_deg.push_back(0.0);
       t.rise.push_back(0.0);
+      t.metres.push_back(0.0);
       t.actions.emplace_back();
     }
   }

@@ -1,10 +1,12 @@
 #include "common/pipeline/ranking.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 
 #include "common/core/error.hpp"
 #include "common/method/pano2land.hpp"
+#include "common/method/rerank.hpp"
 #include "common/method/selection.hpp"
 
 namespace travel {
@@ -40,8 +42,22 @@ Alignment rank_hypotheses(const std::vector<PathFeatures>& paths, const std::vec
                           const std::string& episode_id) {
   if (options.ranking != Ranking::kCombined) return align_hypotheses(matrices, options, episode_id);
   if (!options.length_prior) throw Error("combined ranking without a length prior (prepare_method was not called)");
-  return choose_best(combined_scores(paths, matrices, read_cues(instruction), *options.length_prior, options.weights),
-                     options, episode_id);
+  const InstructionCues cues = read_cues(instruction);
+  Alignment a = choose_best(combined_scores(paths, matrices, cues, *options.length_prior, options.weights), options,
+                            episode_id);
+  // Of the keep best at most: lazy grounding finishes those (grounding_schedule.hpp).
+  const Reranker& rerank = options.rerank;
+  if (!options.reranking() || a.scores.empty()) return a;
+  const std::vector<size_t> top =
+      best_scoring(a.scores, static_cast<size_t>(std::min(rerank.top, std::max(1, options.keep_hypotheses))));
+  size_t best = top.front();
+  double best_score = -std::numeric_limits<double>::infinity();
+  for (size_t h : top) {
+    const double s = rerank.score(rerank_inputs(a.scores[h], paths[h].hops, paths[h].metres, cues.words));
+    if (s > best_score) best = h, best_score = s;
+  }
+  a.chosen.assign(static_cast<size_t>(options.repeats), static_cast<int>(best));
+  return a;
 }
 
 namespace {
@@ -55,11 +71,8 @@ std::vector<size_t> best_indices(const EpisodeResult& result, size_t n, size_t k
     std::iota(kept_indices.begin(), kept_indices.end(), 0);
     return kept_indices;
   }
-  std::vector<size_t> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return result.scores[a] > result.scores[b]; });
   std::vector<char> kept(n, 0);
-  for (size_t i = 0; i < keep; ++i) kept[order[i]] = 1;
+  for (size_t i : best_scoring(result.scores, keep)) kept[i] = 1;
   for (int c : result.chosen)
     if (c >= 0) kept[c] = 1;
   for (size_t i = 0; i < n; ++i)

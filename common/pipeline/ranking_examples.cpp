@@ -23,8 +23,12 @@ std::vector<RankingExample> ranking_examples(const std::vector<EpisodeResult>& r
     e.scan = r.episode.scan;
     e.terms.resize(static_cast<Eigen::Index>(r.hypotheses.size()), kRankingTermCount);
     e.ndtw.resize(static_cast<Eigen::Index>(r.hypotheses.size()));
+    e.steps_and_metres.resize(static_cast<Eigen::Index>(r.hypotheses.size()), 2);
+    e.words = cues.words;
     for (size_t h = 0; h < r.hypotheses.size(); ++h) {
-      const RankingTerms t = ranking_terms(path_features(r.hypotheses[h]), r.grounding[h], cues, *options.length_prior);
+      const PathFeatures path = path_features(r.hypotheses[h]);
+      const RankingTerms t = ranking_terms(path, r.grounding[h], cues, *options.length_prior);
+      e.steps_and_metres.row(static_cast<Eigen::Index>(h)) << path.hops, path.metres;
       for (size_t k = 0; k < kRankingTermCount; ++k) e.terms(static_cast<Eigen::Index>(h), static_cast<Eigen::Index>(k)) = t[k];
       e.ndtw[static_cast<Eigen::Index>(h)] =
           object_goal ? score_path(world, *scene, r.episode, r.hypotheses[h].path, std::nullopt).spl

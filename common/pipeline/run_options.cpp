@@ -108,6 +108,16 @@ OptionEntries run_options(const Config& config) {
   out["method.weights.goal_room"] = number_text(m.weights.goal_room);
   // Only when set, so that the digest of every earlier run stays what it was.
   if (m.weights.goal_object != 0) out["method.weights.goal_object"] = number_text(m.weights.goal_object);
+  if (m.reranking()) {  // only where it chooses, so that the digest of every other run stays
+    out["method.rerank.top"] = std::to_string(m.rerank.top);
+    std::string numbers;
+    const auto add = [&](const std::vector<double>& v) {
+      for (double x : v) numbers += (numbers.empty() ? "" : " ") + number_text(x);
+    };
+    for (const auto* v : {&m.rerank.mean, &m.rerank.scale, &m.rerank.linear, &m.rerank.bias, &m.rerank.output}) add(*v);
+    for (const auto& row : m.rerank.hidden) add(row);
+    out["method.rerank.weights"] = numbers;
+  }
   const EmbeddedTextOptions text = embedded_text_options(config);
   add_backend(config.landmarks, "landmarks", text, out);
   add_backend(config.retrieval, "retrieval", text, out);
@@ -125,7 +135,9 @@ OptionEntries stage_options(const OptionEntries& run, const std::string& stage) 
       {"retrieval", {"map", "backends.retrieval.", "backends.grounding.kind", "backends.grounding.threshold"}},
       {"paths", {"map", "method.hypotheses", "method.routes", "method.max_hops"}},
       {"grounding", {"backends.grounding."}},
-      {"alignment", {"method.ranking", "method.weights.", "method.length_prior_from"}},
+      {"alignment",
+       {"method.ranking", "method.weights.", "method.rerank.", "method.hypotheses", "method.keep_hypotheses",
+        "method.length_prior_from"}},
       {"rating", {"backends.rating."}},
       {"evaluator", {"map", "method.repeats", "method.success_ndtw"}},
   };

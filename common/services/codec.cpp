@@ -63,6 +63,7 @@ void to_proto(const std::vector<Hypothesis>& hypotheses, google::protobuf::Repea
     for (const auto& vp : h.path) m->add_path(vp);
     m->set_first_turn_deg(h.first_turn_deg);
     m->set_rise(h.rise);
+    m->set_metres(h.metres);
     m->set_actions(h.actions);
   }
 }
@@ -70,7 +71,8 @@ void to_proto(const std::vector<Hypothesis>& hypotheses, google::protobuf::Repea
 std::vector<Hypothesis> from_proto(const google::protobuf::RepeatedPtrField<v1::Hypothesis>& hypotheses) {
   std::vector<Hypothesis> out;
   for (const auto& h : hypotheses)
-    out.push_back({h.goal(), h.goal_score(), to_vector(h.path()), h.first_turn_deg(), h.rise(), h.actions()});
+    out.push_back(
+        {h.goal(), h.goal_score(), to_vector(h.path()), h.first_turn_deg(), h.rise(), h.metres(), h.actions()});
   return out;
 }
 
@@ -84,6 +86,7 @@ void add_path_columns(const HypothesisTable& table, Message* out) {
   out->mutable_goal_scores()->Add(table.goal_scores.begin(), table.goal_scores.end());
   out->mutable_first_turn_deg()->Add(table.first_turn_deg.begin(), table.first_turn_deg.end());
   out->mutable_rise()->Add(table.rise.begin(), table.rise.end());
+  out->mutable_metres()->Add(table.metres.begin(), table.metres.end());
   for (const auto& a : table.actions) out->add_actions(a);
 }
 
@@ -106,6 +109,7 @@ HypothesisTable from_proto(v1::HypothesisTable&& m) {
   t.goal_scores = to_vector(m.goal_scores());
   t.first_turn_deg = to_vector(m.first_turn_deg());
   t.rise = to_vector(m.rise());
+  t.metres = to_vector(m.metres());
   t.actions.reserve(static_cast<size_t>(m.actions_size()));
   for (auto& a : *m.mutable_actions()) t.actions.push_back(std::move(a));
   if (const auto problem = t.problem(); !problem.empty())
@@ -166,11 +170,12 @@ RankingInputs from_proto(const v1::AlignmentRequest& m) {
     return net::ServiceError(v1::STATUS_CODE_INVALID_ARGUMENT, "travel.v1.AlignmentRequest: " + why);
   };
   const int n = m.path_ends_size();
-  if (m.goal_scores_size() != n || m.first_turn_deg_size() != n || m.rise_size() != n ||
+  if (m.goal_scores_size() != n || m.first_turn_deg_size() != n || m.rise_size() != n || m.metres_size() != n ||
       m.actions_size() != n)
     throw invalid(std::to_string(n) + " path_ends but " + std::to_string(m.goal_scores_size()) + " goal_scores, " +
                   std::to_string(m.first_turn_deg_size()) + " first_turn_deg, " + std::to_string(m.rise_size()) +
-                  " rise and " + std::to_string(m.actions_size()) + " actions");
+                  " rise, " + std::to_string(m.metres_size()) + " metres and " + std::to_string(m.actions_size()) +
+                  " actions");
   check_shape(m.node_cells());
   const size_t rows = m.node_cells().row_count(), nodes = m.node_cells().column_count();
   const std::vector<int32_t> path_nodes = to_vector(m.path_nodes()), path_ends = to_vector(m.path_ends());
@@ -183,7 +188,7 @@ RankingInputs from_proto(const v1::AlignmentRequest& m) {
   for (int h = 0; h < n; ++h) {
     const size_t begin = h == 0 ? 0 : static_cast<size_t>(path_ends[h - 1]), end = static_cast<size_t>(path_ends[h]);
     in.paths.push_back(
-        path_features(m.goal_scores(h), end - begin, m.first_turn_deg(h), m.rise(h), m.actions(h)));
+        path_features(m.goal_scores(h), end - begin, m.first_turn_deg(h), m.rise(h), m.metres(h), m.actions(h)));
     GroundingMatrix& matrix = in.matrices.emplace_back(rows);
     for (size_t i = 0; i < rows; ++i) {
       matrix[i].reserve(end - begin);

@@ -40,6 +40,25 @@ data:
         climbs_extra: 0.670    # subtracted per climb of the path not said
         last_seen: 0.380       # the last landmark's best grounding on the path
         goal_room: 1.0         # all_nodes: goal score + this x the goal's room evidence (not fitted)
+      rerank:                  # the choice among the ranking's 3 best: a small network over the
+                               # score, the steps and log metres against the words
+                               # (common/method/rerank.hpp), fitted on train by `travel fit-ranking
+                               # --split train --fixed <every term>`; {top: 0} turns it off
+        top: 3
+        mean: [9.716, 5.0661, 2.2705, 7.2615]
+        scale: [2.1101, 0.87332, 0.32923, 1.6319]
+        linear: [0.85235, 0.15522, 0.17095, 0.4448]
+        bias: [0.1699, -0.01093, -0.40638, -0.031804, -0.6217, -0.18783, -0.032386, 0.22622]
+        output: [-0.49541, -0.14345, -0.44308, -0.269, -0.95551, -0.65228, -0.26996, -0.8218]
+        hidden:
+          - [-0.21318, 0.13108, 0.089394, -0.35939]
+          - [-0.1181, -0.032249, -0.0046433, -0.055197]
+          - [0.079919, -0.29419, 0.065532, -0.11654]
+          - [-0.20599, -0.038802, -0.0042659, -0.069115]
+          - [-0.060664, 0.21941, 0.62796, -0.29891]
+          - [0.17093, 0.4994, 0.2779, 0.050405]
+          - [-0.20643, -0.037818, -0.0059159, -0.068621]
+          - [-0.027461, -0.24895, 0.72302, 0.30477]
     
     backends:
       landmarks:

@@ -10,6 +10,7 @@ python3 "$source_dir/tools/demo_world/make_demo_world.py" "$world" >/dev/null
 "$travel" fit-ranking --config "$source_dir/configs/hand-weighted.yaml" --data "$world" --split train \
   --fixed goal,turns --out "$dir/fitted.yaml" 2>&1 | tee "$dir/log.txt"
 grep -qE "all [0-9]+ episodes: chosen nDTW [0-9.]+ -> [0-9.]+" "$dir/log.txt"
+grep -qE "reranking its 3 best, all [0-9]+ episodes: chosen nDTW [0-9.]+ -> [0-9.]+" "$dir/log.txt"
 python3 - "$source_dir/configs/hand-weighted.yaml" "$dir/fitted.yaml" <<'PY'
 import sys, yaml
 before, after = (yaml.safe_load(open(f)) for f in sys.argv[1:])
@@ -21,11 +22,20 @@ assert w1["goal"] == w0["goal"] and w1["turns"] == w0.get("turns", 0.0), (w0, w1
 assert w1["goal_room"] == w0["goal_room"]
 assert any(w1[t] != w0.get(t) for t in terms if t not in ("goal", "turns")), "nothing was fitted"
 assert all(w1[t] >= 0 for t in ("alignment", "penultimate", "last_seen")), w1
-del before["method"]["weights"], after["method"]["weights"]
+r = after["method"]["rerank"]  # fitted over the fitted ranking's 3 best (common/method/rerank.hpp)
+assert r["top"] == 3 and len(r["hidden"]) == 8 and all(len(row) == 4 for row in r["hidden"]), r
+assert len(r["bias"]) == len(r["output"]) == 8 and len(r["mean"]) == len(r["scale"]) == len(r["linear"]) == 4, r
+assert before["method"]["rerank"] == {"top": 0}, before["method"]
+del before["method"]["weights"], after["method"]["weights"], before["method"]["rerank"], after["method"]["rerank"]
 assert before == after, "the rest of the config is not the input's"
 PY
 "$travel" run --config "$dir/fitted.yaml" --data "$world" --split val_seen --out "$dir/run" >/dev/null 2>&1
 test -s "$dir/run/summary.json"
+grep -q '"method.rerank.top": "3"' "$dir/run/summary.json"
+# --rerank-top 0 writes no reranker, and says so: the built-in one does not take its place.
+"$travel" fit-ranking --data "$world" --split train --rerank-top 0 --out "$dir/plain.yaml" >"$dir/plain-log.txt" 2>&1
+if grep -q "reranking" "$dir/plain-log.txt"; then exit 1; fi
+python3 -c 'import sys, yaml; assert yaml.safe_load(open(sys.argv[1]))["method"]["rerank"] == {"top": 0}' "$dir/plain.yaml"
 # REVERIE (the demo world has its val seen only; it stands in for a training split here): each
 # hypothesis scored by REVERIE's SPL, and the fitted config runs as a REVERIE run.
 "$travel" fit-ranking --task reverie --config "$source_dir/configs/hand-weighted.yaml" --data "$world" \

@@ -68,8 +68,8 @@ TEST(CodecMatrix, ARaggedMatrixIsNotSent) {
 // An alignment request sends each node's cells once (not once per path through it) and gives
 // the ranking back every hypothesis's matrix and path features.
 TEST(CodecAlignmentRequest, CarriesEachNodeOnceAndGivesBackEveryHypothesisMatrix) {
-  const std::vector<Hypothesis> hypotheses{{"g1", 0.75, {"s", "a", "g1"}, -35.5, 0.0, "LR"},
-                                           {"a", 0.5, {"s", "a"}, -35.5, 0.25, "L"},
+  const std::vector<Hypothesis> hypotheses{{"g1", 0.75, {"s", "a", "g1"}, -35.5, 0.0, 7.5, "LR"},
+                                           {"a", 0.5, {"s", "a"}, -35.5, 0.25, 3.0, "L"},
                                            {"s", 0.0, {"s"}, 0.0, -2.5}};
   MethodOptions options;
   options.lazy_grounding = false;
@@ -90,9 +90,11 @@ TEST(CodecAlignmentRequest, CarriesEachNodeOnceAndGivesBackEveryHypothesisMatrix
     EXPECT_EQ(back.paths[h].hops, schedule.paths()[h].hops);
     EXPECT_EQ(back.paths[h].first_turn_deg, schedule.paths()[h].first_turn_deg);
     EXPECT_EQ(back.paths[h].rise, schedule.paths()[h].rise);
+    EXPECT_EQ(back.paths[h].metres, schedule.paths()[h].metres);
     EXPECT_EQ(back.paths[h].actions, schedule.paths()[h].actions);
   }
   EXPECT_EQ(back.paths[0].actions, "LR");
+  EXPECT_EQ(back.paths[0].metres, 7.5);
   EXPECT_EQ(back.paths[0].hops, 2);
   EXPECT_EQ(back.paths[2].hops, 0);
 }
@@ -106,6 +108,7 @@ TEST(CodecAlignmentRequest, ARequestThatIsNotOneIsRefusedNamingWhatIsWrong) {
   const std::vector<std::pair<std::string, std::function<void(v1::AlignmentRequest&)>>> broken{
       {"goal_scores", [](auto& r) { r.add_path_ends(5); }},                   // more ends than features
       {"rise", [](auto& r) { r.clear_rise(); }},
+      {"metres", [](auto& r) { r.clear_metres(); }},
       {"actions", [](auto& r) { r.clear_actions(); }},
       {"without nodes", [](auto& r) { r.set_path_ends(1, 2); }},             // an empty path
       {"path_ends end at", [](auto& r) { r.add_path_nodes(0); }},            // a node after the last end
@@ -130,8 +133,8 @@ TEST(CodecAlignmentRequest, ARequestThatIsNotOneIsRefusedNamingWhatIsWrong) {
 TEST(CodecHypotheses, ATableCarriesTheHypothesesAndTheirSharedNodesOnce) {
   const std::string start = "start-0123456789abcdef0123456789", a = "node-a-0123456789abcdef012345678",
                     b = "node-b-0123456789abcdef012345678";
-  const std::vector<Hypothesis> hypotheses{{a, 0.75, {start, a}, -30.0, 0.5, "U"},
-                                           {b, 0.25, {start, a, b}, -30.0, 1.25, "UR"},
+  const std::vector<Hypothesis> hypotheses{{a, 0.75, {start, a}, -30.0, 0.5, 2.5, "U"},
+                                           {b, 0.25, {start, a, b}, -30.0, 1.25, 4.75, "UR"},
                                            {start, 0.0, {start}, 0.0, 0.0},
                                            {b, -1.0, {start, a}, 180.0, -2.25}};  // a goal off its path
   v1::PathsReply reply;
@@ -148,6 +151,7 @@ TEST(CodecHypotheses, ATableCarriesTheHypothesesAndTheirSharedNodesOnce) {
     EXPECT_EQ(back[h].path, hypotheses[h].path);
     EXPECT_EQ(back[h].first_turn_deg, hypotheses[h].first_turn_deg);
     EXPECT_EQ(back[h].rise, hypotheses[h].rise);
+    EXPECT_EQ(back[h].metres, hypotheses[h].metres);
     EXPECT_EQ(back[h].actions, hypotheses[h].actions);
   }
   const std::vector<Hypothesis> some = table.hypotheses({3, 1});
@@ -158,6 +162,7 @@ TEST(CodecHypotheses, ATableCarriesTheHypothesesAndTheirSharedNodesOnce) {
   for (size_t h = 0; h < hypotheses.size(); ++h) {
     EXPECT_EQ(features[h].hops, wanted[h].hops);
     EXPECT_EQ(features[h].goal_score, wanted[h].goal_score);
+    EXPECT_EQ(features[h].metres, wanted[h].metres);
   }
 }
 

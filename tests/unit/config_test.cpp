@@ -104,6 +104,21 @@ TEST(Config, ShippedConfigsParse) {
             Task::kReverie);
 }
 
+TEST(Config, TheRerankerIsBuiltInAndCanBeTurnedOff) {
+  EXPECT_TRUE(parse_config("", "").method.rerank.active());
+  EXPECT_FALSE(parse_config("method: {rerank: {top: 0}}", "c.yaml").method.rerank.active());
+  EXPECT_EQ(parse_config("method: {rerank: {top: 5}}", "c.yaml").method.rerank.top, 5);
+  for (const char* bad : {"method: {rerank: {top: -1}}", "method: {rerank: {bias: [1, 2]}}",
+                          "method: {rerank: {mean: oops}}", "method: {rerank: {units: 4}}"}) {
+    try {
+      parse_config(bad, "c.yaml");
+      FAIL() << bad << " accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("c.yaml: 'method.rerank"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(Config, LengthPriorFromNamesATask) {
   EXPECT_EQ(parse_config("", "").method.length_prior_from, Task::kR2R);
   EXPECT_EQ(parse_config("method: {length_prior_from: reverie}", "c.yaml").method.length_prior_from, Task::kReverie);

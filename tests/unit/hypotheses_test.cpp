@@ -144,7 +144,8 @@ TEST(AllNodeHypotheses, NodeScoresInMapOrder) {
 }
 
 // The table's geometry, against values worked out by hand: the first step's bearing (0 towards
-// +y, clockwise) less the start heading, and the goal's height above the start; and each
+// +y, clockwise) less the start heading, the goal's height above the start and the path's
+// length; and each
 // hypothesis's own path_geometry agrees with it to the bit.
 TEST(AllNodeHypotheses, TheTableHasEachHypothesisGeometry) {
   NavGraph g("s", {"a", "b", "c", "d"}, {{0, 0, 0}, {1, 0, 0}, {0, 1, 3}, {1, 2, -1}}, {{0, 1}, {0, 2}, {2, 3}});
@@ -156,15 +157,18 @@ TEST(AllNodeHypotheses, TheTableHasEachHypothesisGeometry) {
   // a -> b is due +x (bearing 90); a -> c, and d by way of c, due +y (bearing 0).
   const std::map<std::string, std::pair<double, double>> by_hand{
       {"b", {90.0 - heading_deg, 0.0}}, {"c", {-heading_deg, 3.0}}, {"d", {-heading_deg, -1.0}}};
+  const std::map<std::string, double> metres{{"b", 1.0}, {"c", std::sqrt(10.0)}, {"d", std::sqrt(10.0) + std::sqrt(18.0)}};
   for (size_t h = 0; h < hypotheses.size(); ++h) {
     const auto& [turn, rise] = by_hand.at(hypotheses[h].goal);
     EXPECT_NEAR(plan.table.first_turn_deg[h], turn, 1e-9) << hypotheses[h].goal;
     EXPECT_NEAR(plan.table.rise[h], rise, 1e-12) << hypotheses[h].goal;
+    EXPECT_NEAR(plan.table.metres[h], metres.at(hypotheses[h].goal), 1e-12) << hypotheses[h].goal;
     std::vector<int> path;
     for (const auto& vp : hypotheses[h].path) path.push_back(g.require_index(vp));
     const PathGeometry one = path_geometry(g, 0.3, path);
     EXPECT_EQ(plan.table.first_turn_deg[h], one.first_turn_deg) << hypotheses[h].goal;
     EXPECT_EQ(plan.table.rise[h], one.rise) << hypotheses[h].goal;
+    EXPECT_EQ(plan.table.metres[h], one.metres) << hypotheses[h].goal;
   }
 }
 
