@@ -7,7 +7,7 @@
 //
 // Worked example (tests/unit/ranking_fit_test.cpp): episodes whose best hypothesis is always
 // the one with the most "turns" get a clearly positive turns weight, and choose it; a reranker
-// learns what no weighted sum can (the turns count only where the goal's score is low).
+// learns a preferred length (the path nearest 10 m), which no weight on its inputs can express.
 #include <string>
 #include <vector>
 
@@ -19,8 +19,8 @@
 namespace travel {
 
 // One episode's hypotheses: terms (hypotheses x kRankingTermCount) and each one's quality in
-// [0, 1] (`ndtw`: R2R's nDTW; a REVERIE episode's SPL, common/pipeline/ranking_examples.hpp).
-// What the reranker reads besides the score: each hypothesis's steps and metres, and the
+// [0, 1] (`ndtw`: R2R's nDTW; a REVERIE episode's SPL, common/pipeline/ranking_examples.hpp);
+// and what the reranker reads besides the score: each one's steps and metres, and the
 // instruction's words (rerank.hpp).
 struct RankingExample {
   std::string scan;

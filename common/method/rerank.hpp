@@ -14,7 +14,6 @@
 #include <string>
 #include <vector>
 
-
 namespace travel {
 
 // The score, the steps, log(metres) and log(metres) x log(words) (metres at least 0.5, words
@@ -30,7 +29,7 @@ struct Reranker {
   std::vector<double> bias, output;         // one per unit
 
   bool active() const { return top > 0; }
-  // What is wrong with the shapes ("hidden row 2 has 12 weights, not 13"); empty when none.
+  // What is wrong with the shapes ("hidden row 2 has 3 weights, not 4"); empty when none.
   std::string shape_error() const;
   double score(const RerankInputs& inputs) const;
 };

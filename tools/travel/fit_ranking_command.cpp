@@ -1,7 +1,7 @@
-// travel fit-ranking: fits the combined ranking's weights on a training split (ranking_fit.hpp)
-// and writes the config with them. --task reverie fits on REVERIE's split: the right hypotheses
-// are those from whose end the target is seen (the shorter the better), and perception reads
-// captions only, as a REVERIE run's does.
+// travel fit-ranking: fits the combined ranking's weights on a training split (ranking_fit.hpp),
+// and a reranker of their best few (rerank.hpp), and writes the config with them. --task
+// reverie fits on REVERIE's split: the right hypotheses are those from whose end the target is
+// seen (the shorter the better), and perception reads captions only, as a REVERIE run's does.
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <yaml-cpp/yaml.h>
