@@ -115,11 +115,11 @@ std::vector<RankingExample> best_of(const std::vector<RankingExample>& examples,
   std::vector<RankingExample> out;
   out.reserve(examples.size());
   for (const auto& e : examples) {
+    if (e.steps_and_metres.rows() != e.terms.rows())
+      throw Error("fit reranker: an example without each hypothesis's steps and metres");
     const Eigen::VectorXd scores = e.terms * w;
     const std::vector<size_t> best =
         best_scoring({scores.data(), scores.data() + scores.size()}, static_cast<size_t>(std::max(top, 1)));
-    if (e.steps_and_metres.rows() != e.terms.rows())
-      throw Error("fit reranker: an example without each hypothesis's steps and metres");
     RankingExample narrowed{e.scan, Eigen::MatrixXd(best.size(), kRerankInputs), Eigen::VectorXd(best.size()), {},
                             e.words};
     for (size_t i = 0; i < best.size(); ++i) {
@@ -179,12 +179,9 @@ Reranker fit_reranker(const std::vector<RankingExample>& narrowed, const RerankF
 }
 
 size_t reranked_best(const RankingExample& narrowed, const Reranker& rerank) {
-  size_t best = 0;
-  double best_score = -std::numeric_limits<double>::infinity();
-  for (Eigen::Index h = 0; h < narrowed.terms.rows(); ++h)
-    if (const double s = rerank.score(row_inputs(narrowed.terms, h)); s > best_score)
-      best = static_cast<size_t>(h), best_score = s;
-  return best;
+  std::vector<RerankInputs> candidates;
+  for (Eigen::Index h = 0; h < narrowed.terms.rows(); ++h) candidates.push_back(row_inputs(narrowed.terms, h));
+  return rerank.best(candidates);
 }
 
 }  // namespace travel

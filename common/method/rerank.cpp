@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 
 namespace travel {
@@ -42,7 +43,14 @@ double Reranker::score(const RerankInputs& inputs) const {
   return out;
 }
 
-// configs/local.yaml's method.rerank, as travel fit-ranking wrote it.
+size_t Reranker::best(const std::vector<RerankInputs>& candidates) const {
+  size_t best = 0;
+  double best_score = -std::numeric_limits<double>::infinity();
+  for (size_t c = 0; c < candidates.size(); ++c)
+    if (const double s = score(candidates[c]); s > best_score) best = c, best_score = s;
+  return best;
+}
+
 Reranker fitted_reranker() {
   Reranker r;
   r.top = 3;

@@ -32,6 +32,8 @@ struct Reranker {
   // What is wrong with the shapes ("hidden row 2 has 3 weights, not 4"); empty when none.
   std::string shape_error() const;
   double score(const RerankInputs& inputs) const;
+  // The index of the candidate it scores highest (the first of equals); 0 when there is none.
+  size_t best(const std::vector<RerankInputs>& candidates) const;
 };
 
 // configs/local.yaml's, the built-in default: fitted on R2R train by travel fit-ranking.

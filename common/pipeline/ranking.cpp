@@ -1,7 +1,6 @@
 #include "common/pipeline/ranking.hpp"
 
 #include <algorithm>
-#include <limits>
 #include <numeric>
 
 #include "common/core/error.hpp"
@@ -50,13 +49,9 @@ Alignment rank_hypotheses(const std::vector<PathFeatures>& paths, const std::vec
   if (!options.reranking() || a.scores.empty()) return a;
   const std::vector<size_t> top =
       best_scoring(a.scores, static_cast<size_t>(std::min(rerank.top, std::max(1, options.keep_hypotheses))));
-  size_t best = top.front();
-  double best_score = -std::numeric_limits<double>::infinity();
-  for (size_t h : top) {
-    const double s = rerank.score(rerank_inputs(a.scores[h], paths[h].hops, paths[h].metres, cues.words));
-    if (s > best_score) best = h, best_score = s;
-  }
-  a.chosen.assign(static_cast<size_t>(options.repeats), static_cast<int>(best));
+  std::vector<RerankInputs> candidates;
+  for (size_t h : top) candidates.push_back(rerank_inputs(a.scores[h], paths[h].hops, paths[h].metres, cues.words));
+  a.chosen.assign(static_cast<size_t>(options.repeats), static_cast<int>(top[rerank.best(candidates)]));
   return a;
 }
 
